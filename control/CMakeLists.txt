@@ -1,0 +1,1 @@
+capstep_add_library(capstep_control DEPS capstep_drivers Eigen3::Eigen yaml-cpp PkgConfig::URDFDOM)

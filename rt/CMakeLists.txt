@@ -1,0 +1,1 @@
+capstep_add_library(capstep_rt DEPS Threads::Threads)

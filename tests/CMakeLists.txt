@@ -1,0 +1,25 @@
+# tests/ mirrors the source tree: tests/<folder>/ holds one <topic>_test.cpp per source file and a
+# CMakeLists.txt calling capstep_add_test_folder; tests/bench/ holds the benchmarks, tests/fuzz/ the
+# libFuzzer targets.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+if(CAPSTEP_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+endif()
+
+file(GLOB children LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(child ${children})
+  get_filename_component(leaf ${child} NAME)
+  if(leaf STREQUAL "bench" AND NOT CAPSTEP_BUILD_BENCHMARKS)
+    continue()
+  endif()
+  if(leaf STREQUAL "fuzz" AND NOT CAPSTEP_BUILD_FUZZERS)
+    continue()
+  endif()
+  if(NOT leaf STREQUAL "bench" AND NOT leaf STREQUAL "fuzz" AND NOT CAPSTEP_BUILD_TESTS)
+    continue()
+  endif()
+  if(IS_DIRECTORY ${child} AND EXISTS ${child}/CMakeLists.txt)
+    add_subdirectory(${leaf})
+  endif()
+endforeach()

@@ -1,0 +1,1 @@
+capstep_add_benchmarks(DEPS capstep_sim)

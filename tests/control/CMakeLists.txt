@@ -1,0 +1,1 @@
+capstep_add_test_folder(control_tests DEPS capstep_control)

@@ -1,0 +1,1 @@
+capstep_add_test_folder(drivers_tests DEPS capstep_drivers)

@@ -1,0 +1,1 @@
+capstep_add_test_folder(rt_tests DEPS capstep_rt)

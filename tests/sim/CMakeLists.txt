@@ -1,0 +1,1 @@
+capstep_add_test_folder(sim_tests DEPS capstep_sim TIMEOUT 900)
