@@ -52,11 +52,11 @@ function(capstep_add_library name)
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 endfunction()
 
-# capstep_add_test_folder(<name> DEPS <targets...>): one GoogleTest binary from every *_test.cpp in
+# capstep_add_test_folder(<name> DEPS <targets...>): one GoogleTest binary from every *_test.cpp below
 # the calling folder; each TEST becomes its own CTest entry.
 function(capstep_add_test_folder name)
   cmake_parse_arguments(ARG "" "TIMEOUT" "DEPS" ${ARGN})
-  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+  file(GLOB_RECURSE sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
   if(NOT sources)
     return()
   endif()

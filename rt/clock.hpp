@@ -1,0 +1,31 @@
+#pragma once
+/// CLOCK_MONOTONIC in integer nanoseconds: the one time base of the loop, the drivers' I/O deadlines
+/// and the logs. Safe in the loop (vDSO call, no allocation).
+#include <cstdint>
+#include <ctime>
+
+namespace capstep::rt {
+
+inline constexpr std::int64_t kNsPerSec = 1'000'000'000;
+inline constexpr std::int64_t kNsPerMs = 1'000'000;
+inline constexpr std::int64_t kNsPerUs = 1'000;
+
+/// Current CLOCK_MONOTONIC time in ns.
+inline std::int64_t monotonic_now_ns() noexcept {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * kNsPerSec + ts.tv_nsec;
+}
+
+inline timespec to_timespec(std::int64_t t_ns) noexcept {
+  timespec ts{};
+  ts.tv_sec = static_cast<time_t>(t_ns / kNsPerSec);
+  ts.tv_nsec = static_cast<long>(t_ns % kNsPerSec);
+  return ts;
+}
+
+inline std::int64_t from_timespec(const timespec& ts) noexcept {
+  return static_cast<std::int64_t>(ts.tv_sec) * kNsPerSec + ts.tv_nsec;
+}
+
+}  // namespace capstep::rt
