@@ -1,0 +1,34 @@
+#pragma once
+/// Frame names used across capstep, defined once. A relation between frames is written in Drake's
+/// order, reference first: `R_world_trunk`, `X_trunk_sole`; a point in a frame is `com_in_support`.
+///
+/// - world:   gravity-aligned (z up), heading from the compass (x = true north after declination)
+///            or, where no compass is used, the estimator's initial yaw.
+/// - trunk:   the model's root link; origin at hip-yaw level on the body's midline, x forward,
+///            y left, z up when standing upright.
+/// - hip:     per leg, origin at the intersection of the three hip axes, axes parallel to trunk.
+/// - sole:    per foot, on the sole plate under the ankle axes; z normal to the sole, x forward.
+/// - support: origin at the support foot's sole frame, z against gravity, x the sole's x projected
+///            onto the horizontal plane (the frame the capture-step controller works in).
+/// - imu:     the IMU board frame (URDF link `imu_link` plus the configured mounting rotation).
+#include <cstdint>
+#include <string_view>
+
+namespace capstep::control {
+
+/// Identifies a foot; also indexes per-foot arrays.
+enum class Foot : std::uint8_t { left = 0, right = 1 };
+
+/// The other foot.
+constexpr Foot other(Foot f) noexcept { return f == Foot::left ? Foot::right : Foot::left; }
+
+namespace frames {
+inline constexpr std::string_view kWorld = "world";
+inline constexpr std::string_view kTrunk = "trunk";
+inline constexpr std::string_view kSupport = "support";
+inline constexpr std::string_view kLeftSole = "left_sole";
+inline constexpr std::string_view kRightSole = "right_sole";
+inline constexpr std::string_view kImu = "imu_link";
+}  // namespace frames
+
+}  // namespace capstep::control

@@ -1,0 +1,77 @@
+#pragma once
+/// The validated contents of config/robot.yaml: per-joint servos, sensor mounting, servo rate,
+/// standing pose, estimator and kinematics parameters. Parsed by `load_robot_config`; every key is
+/// checked (unknown, missing, wrong type or out of range keys are errors naming file, line and key).
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace capstep::control {
+
+inline constexpr std::size_t kMaxServosPerJoint = 2;
+
+/// Servo models known to capstep (ROBOTIS MX series, Protocol 2.0 firmware).
+enum class ServoModel : std::uint8_t { mx106_2, mx64_2, mx28_2 };
+
+/// Name as written in the config ("MX-106-2.0", ...).
+const char* servo_model_name(ServoModel m) noexcept;
+
+/// Stall torque (N m) and no-load speed (rad/s) of one servo at `supply_v`, interpolated linearly
+/// between the e-manual's 11.1 / 12 / 14.8 V figures. Precondition: 11.1 <= supply_v <= 14.8.
+struct ServoRating {
+  double stall_torque_nm;
+  double no_load_speed_rad_s;
+};
+ServoRating servo_rating(ServoModel m, double supply_v) noexcept;
+
+struct ServoConfig {
+  int id = 0;
+  int direction = 1;
+  double zero_offset_rad = 0.0;
+};
+
+struct JointConfig {
+  std::string name;
+  ServoModel model = ServoModel::mx106_2;
+  std::vector<ServoConfig> servos;
+  int line = 0;  ///< line in the config file (for error messages)
+};
+
+struct SensorConfig {
+  std::string link;
+  Eigen::Vector3d rpy_rad = Eigen::Vector3d::Zero();
+};
+
+/// Mahony attitude filter and magnetometer heading parameters (control/estimation).
+struct EstimatorParams {
+  double kp_acc = 1.0;            ///< accelerometer correction gain (1/s)
+  double ki_acc = 0.02;           ///< gyro bias integral gain (1/s^2)
+  double acc_gate_m_s2 = 1.5;     ///< no correction when | |acc| - g | is larger (impacts)
+  double kp_mag = 0.5;            ///< heading correction gain (1/s)
+  double mag_gate = 0.5;          ///< no heading correction when |m| deviates by this fraction
+  double bias_limit_rad_s = 0.1;  ///< clamp of the estimated gyro bias
+  double declination_rad = 0.0;   ///< magnetic declination, east positive
+  Eigen::Vector3d hard_iron = Eigen::Vector3d::Zero();  ///< subtracted from raw magnetometer
+};
+
+struct KinematicsParams {
+  double support_hysteresis_m = 0.005;
+  double com_vel_filter_tau_s = 0.005;
+};
+
+struct RobotConfig {
+  double servo_rate_hz = 1000.0;
+  double supply_voltage_v = 12.0;
+  std::vector<JointConfig> joints;
+  std::vector<std::pair<std::string, double>> standing_pose_rad;  ///< joint name, angle
+  SensorConfig imu, compass;
+  EstimatorParams estimator;
+  KinematicsParams kinematics;
+};
+
+/// Parses and validates a robot config; `name` is used in error messages. Throws std::runtime_error.
+RobotConfig parse_robot_config(const std::string& yaml_text, const std::string& name);
+
+}  // namespace capstep::control

@@ -1,0 +1,400 @@
+// RobotModel loading: URDF via urdfdom, config via parse_robot_config, cross-validated. Every error
+// names the file, the line where known, the element, what is wrong and the fix.
+#include "control/model/robot_model.hpp"
+
+#include <urdf_parser/urdf_parser.h>
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include "control/model/urdf_scan.hpp"
+
+namespace capstep::control {
+
+namespace {
+
+std::string read_file(const std::string& path, const char* what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw std::runtime_error(path + ": cannot open " + what + "; check the path (run from the " +
+                             "repository root or pass an absolute path)");
+  }
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+Eigen::Matrix3d to_matrix(const urdf::Rotation& r) {
+  return Eigen::Quaterniond(r.w, r.x, r.y, r.z).normalized().toRotationMatrix();
+}
+
+Eigen::Vector3d to_vec(const urdf::Vector3& v) { return {v.x, v.y, v.z}; }
+
+Eigen::Matrix3d rpy_matrix(const Eigen::Vector3d& rpy) {
+  return (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
+          Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(rpy.x(), Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+}  // namespace
+
+/// Builds a RobotModel; the only writer of its private state.
+class RobotModelBuilder {
+ public:
+  RobotModelBuilder(const std::string& urdf_xml, const std::string& yaml, const std::string& urdf_name,
+                    const std::string& cfg_name)
+      : xml_(urdf_xml), file_(urdf_name), cfg_file_(cfg_name) {
+    m_.config_ = parse_robot_config(yaml, cfg_name);
+  }
+
+  RobotModel build() {
+    scan_ = detail::scan_urdf(xml_);
+    detail::check_urdf_tree(scan_, file_);
+    check_joint_types();
+    const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(xml_);
+    if (!urdf) {
+      fail(1, "urdfdom could not parse the robot description (its messages are printed above)",
+           "fix the XML/URDF syntax it reports");
+    }
+    m_.name_ = urdf->getName();
+    order_joints(*urdf);
+    add_link(*urdf, urdf->getRoot(), -1, -1);
+    add_subtree(*urdf, urdf->getRoot(), 0);
+    resolve_frames();
+    m_.total_mass_ = 0.0;
+    for (std::size_t i = 0; i < m_.link_count_; ++i) m_.total_mass_ += m_.links_[i].mass;
+    return std::move(m_);
+  }
+
+ private:
+  [[noreturn]] void fail(int line, const std::string& what, const std::string& fix) const {
+    throw std::runtime_error(file_ + ":" + std::to_string(line) + ": " + what + "; " + fix);
+  }
+  [[noreturn]] void fail_cfg(int line, const std::string& what, const std::string& fix) const {
+    throw std::runtime_error(cfg_file_ + ":" + std::to_string(line) + ": " + what + "; " + fix);
+  }
+
+  void check_joint_types() const {
+    for (const auto& j : scan_.joints) {
+      if (j.type != "revolute" && j.type != "fixed") {
+        fail(j.line, "joint '" + j.name + "' has unsupported type '" + j.type + "'",
+             "capstep models revolute and fixed joints only (use revolute with limits instead of "
+             "continuous; a floating base is implicit)");
+      }
+    }
+  }
+
+  // Actuated joints take the config's order; every URDF revolute joint needs a config entry and
+  // vice versa.
+  void order_joints(const urdf::ModelInterface& urdf) {
+    const auto& cfg = m_.config_.joints;
+    if (cfg.size() > kMaxDof) {
+      fail_cfg(cfg[kMaxDof].line, "more than " + std::to_string(kMaxDof) + " actuated joints",
+               "capstep supports at most kMaxJoints actuated joints");
+    }
+    for (const auto& jc : cfg) {
+      const auto j = urdf.getJoint(jc.name);
+      if (!j) {
+        fail_cfg(jc.line, "joint '" + jc.name + "' is not in " + file_,
+                 "fix the name or add the joint to the URDF");
+      }
+      if (j->type != urdf::Joint::REVOLUTE) {
+        fail_cfg(jc.line, "joint '" + jc.name + "' is a fixed joint in " + file_,
+                 "list only revolute joints under `joints`");
+      }
+      config_index_[jc.name] = static_cast<int>(config_index_.size());
+    }
+    for (const auto& j : scan_.joints) {
+      if (j.type == "revolute" && !config_index_.count(j.name)) {
+        fail(j.line, "revolute joint '" + j.name + "' has no servo in " + cfg_file_,
+             "add `- {name: " + j.name + ", model: ..., servos: [...]}` under `joints`");
+      }
+    }
+    m_.dof_ = cfg.size();
+    m_.joint_count_ = m_.dof_;
+  }
+
+  void add_link(const urdf::ModelInterface& urdf, const urdf::LinkConstSharedPtr& ul, int parent,
+                int parent_joint) {
+    if (m_.link_count_ >= kMaxLinks) {
+      fail(scan_.line_of_link(ul->name), "more than " + std::to_string(kMaxLinks) + " links",
+           "merge fixed links or raise kMaxLinks");
+    }
+    (void)urdf;
+    Link& l = m_.links_[m_.link_count_];
+    l.name = ul->name;
+    l.parent = parent;
+    l.parent_joint = parent_joint;
+    const int line = scan_.line_of_link(ul->name);
+    const bool on_fixed = parent_joint >= 0 && m_.joints_[static_cast<std::size_t>(parent_joint)].type ==
+                                                    JointType::fixed;
+    if (!ul->inertial) {
+      if (!on_fixed || !ul->child_links.empty()) {
+        fail(line, "link '" + ul->name + "' has no <inertial>",
+             "add <inertial> with <mass> and <inertia> (only leaf links on fixed joints may be "
+             "massless frames)");
+      }
+      l.is_frame = true;
+    } else {
+      const auto& in = *ul->inertial;
+      if (!(in.mass > 0.0) || !std::isfinite(in.mass)) {
+        std::ostringstream s;
+        s << "link '" << ul->name << "' has mass " << in.mass;
+        fail(line, s.str(), "give every link a positive mass in kg (or remove <inertial> from a "
+                            "massless frame on a fixed joint)");
+      }
+      Eigen::Matrix3d I;
+      I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
+      const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(I);
+      const auto ev = eig.eigenvalues();
+      if (ev.minCoeff() < -1e-12 || ev[0] + ev[1] < ev[2] * (1.0 - 1e-9) - 1e-12) {
+        fail(line, "link '" + ul->name + "' has an inertia that is not physical",
+             "use a positive definite inertia satisfying the triangle inequality");
+      }
+      const Eigen::Matrix3d R = to_matrix(in.origin.rotation);
+      l.mass = in.mass;
+      l.com_in_link = to_vec(in.origin.position);
+      l.inertia_about_com_in_link = R * I * R.transpose();
+    }
+    for (const auto& c : ul->collision_array) {
+      if (!c || !c->geometry) continue;
+      if (l.shape_count >= kMaxShapesPerLink) {
+        fail(line, "link '" + ul->name + "' has more than " + std::to_string(kMaxShapesPerLink) +
+                       " collision elements",
+             "merge collision shapes");
+      }
+      CollisionShape& s = l.shapes[l.shape_count++];
+      s.X_link_shape.R = to_matrix(c->origin.rotation);
+      s.X_link_shape.p = to_vec(c->origin.position);
+      switch (c->geometry->type) {
+        case urdf::Geometry::BOX: {
+          s.type = ShapeType::box;
+          s.size = to_vec(static_cast<const urdf::Box&>(*c->geometry).dim);
+          break;
+        }
+        case urdf::Geometry::CYLINDER: {
+          const auto& g = static_cast<const urdf::Cylinder&>(*c->geometry);
+          s.type = ShapeType::cylinder;
+          s.size = {g.radius, g.length, 0.0};
+          break;
+        }
+        case urdf::Geometry::SPHERE: {
+          s.type = ShapeType::sphere;
+          s.size = {static_cast<const urdf::Sphere&>(*c->geometry).radius, 0.0, 0.0};
+          break;
+        }
+        default:
+          fail(line, "link '" + ul->name + "' has a mesh collision shape",
+               "use box, cylinder or sphere collision shapes");
+      }
+    }
+    ++m_.link_count_;
+  }
+
+  void add_subtree(const urdf::ModelInterface& urdf, const urdf::LinkConstSharedPtr& ul, int index) {
+    // Children in joint order: actuated joints in config order, then fixed joints by name.
+    std::vector<urdf::JointSharedPtr> kids(ul->child_joints.begin(), ul->child_joints.end());
+    auto rank = [&](const urdf::JointSharedPtr& j) {
+      const auto it = config_index_.find(j->name);
+      return it == config_index_.end() ? static_cast<int>(kMaxDof) : it->second;
+    };
+    std::sort(kids.begin(), kids.end(), [&](const auto& a, const auto& b) {
+      return rank(a) != rank(b) ? rank(a) < rank(b) : a->name < b->name;
+    });
+    for (const auto& uj : kids) {
+      const int joint_index = add_joint(*uj, index);
+      const int child = static_cast<int>(m_.link_count_);
+      add_link(urdf, urdf.getLink(uj->child_link_name), index, joint_index);
+      Joint& j = m_.joints_[static_cast<std::size_t>(joint_index)];
+      j.child_link = child;
+      set_fk_kind(m_.links_[static_cast<std::size_t>(child)], j);
+      add_subtree(urdf, urdf.getLink(uj->child_link_name), child);
+    }
+  }
+
+  int add_joint(const urdf::Joint& uj, int parent_link) {
+    const int line = scan_.line_of_joint(uj.name);
+    int index = 0;
+    if (uj.type == urdf::Joint::REVOLUTE) {
+      index = config_index_.at(uj.name);
+    } else {
+      if (m_.joint_count_ >= kMaxModelJoints) {
+        fail(line, "more than " + std::to_string(kMaxModelJoints) + " joints", "merge fixed links");
+      }
+      index = static_cast<int>(m_.joint_count_++);
+    }
+    Joint& j = m_.joints_[static_cast<std::size_t>(index)];
+    j.name = uj.name;
+    j.parent_link = parent_link;
+    j.X_parent_child_zero.R = to_matrix(uj.parent_to_joint_origin_transform.rotation);
+    j.X_parent_child_zero.p = to_vec(uj.parent_to_joint_origin_transform.position);
+    if (uj.type == urdf::Joint::FIXED) {
+      j.type = JointType::fixed;
+      return index;
+    }
+    j.type = JointType::revolute;
+    j.q_index = index;
+    const Eigen::Vector3d axis = to_vec(uj.axis);
+    if (!(axis.norm() > 1e-9)) {
+      fail(line, "joint '" + uj.name + "' has a zero axis", "give <axis xyz=\"...\"> a unit vector");
+    }
+    j.axis_in_child = axis.normalized();
+    if (!uj.limits) {
+      fail(line, "revolute joint '" + uj.name + "' has no <limit>",
+           "add <limit lower upper effort velocity>");
+    }
+    j.lower_rad = uj.limits->lower;
+    j.upper_rad = uj.limits->upper;
+    j.effort_nm = uj.limits->effort;
+    j.velocity_rad_s = uj.limits->velocity;
+    if (!(j.lower_rad < j.upper_rad)) {
+      fail(line, "joint '" + uj.name + "' has lower limit >= upper limit", "fix <limit lower upper>");
+    }
+    const JointConfig& jc = m_.config_.joints[static_cast<std::size_t>(index)];
+    ServoSpec& s = j.servo;
+    s.model = jc.model;
+    s.count = static_cast<std::uint32_t>(jc.servos.size());
+    for (std::size_t k = 0; k < jc.servos.size(); ++k) {
+      s.ids[k] = static_cast<std::uint8_t>(jc.servos[k].id);
+      s.direction[k] = static_cast<std::int8_t>(jc.servos[k].direction);
+      s.zero_offset_rad[k] = jc.servos[k].zero_offset_rad;
+    }
+    const ServoRating r = servo_rating(jc.model, m_.config_.supply_voltage_v);
+    s.stall_torque_nm = r.stall_torque_nm;
+    s.no_load_speed_rad_s = r.no_load_speed_rad_s;
+    const double max_effort = r.stall_torque_nm * s.count;
+    if (j.effort_nm > max_effort * (1.0 + 1e-6) || !(j.effort_nm > 0.0)) {
+      std::ostringstream w, f;
+      w << "joint '" << uj.name << "' effort limit " << j.effort_nm << " N m does not fit its servos ("
+        << s.count << " x " << servo_model_name(jc.model) << " = " << max_effort << " N m at "
+        << m_.config_.supply_voltage_v << " V, " << cfg_file_ << ":" << jc.line << ")";
+      f << "set effort in (0, " << max_effort << "] or add a servo in parallel";
+      fail(line, w.str(), f.str());
+    }
+    if (j.velocity_rad_s > r.no_load_speed_rad_s * (1.0 + 1e-6) || !(j.velocity_rad_s > 0.0)) {
+      std::ostringstream w, f;
+      w << "joint '" << uj.name << "' velocity limit " << j.velocity_rad_s
+        << " rad/s exceeds the no-load speed of " << servo_model_name(jc.model) << " ("
+        << r.no_load_speed_rad_s << " rad/s at " << m_.config_.supply_voltage_v << " V)";
+      f << "set velocity in (0, " << r.no_load_speed_rad_s << "]";
+      fail(line, w.str(), f.str());
+    }
+    return index;
+  }
+
+  static void set_fk_kind(Link& l, const Joint& j) {
+    if (j.type == JointType::fixed) {
+      l.fk_kind = FkKind::fixed;
+      return;
+    }
+    const bool pure_translation = j.X_parent_child_zero.R.isIdentity(1e-15);
+    const Eigen::Vector3d& a = j.axis_in_child;
+    l.fk_kind = FkKind::general;
+    if (pure_translation) {
+      if (a.isApprox(Eigen::Vector3d::UnitX(), 1e-15)) l.fk_kind = FkKind::axis_x;
+      if (a.isApprox(Eigen::Vector3d::UnitY(), 1e-15)) l.fk_kind = FkKind::axis_y;
+      if (a.isApprox(Eigen::Vector3d::UnitZ(), 1e-15)) l.fk_kind = FkKind::axis_z;
+    }
+  }
+
+  void resolve_frames() {
+    const RobotConfig& cfg = m_.config_;
+    for (Foot f : {Foot::left, Foot::right}) {
+      const auto name = f == Foot::left ? frames::kLeftSole : frames::kRightSole;
+      const int sole = m_.find_link(name);
+      if (sole < 0) {
+        fail(1, "no link named '" + std::string(name) + "'",
+             "add a massless <link name=\"" + std::string(name) +
+                 "\"/> on a fixed joint under the foot, at the sole under the ankle");
+      }
+      m_.sole_link_[static_cast<std::size_t>(f)] = sole;
+      // The leg's revolute joints, root to foot.
+      std::vector<int> chain;
+      for (int l = sole; l > 0; l = m_.links_[static_cast<std::size_t>(l)].parent) {
+        const Joint& j = m_.joints_[static_cast<std::size_t>(m_.links_[static_cast<std::size_t>(l)].parent_joint)];
+        if (j.type == JointType::revolute) chain.push_back(j.q_index);
+      }
+      if (chain.size() != 6) {
+        fail(scan_.line_of_link(std::string(name)),
+             "the chain from the trunk to '" + std::string(name) + "' has " +
+                 std::to_string(chain.size()) + " revolute joints",
+             "a leg needs 6: hip yaw, hip roll, hip pitch, knee, ankle pitch, ankle roll");
+      }
+      std::reverse(chain.begin(), chain.end());
+      std::copy(chain.begin(), chain.end(), m_.leg_joints_[static_cast<std::size_t>(f)].begin());
+    }
+    auto mount = [&](const SensorConfig& s, const char* key) {
+      SensorMount out;
+      out.link = m_.find_link(s.link);
+      if (out.link < 0) {
+        fail_cfg(1, std::string(key) + ".link: link '" + s.link + "' is not in " + file_,
+                 "name a link of the URDF (e.g. imu_link)");
+      }
+      out.R_link_sensor = rpy_matrix(s.rpy_rad);
+      return out;
+    };
+    m_.imu_ = mount(cfg.imu, "imu");
+    m_.compass_ = mount(cfg.compass, "compass");
+    for (const auto& [name, rad] : cfg.standing_pose_rad) {
+      const int j = m_.find_joint(name);
+      const Joint& jt = m_.joints_[static_cast<std::size_t>(j)];
+      if (rad < jt.lower_rad || rad > jt.upper_rad) {
+        fail_cfg(1, "standing_pose_deg." + name + " lies outside the joint limits of the URDF",
+                 "choose an angle within the URDF <limit>");
+      }
+      m_.standing_pose_[static_cast<std::size_t>(j)] = rad;
+    }
+  }
+
+  const std::string& xml_;
+  std::string file_, cfg_file_;
+  detail::UrdfScan scan_;
+  std::map<std::string, int> config_index_;
+  RobotModel m_;
+};
+
+RobotModel RobotModel::load(const std::string& urdf_path, const std::string& config_path) {
+  const std::string xml = read_file(urdf_path, "the URDF");
+  const std::string yaml = read_file(config_path, "the robot config");
+  return RobotModelBuilder(xml, yaml, urdf_path, config_path).build();
+}
+
+RobotModel RobotModel::from_strings(const std::string& urdf_xml, const std::string& config_yaml,
+                                    const std::string& urdf_name, const std::string& config_name) {
+  return RobotModelBuilder(urdf_xml, config_yaml, urdf_name, config_name).build();
+}
+
+int RobotModel::find_link(std::string_view n) const noexcept {
+  for (std::size_t i = 0; i < link_count_; ++i) {
+    if (links_[i].name == n) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+int RobotModel::find_joint(std::string_view n) const noexcept {
+  for (std::size_t i = 0; i < joint_count_; ++i) {
+    if (joints_[i].name == n) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+std::size_t RobotModel::link_index(std::string_view n) const {
+  const int i = find_link(n);
+  if (i < 0) throw std::runtime_error("robot model '" + name_ + "' has no link '" + std::string(n) + "'");
+  return static_cast<std::size_t>(i);
+}
+
+std::size_t RobotModel::joint_index(std::string_view n) const {
+  const int i = find_joint(n);
+  if (i < 0) throw std::runtime_error("robot model '" + name_ + "' has no joint '" + std::string(n) + "'");
+  return static_cast<std::size_t>(i);
+}
+
+}  // namespace capstep::control
