@@ -1,0 +1,215 @@
+// Malformed URDF and config files (written to temporary files) must be rejected with an error that
+// names the file, the line, the element and the fix.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <stdexcept>
+
+#include "control/model/robot_model.hpp"
+
+namespace capstep::control {
+namespace {
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+const std::string kUrdfText = slurp(std::string(CAPSTEP_SOURCE_DIR) + "/models/teensize.urdf");
+const std::string kYamlText = slurp(std::string(CAPSTEP_SOURCE_DIR) + "/config/robot.yaml");
+
+std::string replace_once(std::string s, const std::string& from, const std::string& to) {
+  const auto pos = s.find(from);
+  EXPECT_NE(pos, std::string::npos) << "test setup: '" << from << "' not found";
+  if (pos != std::string::npos) s.replace(pos, from.size(), to);
+  return s;
+}
+
+int line_of(const std::string& text, const std::string& needle) {
+  const auto pos = text.find(needle);
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(pos), '\n'));
+}
+
+// ":<line>" (built with a stream: GCC 12 warns falsely on string concatenation here).
+std::string colon_line(int line) {
+  std::ostringstream s;
+  s << ':' << line;
+  return s.str();
+}
+
+struct TempFile {
+  explicit TempFile(const std::string& text, const char* suffix) {
+    char tmpl[] = "/tmp/capstep_model_XXXXXX";
+    const int fd = mkstemp(tmpl);
+    close(fd);
+    unlink(tmpl);
+    path = std::string(tmpl) + suffix;
+    std::ofstream(path) << text;
+  }
+  ~TempFile() { unlink(path.c_str()); }
+  std::string path;
+};
+
+// Loads the given texts from temp files and returns the error message ("" if it loaded).
+std::string load_error(const std::string& urdf, const std::string& yaml, std::string* urdf_path = nullptr,
+                       std::string* yaml_path = nullptr) {
+  TempFile u(urdf, ".urdf"), y(yaml, ".yaml");
+  if (urdf_path) *urdf_path = u.path;
+  if (yaml_path) *yaml_path = y.path;
+  try {
+    (void)RobotModel::load(u.path, y.path);
+  } catch (const std::runtime_error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+// The link's <inertial> block, by link name.
+std::string inertial_block(const std::string& link) {
+  const auto start = kUrdfText.find("<link name=\"" + link + "\">");
+  const auto a = kUrdfText.find("<inertial>", start);
+  const auto b = kUrdfText.find("</inertial>", a) + std::string("</inertial>").size();
+  return kUrdfText.substr(a, b - a);
+}
+
+TEST(RobotModelErrors, ShippedFilesLoad) { EXPECT_EQ(load_error(kUrdfText, kYamlText), ""); }
+
+TEST(RobotModelErrors, MissingInertialNamesLinkAndLine) {
+  std::string path;
+  const auto urdf = replace_once(kUrdfText, inertial_block("left_shank"), "");
+  const auto e = load_error(urdf, kYamlText, &path);
+  EXPECT_NE(e.find(path + colon_line(line_of(urdf, "<link name=\"left_shank\">"))),
+            std::string::npos) << e;
+  EXPECT_NE(e.find("'left_shank' has no <inertial>"), std::string::npos) << e;
+  EXPECT_NE(e.find("add <inertial>"), std::string::npos) << e;
+}
+
+TEST(RobotModelErrors, ZeroMass) {
+  const auto block = inertial_block("left_thigh");
+  const auto bad = std::regex_replace(block, std::regex("<mass value=\"[^\"]*\"/>"), "<mass value=\"0\"/>");
+  const auto e = load_error(replace_once(kUrdfText, block, bad), kYamlText);
+  EXPECT_NE(e.find("'left_thigh' has mass 0"), std::string::npos) << e;
+  EXPECT_NE(e.find("positive mass"), std::string::npos) << e;
+}
+
+TEST(RobotModelErrors, NegativeMass) {
+  const auto block = inertial_block("head");
+  const auto bad = std::regex_replace(block, std::regex("<mass value=\"[^\"]*\"/>"), "<mass value=\"-1.5\"/>");
+  const auto e = load_error(replace_once(kUrdfText, block, bad), kYamlText);
+  EXPECT_NE(e.find("'head' has mass -1.5"), std::string::npos) << e;
+}
+
+TEST(RobotModelErrors, NonTreeTwoParents) {
+  const std::string extra =
+      "  <joint name=\"loop\" type=\"fixed\">\n    <parent link=\"trunk\"/>\n"
+      "    <child link=\"left_shank\"/>\n  </joint>\n</robot>";
+  const auto urdf = replace_once(kUrdfText, "</robot>", extra);
+  const auto e = load_error(urdf, kYamlText);
+  EXPECT_NE(e.find(colon_line(line_of(urdf, "<joint name=\"loop\""))), std::string::npos) << e;
+  EXPECT_NE(e.find("not a tree"), std::string::npos) << e;
+  EXPECT_NE(e.find("'left_knee'"), std::string::npos) << e;
+}
+
+TEST(RobotModelErrors, NonTreeTwoRoots) {
+  const auto urdf = replace_once(kUrdfText, "</robot>", "  <link name=\"stray\"/>\n</robot>");
+  const auto e = load_error(urdf, kYamlText);
+  EXPECT_NE(e.find("2 root links"), std::string::npos) << e;
+  EXPECT_NE(e.find("'stray'"), std::string::npos) << e;
+}
+
+TEST(RobotModelErrors, UnsupportedJointType) {
+  const auto urdf = replace_once(kUrdfText, "<joint name=\"neck_yaw\" type=\"revolute\">",
+                                 "<joint name=\"neck_yaw\" type=\"continuous\">");
+  const auto e = load_error(urdf, kYamlText);
+  EXPECT_NE(e.find(colon_line(line_of(urdf, "<joint name=\"neck_yaw\""))), std::string::npos) << e;
+  EXPECT_NE(e.find("'neck_yaw' has unsupported type 'continuous'"), std::string::npos) << e;
+}
+
+TEST(RobotModelErrors, ConfigJointAbsentFromUrdf) {
+  std::string ypath;
+  const auto yaml = replace_once(kYamlText, "{name: neck_yaw,", "{name: neck_yawn,");
+  const auto e = load_error(kUrdfText, yaml, nullptr, &ypath);
+  EXPECT_NE(e.find(ypath + colon_line(line_of(yaml, "{name: neck_yawn,"))), std::string::npos) << e;
+  EXPECT_NE(e.find("joint 'neck_yawn' is not in"), std::string::npos) << e;
+}
+
+TEST(RobotModelErrors, UrdfJointWithoutServo) {
+  const auto line_start = kYamlText.find("  - {name: head_pitch,");
+  const auto line_end = kYamlText.find('\n', line_start);
+  std::string yaml = kYamlText;
+  yaml.erase(line_start, line_end - line_start + 1);
+  std::string upath;
+  const auto e = load_error(kUrdfText, yaml, &upath);
+  EXPECT_NE(e.find(upath + colon_line(line_of(kUrdfText, "<joint name=\"head_pitch\""))),
+            std::string::npos) << e;
+  EXPECT_NE(e.find("'head_pitch' has no servo"), std::string::npos) << e;
+}
+
+TEST(RobotModelErrors, UnknownYamlKey) {
+  const auto yaml = replace_once(kYamlText, "servo_rate_hz: 1000", "servo_rate_hz: 1000\nservo_rat_hz: 5");
+  const auto e = load_error(kUrdfText, yaml);
+  EXPECT_NE(e.find("servo_rat_hz: unknown key"), std::string::npos) << e;
+}
+
+TEST(RobotModelErrors, UnknownNestedYamlKey) {
+  const auto yaml = replace_once(kYamlText, "  kp_acc: 1.0", "  kp_acc: 1.0\n  kp_ac: 2.0");
+  const auto e = load_error(kUrdfText, yaml);
+  EXPECT_NE(e.find("estimator.kp_ac: unknown key"), std::string::npos) << e;
+}
+
+TEST(RobotModelErrors, MissingYamlKey) {
+  const auto yaml = replace_once(kYamlText, "supply_voltage_v: 12.0\n", "");
+  const auto e = load_error(kUrdfText, yaml);
+  EXPECT_NE(e.find("supply_voltage_v: missing key"), std::string::npos) << e;
+}
+
+TEST(RobotModelErrors, BadYamlValue) {
+  const auto yaml = replace_once(kYamlText, "servo_rate_hz: 1000", "servo_rate_hz: fast");
+  const auto e = load_error(kUrdfText, yaml);
+  EXPECT_NE(e.find("servo_rate_hz: expected a number"), std::string::npos) << e;
+}
+
+TEST(RobotModelErrors, DuplicateServoId) {
+  const auto yaml = replace_once(kYamlText, "{id: 20,", "{id: 19,");
+  const auto e = load_error(kUrdfText, yaml);
+  EXPECT_NE(e.find("servo ID 19 used twice"), std::string::npos) << e;
+}
+
+TEST(RobotModelErrors, EffortBeyondServos) {
+  // One MX-106 on a knee whose URDF effort assumes two.
+  const auto yaml = replace_once(kYamlText,
+                                 "{id: 4, direction: 1, zero_offset_deg: 0.0},\n"
+                                 "                                                            {id: 24, "
+                                 "direction: -1, zero_offset_deg: 0.0}",
+                                 "{id: 4, direction: 1, zero_offset_deg: 0.0}");
+  const auto e = load_error(kUrdfText, yaml);
+  EXPECT_NE(e.find("'left_knee' effort limit 16.8 N m does not fit its servos"), std::string::npos) << e;
+}
+
+TEST(RobotModelErrors, YamlSyntaxError) {
+  const auto yaml = replace_once(kYamlText, "supply_voltage_v: 12.0", "supply_voltage_v: [12.0");
+  const auto e = load_error(kUrdfText, yaml);
+  EXPECT_NE(e.find("YAML syntax error"), std::string::npos) << e;
+}
+
+TEST(RobotModelErrors, MissingFile) {
+  try {
+    (void)RobotModel::load("/nonexistent/robot.urdf", "/nonexistent/robot.yaml");
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/robot.urdf: cannot open"), std::string::npos);
+  }
+}
+
+TEST(RobotModelErrors, MalformedXml) {
+  const auto e = load_error(replace_once(kUrdfText, "</robot>", ""), kYamlText);
+  EXPECT_NE(e.find("urdfdom could not parse"), std::string::npos) << e;
+}
+
+}  // namespace
+}  // namespace capstep::control
