@@ -2,6 +2,7 @@
 /// CLOCK_MONOTONIC in integer nanoseconds: the one time base of the loop, the drivers' I/O deadlines
 /// and the logs. Safe in the loop (vDSO call, no allocation).
 #include <cstdint>
+#include <cerrno>
 #include <ctime>
 
 namespace capstep::rt {
@@ -27,5 +28,24 @@ inline timespec to_timespec(std::int64_t t_ns) noexcept {
 inline std::int64_t from_timespec(const timespec& ts) noexcept {
   return static_cast<std::int64_t>(ts.tv_sec) * kNsPerSec + ts.tv_nsec;
 }
+
+}  // namespace capstep::rt
+
+namespace capstep::rt {
+
+/// Sleeps until the absolute CLOCK_MONOTONIC time `t_ns` (clock_nanosleep TIMER_ABSTIME),
+/// resuming after signal interruptions, so the deadline never shifts. Returns at once if `t_ns`
+/// has passed. Safe in the loop.
+inline void sleep_until_ns(std::int64_t t_ns) noexcept {
+  const timespec ts = to_timespec(t_ns);
+  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+  }
+}
+
+/// The real clock for rt::run_schedule (rt/deadline_schedule.hpp).
+struct MonotonicClock {
+  std::int64_t now() const noexcept { return monotonic_now_ns(); }
+  void sleep_until(std::int64_t t_ns) const noexcept { sleep_until_ns(t_ns); }
+};
 
 }  // namespace capstep::rt

@@ -81,7 +81,7 @@ void LatencyHistogram::set_exact_stats(std::int64_t min_ns, std::int64_t max_ns,
   sum_ns_.store(sum_ns, std::memory_order_relaxed);
 }
 
-void LatencyHistogram::merge(const LatencyHistogram& other) noexcept {
+void LatencyHistogram::merge(const LatencyHistogram& other, std::uint64_t cycle_offset) noexcept {
   const std::int64_t common = std::min(range_us_, other.range_us_);
   for (std::int64_t us = 0; us < common; ++us) bump(bins_[static_cast<std::size_t>(us)], other.bin(us));
   // Bins of a wider histogram beyond our range become overflows of unknown exact value.
@@ -90,7 +90,7 @@ void LatencyHistogram::merge(const LatencyHistogram& other) noexcept {
   bump(overflows_, folded + other.overflows());
   bump(outliers_lost_, folded + other.outliers_lost());
   const std::size_t n = other.outlier_count_.load(std::memory_order_acquire);
-  for (std::size_t i = 0; i < n; ++i) push_outlier(other.outlier_buffer_[i].value_ns, other.outlier_buffer_[i].cycle);
+  for (std::size_t i = 0; i < n; ++i) push_outlier(other.outlier_buffer_[i].value_ns, other.outlier_buffer_[i].cycle + cycle_offset);
   if (other.count() > 0) {
     note_extremes(other.min_ns());
     note_extremes(other.max_ns());

@@ -59,9 +59,10 @@ class LatencyHistogram {
   void add_bin_count(std::int64_t bin_us, std::uint64_t n) noexcept;
   /// Writer: overrides the exact extremes and sum after add_bin_count imports.
   void set_exact_stats(std::int64_t min_ns, std::int64_t max_ns, std::int64_t sum_ns) noexcept;
-  /// Writer: adds every sample of `other` (bins must have the same range; extra bins of a larger
-  /// range fold into overflow). Outliers beyond this buffer's capacity are counted as lost.
-  void merge(const LatencyHistogram& other) noexcept;
+  /// Writer: adds every sample of `other` (extra bins of a larger range fold into overflow).
+  /// Outliers beyond this buffer's capacity are counted as lost; their cycle indices are shifted
+  /// by `cycle_offset` (merging consecutive measurement slices).
+  void merge(const LatencyHistogram& other, std::uint64_t cycle_offset = 0) noexcept;
   /// Writer: forgets every sample.
   void reset() noexcept;
 
