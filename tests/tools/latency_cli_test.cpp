@@ -1,0 +1,102 @@
+// `capstep latency` end to end: bad input gives a clear error and a non-zero exit; a short run
+// writes the CSV, the plot script and a JSON summary with the documented keys; --vs-cyclictest
+// adds the cyclictest row and the ratios.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace {
+
+struct Result {
+  int exit_code = -1;
+  std::string output;  // stdout + stderr
+};
+
+Result run_capstep(const std::string& args) {
+  const std::string command = std::string(CAPSTEP_EXE) + " " + args + " 2>&1";
+  Result r;
+  FILE* pipe = popen(command.c_str(), "r");
+  if (pipe == nullptr) return r;
+  char buffer[4096];
+  while (std::fgets(buffer, sizeof(buffer), pipe) != nullptr) r.output += buffer;
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string temp_dir(const std::string& name) {
+  return std::string(CAPSTEP_BINARY_DIR) + "/test-out/" + name + "-" + std::to_string(getpid());
+}
+
+void expect_error(const std::string& args, const std::string& needle) {
+  const Result r = run_capstep("latency " + args);
+  EXPECT_NE(r.exit_code, 0) << args << "\n" << r.output;
+  EXPECT_NE(r.output.find(needle), std::string::npos) << args << "\n" << r.output;
+  EXPECT_EQ(r.output.find("samples"), std::string::npos) << "measured despite bad input: " << args;
+}
+
+TEST(ToolsLatencyCli, ZeroPeriodIsRejected) { expect_error("--period 0", "--period must be positive"); }
+
+TEST(ToolsLatencyCli, MalformedPeriodIsRejected) { expect_error("--period 1xs", "e.g. 1ms"); }
+
+TEST(ToolsLatencyCli, PriorityOutOfRangeIsRejected) {
+  expect_error("--priority 150 --duration 1s", "SCHED_FIFO priorities are 1..99");
+  expect_error("--priority -4 --duration 1s", "out of range");
+}
+
+TEST(ToolsLatencyCli, NonexistentCpuIsRejected) {
+  expect_error("--cpu 4000 --duration 1s", "cpu 4000 does not exist");
+}
+
+TEST(ToolsLatencyCli, UnknownLoadIsRejected) { expect_error("--load disk", "unknown load 'disk'"); }
+
+TEST(ToolsLatencyCli, ShortRunWritesCsvPlotAndJson) {
+  const std::string dir = temp_dir("latency");
+  ASSERT_EQ(std::system(("mkdir -p " + dir).c_str()), 0);
+  const Result r = run_capstep("latency --period 500us --duration 0.3s --no-mlock --out " + dir +
+                               " --json " + dir + "/summary.json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("p99.9_us"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("0 heap allocations in the loop"), std::string::npos) << r.output;
+  const std::string csv = read_file(dir + "/latency_histogram.csv");
+  EXPECT_EQ(csv.rfind("latency_us,capstep_count\n", 0), 0U) << csv.substr(0, 80);
+  EXPECT_NE(read_file(dir + "/latency_histogram.png.gp").find("pngcairo"), std::string::npos);
+  const std::string json = read_file(dir + "/summary.json");
+  for (const char* key : {"\"capstep\"", "\"samples\": 600", "\"min_us\"", "\"mean_us\"",
+                          "\"p50_us\"", "\"p99_us\"", "\"p99_9_us\"", "\"max_us\"",
+                          "\"overruns\"", "\"loop_allocations\": 0"}) {
+    EXPECT_NE(json.find(key), std::string::npos) << key << "\n" << json;
+  }
+  EXPECT_EQ(json.find("\"cyclictest\""), std::string::npos);
+}
+
+TEST(ToolsLatencyCli, VsCyclictestReportsBothRowsAndRatios) {
+  if (access("/usr/bin/cyclictest", X_OK) != 0) GTEST_SKIP() << "cyclictest not installed";
+  const std::string dir = temp_dir("latency-vs");
+  ASSERT_EQ(std::system(("mkdir -p " + dir).c_str()), 0);
+  const Result r = run_capstep("latency --period 1ms --duration 0.2s --slices 2 --no-mlock "
+                               "--vs-cyclictest --out " + dir + " --json " + dir + "/vs.json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("cyclictest"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("ratio"), std::string::npos) << r.output;
+  const std::string json = read_file(dir + "/vs.json");
+  for (const char* key : {"\"capstep\"", "\"cyclictest\"", "\"ratio\"", "\"p99\"", "\"p99_9\"",
+                          "\"max\"", "\"samples\": 200"}) {
+    EXPECT_NE(json.find(key), std::string::npos) << key << "\n" << json;
+  }
+  EXPECT_EQ(read_file(dir + "/latency_histogram.csv").rfind("latency_us,capstep_count,cyclictest_count\n", 0), 0U);
+}
+
+}  // namespace

@@ -1,0 +1,215 @@
+// `capstep latency`: wake-up latency of capstep's periodic loop, measured as cyclictest does
+// (rt/latency_probe.hpp), optionally side by side with cyclictest in alternating slices.
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "rt/allocation_counter.hpp"
+#include "rt/cyclictest.hpp"
+#include "rt/duration.hpp"
+#include "rt/latency_probe.hpp"
+#include "rt/load_generator.hpp"
+#include "rt/realtime_setup.hpp"
+#include "rt/stop_signal.hpp"
+#include "tools/command_registry.hpp"
+#include "tools/latency_report.hpp"
+
+namespace capstep::tools {
+namespace {
+
+struct LatencyArgs {
+  std::string period = "1ms";
+  std::string duration = "10s";
+  int priority = 0;
+  int cpu = -1;
+  std::string load;
+  int load_threads = 1;
+  std::int64_t histogram_range_us = 5000;
+  std::string out = "latency-out";
+  std::string json;
+  bool vs_cyclictest = false;
+  int slices = 10;
+  bool no_mlock = false;
+};
+
+[[noreturn]] void usage_error(const std::string& message) {
+  std::fprintf(stderr, "capstep latency: error: %s\n", message.c_str());
+  throw ExitCode{2};
+}
+
+void make_directory(const std::string& dir) {
+  if (mkdir(dir.c_str(), 0755) != 0 && errno != EEXIST)
+    throw std::runtime_error("cannot create --out directory " + dir + ": " + std::strerror(errno));
+}
+
+std::string realtime_json(const rt::RealtimeReport& r) {
+  auto b = [](bool v) { return v ? "true" : "false"; };
+  return std::string("\"realtime\": {\"sched_fifo\": ") + b(r.sched_fifo) +
+         ", \"memory_locked\": " + b(r.memory_locked) + ", \"cpu_dma_latency_held\": " +
+         b(r.dma_latency_held) + ", \"pinned\": " + b(r.pinned) + ", \"malloc_tuned\": " +
+         b(r.malloc_tuned) + "}";
+}
+
+void run_latency(const LatencyArgs& a) {
+  std::int64_t period_ns = 0;
+  std::int64_t duration_ns = 0;
+  std::vector<rt::LoadKind> load;
+  try {
+    period_ns = rt::parse_duration_ns(a.period, rt::kNsPerUs, "--period");
+    duration_ns = rt::parse_duration_ns(a.duration, rt::kNsPerSec, "--duration");
+    if (!a.load.empty()) load = rt::parse_load_kinds(a.load);
+  } catch (const std::invalid_argument& e) {
+    usage_error(e.what());
+  }
+  if (period_ns <= 0) usage_error("--period must be positive (got '" + a.period + "'), e.g. 1ms");
+  if (duration_ns < period_ns) usage_error("--duration must be at least one --period");
+  if (a.slices < 1) usage_error("--slices must be at least 1");
+  if (a.vs_cyclictest && period_ns % rt::kNsPerUs != 0)
+    usage_error("--vs-cyclictest needs a whole number of microseconds as --period (cyclictest -i)");
+
+  rt::LatencyProbeOptions probe_options;
+  probe_options.period_ns = period_ns;
+  probe_options.realtime = rt::RealtimeOptions::full(a.priority, a.cpu);
+  probe_options.realtime.lock_memory = !a.no_mlock;
+  probe_options.histogram_range_us = a.histogram_range_us;
+  std::unique_ptr<rt::LatencyProbe> probe;
+  try {
+    probe = std::make_unique<rt::LatencyProbe>(probe_options);
+  } catch (const std::invalid_argument& e) {
+    usage_error(std::string(e.what()).insert(0, "--priority/--cpu/--histogram-range: "));
+  }
+  make_directory(a.out);
+
+  rt::install_stop_signal_handlers();
+  // Held for the whole invocation, so both sides of a comparison run under the same C-state
+  // policy (cyclictest sets the same itself).
+  rt::CpuDmaLatencyRequest dma;
+  dma.acquire();
+
+  const auto total_cycles = static_cast<std::uint64_t>(duration_ns / period_ns);
+  const int slices = a.vs_cyclictest ? a.slices : 1;
+  std::printf("capstep latency: period %s, %s per side%s, priority %d (%s), cpu %s, %d slice%s%s\n",
+              rt::format_duration(period_ns).c_str(), rt::format_duration(duration_ns).c_str(),
+              a.vs_cyclictest ? " (capstep and cyclictest alternating)" : "", a.priority,
+              a.priority > 0 ? "SCHED_FIFO" : "SCHED_OTHER",
+              a.cpu >= 0 ? std::to_string(a.cpu).c_str() : "any", slices, slices > 1 ? "s each" : "",
+              load.empty() ? "" : (", load " + a.load).c_str());
+  std::fflush(stdout);
+
+  std::optional<rt::LoadGenerator> load_threads;
+  if (!load.empty()) load_threads.emplace(load, a.load_threads);
+
+  rt::LatencyHistogram cyclictest_hist(a.histogram_range_us, 0);
+  rt::CyclictestOptions ct;
+  ct.period_us = period_ns / rt::kNsPerUs;
+  ct.priority = a.priority;
+  ct.cpu = a.cpu;
+  ct.histogram_range_us = a.histogram_range_us;
+  ct.lock_memory = !a.no_mlock;
+
+  for (int i = 0; i < slices && !rt::stop_signal_received(); ++i) {
+    const std::uint64_t cycles =
+        total_cycles / static_cast<std::uint64_t>(slices) +
+        (static_cast<std::uint64_t>(i) < total_cycles % static_cast<std::uint64_t>(slices) ? 1 : 0);
+    // ABBA order: neither side always runs right after the other, so slow drifts cancel.
+    const bool capstep_first = i % 2 == 0;
+    for (int side = 0; side < 2; ++side) {
+      if (rt::stop_signal_received()) break;
+      if ((side == 0) == capstep_first) {
+        probe->run_slice(cycles);
+      } else if (a.vs_cyclictest) {
+        ct.loops = cycles;
+        rt::parse_cyclictest_output(rt::run_cyclictest(ct), cyclictest_hist);
+      }
+    }
+  }
+  if (load_threads) load_threads->stop();
+  if (rt::stop_signal_received()) std::printf("stopped by signal: reporting what was measured\n");
+
+  const rt::LatencyProbeTotals& t = probe->totals();
+  std::vector<LatencySide> sides;
+  sides.push_back(LatencySide{"capstep", &probe->histogram(), t.overrun_cycles, t.skipped_periods,
+                              t.late_wakeups, t.loop_allocations});
+  std::optional<LatencyRatios> ratios;
+  if (a.vs_cyclictest) {
+    // cyclictest does not count overruns; a sample >= one period is one.
+    sides.push_back(LatencySide{"cyclictest", &cyclictest_hist,
+                                cyclictest_hist.count_at_or_above_us(ct.period_us), 0, 0,
+                                std::nullopt});
+    ratios = latency_ratios(probe->histogram().summary(), cyclictest_hist.summary());
+  }
+  print_latency_table(sides, ratios ? &*ratios : nullptr);
+  const rt::RealtimeReport& r = t.realtime;
+  std::printf("real-time: %s, memory %s, cpu_dma_latency %s, allocation counting: %s\n",
+              r.sched_fifo ? ("SCHED_FIFO " + std::to_string(r.priority)).c_str() : "SCHED_OTHER",
+              r.memory_locked ? "locked" : "not locked", dma.held() ? "0 us" : "not held",
+              rt::allocation_counting_method());
+
+  const std::string title = "wake-up latency, period " + rt::format_duration(period_ns) +
+                            ", priority " + std::to_string(a.priority) +
+                            (a.vs_cyclictest ? ", capstep vs cyclictest" : "");
+  write_latency_histograms(a.out, sides, title);
+  std::printf("wrote %s/latency_histogram.csv, %s/latency_histogram.png, %s/latency_outliers.csv\n",
+              a.out.c_str(), a.out.c_str(), a.out.c_str());
+  if (!a.json.empty()) {
+    std::string header = "\"period_us\": " + std::to_string(static_cast<double>(period_ns) / 1e3) +
+                         ", \"duration_s\": " + std::to_string(static_cast<double>(duration_ns) / 1e9) +
+                         ", \"priority\": " + std::to_string(a.priority) +
+                         ", \"cpu\": " + std::to_string(a.cpu) +
+                         ", \"slices\": " + std::to_string(slices) +
+                         ", \"histogram_range_us\": " + std::to_string(a.histogram_range_us) +
+                         ", \"load\": \"" + a.load + "\",\n  " + realtime_json(r) +
+                         // Per-stage compute-time histograms of the full control cycle
+                         // (rt::StageTimings) go here once the cycle runs in this tool.
+                         ",\n  \"stages\": {}";
+    write_latency_json(a.json, header, sides, ratios ? &*ratios : nullptr);
+    std::printf("wrote %s\n", a.json.c_str());
+  }
+  if (t.loop_allocations != 0) {
+    std::fprintf(stderr, "capstep latency: error: the measured loop allocated %llu times\n",
+                 static_cast<unsigned long long>(t.loop_allocations));
+    throw ExitCode{3};
+  }
+}
+
+const CommandRegistration kLatency{[](CLI::App& app) {
+  auto args = std::make_shared<LatencyArgs>();
+  auto* cmd = app.add_subcommand(
+      "latency", "Measure the loop's wake-up latency as cyclictest does (latency = wake - deadline)");
+  cmd->add_option("--period", args->period,
+                  "Loop period: 1ms, 500us, 250000ns; a plain number is in us (like cyclictest -i)")
+      ->capture_default_str();
+  cmd->add_option("--duration", args->duration,
+                  "Measurement time per side: 30s, 2min; a plain number is in s")
+      ->capture_default_str();
+  cmd->add_option("--priority", args->priority, "SCHED_FIFO priority 1..99 (0 = SCHED_OTHER)")
+      ->capture_default_str();
+  cmd->add_option("--cpu", args->cpu, "Pin the loop to this CPU (-1 = no pinning)")
+      ->capture_default_str();
+  cmd->add_option("--load", args->load,
+                  "Background load beside the loop: busy, alloc, memory (comma separated)");
+  cmd->add_option("--load-threads", args->load_threads, "Threads per load kind")
+      ->capture_default_str();
+  cmd->add_option("--histogram-range", args->histogram_range_us,
+                  "Histogram range in us (1 us bins; beyond it samples are kept as outliers)")
+      ->capture_default_str();
+  cmd->add_option("--out", args->out, "Directory for the histogram CSV and PNG")
+      ->capture_default_str();
+  cmd->add_option("--json", args->json, "Write a JSON summary to this file");
+  cmd->add_flag("--vs-cyclictest", args->vs_cyclictest,
+                "Also run Debian's cyclictest with the same settings, in alternating slices");
+  cmd->add_option("--slices", args->slices, "Slices per side with --vs-cyclictest")
+      ->capture_default_str();
+  cmd->add_flag("--no-mlock", args->no_mlock, "Do not lock memory (mlockall, cyclictest -m)");
+  cmd->callback([args] { run_latency(*args); });
+}};
+
+}  // namespace
+}  // namespace capstep::tools
