@@ -70,9 +70,10 @@ compass:
 # Attitude and heading estimator (control/estimation): Mahony complementary filter on SO(3).
 estimator:
   kp_acc: 1.0                   # accelerometer correction gain (1/s): tilt time constant ~1 s
-  ki_acc: 0.02                  # gyro-bias integral gain (1/s^2)
+  ki_acc: 0.1                   # gyro-bias integral gain from the tilt error (1/s^2)
   acc_gate_m_s2: 1.5            # skip the correction when | |acc| - g | exceeds this (impacts)
   kp_mag: 0.5                   # heading correction gain (1/s)
+  ki_mag: 0.05                  # gyro-bias (yaw axis) integral gain from the heading error
   mag_gate: 0.5                 # skip heading correction when |m| is off its mean by this fraction
   bias_limit_rad_s: 0.1         # clamp on the estimated gyro bias
 

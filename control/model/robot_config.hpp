@@ -47,9 +47,10 @@ struct SensorConfig {
 /// Mahony attitude filter and magnetometer heading parameters (control/estimation).
 struct EstimatorParams {
   double kp_acc = 1.0;            ///< accelerometer correction gain (1/s)
-  double ki_acc = 0.02;           ///< gyro bias integral gain (1/s^2)
+  double ki_acc = 0.1;            ///< gyro bias integral gain (1/s^2)
   double acc_gate_m_s2 = 1.5;     ///< no correction when | |acc| - g | is larger (impacts)
   double kp_mag = 0.5;            ///< heading correction gain (1/s)
+  double ki_mag = 0.05;           ///< gyro bias integral gain from the heading error (1/s^2)
   double mag_gate = 0.5;          ///< no heading correction when |m| deviates by this fraction
   double bias_limit_rad_s = 0.1;  ///< clamp of the estimated gyro bias
   double declination_rad = 0.0;   ///< magnetic declination, east positive

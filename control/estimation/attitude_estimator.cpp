@@ -1,0 +1,156 @@
+#include "control/estimation/attitude_estimator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+namespace capstep::control {
+namespace {
+
+// The bias integrators run only while the error is below this (rad, ~6 deg): far from the truth
+// (start-up, after a fall) the proportional terms converge and the integrators do not wind up.
+constexpr double kBiasWindow = 0.1;
+
+Eigen::Matrix3d rigid_rotation_to_trunk(const RobotModel& model, const SensorMount& mount,
+                                        const char* what) {
+  Eigen::Matrix3d R = mount.R_link_sensor;
+  for (int l = mount.link; l > 0; l = model.link(static_cast<std::size_t>(l)).parent) {
+    const Joint& j = model.joint(static_cast<std::size_t>(model.link(static_cast<std::size_t>(l)).parent_joint));
+    if (j.type != JointType::fixed) {
+      throw std::runtime_error(std::string(what) + " link '" +
+                               model.link(static_cast<std::size_t>(mount.link)).name +
+                               "' moves with joint '" + j.name +
+                               "'; mount the sensor on the trunk or on links fixed to it");
+    }
+    R = j.X_parent_child_zero.R * R;
+  }
+  return R;
+}
+
+// Yaw of the trunk implied by a horizontal field direction h (world frame, estimated yaw psi_est)
+// and magnetic north at -declination: the angle from h to magnetic north.
+inline double angle_to_north(double hx, double hy, double declination) noexcept {
+  const double nx = std::cos(declination), ny = -std::sin(declination);
+  return std::atan2(hx * ny - hy * nx, hx * nx + hy * ny);
+}
+
+inline double yaw_of(const Eigen::Matrix3d& R) noexcept { return std::atan2(R(1, 0), R(0, 0)); }
+
+Eigen::Quaterniond from_acc_mag(const Eigen::Vector3d& acc, const Eigen::Vector3d& mag, bool use_mag,
+                                double declination) {
+  // Tilt: the rotation taking the measured "up" (trunk frame) to world z.
+  const Eigen::Vector3d up = acc.normalized();
+  Eigen::Quaterniond q = Eigen::Quaterniond::FromTwoVectors(up, Eigen::Vector3d::UnitZ());
+  if (use_mag && mag.squaredNorm() > 0.0) {
+    const Eigen::Vector3d m_w = q * mag;
+    const double e = angle_to_north(m_w.x(), m_w.y(), declination);
+    if (std::isfinite(e)) q = Eigen::AngleAxisd(e, Eigen::Vector3d::UnitZ()) * q;
+  }
+  return q.normalized();
+}
+
+}  // namespace
+
+AttitudeEstimatorModel make_attitude_estimator_model(const RobotModel& model) {
+  AttitudeEstimatorModel m;
+  m.params = model.config().estimator;
+  m.R_trunk_imu = rigid_rotation_to_trunk(model, model.imu(), "imu");
+  m.R_trunk_compass = rigid_rotation_to_trunk(model, model.compass(), "compass");
+  m.use_magnetometer = m.params.kp_mag > 0.0;
+  return m;
+}
+
+void reset_attitude(AttitudeEstimatorData& data) noexcept { data.initialised = false; }
+
+void reset_attitude(AttitudeEstimatorData& data, const Eigen::Matrix3d& R_world_trunk) noexcept {
+  data.q_world_trunk = Eigen::Quaterniond(R_world_trunk).normalized();
+  data.R_world_trunk = data.q_world_trunk.toRotationMatrix();
+  data.heading_rad = yaw_of(data.R_world_trunk);
+  data.initialised = true;
+}
+
+double tilt_compensated_heading(const Eigen::Matrix3d& R_world_trunk,
+                                const Eigen::Vector3d& mag_in_trunk, double declination_rad) noexcept {
+  const Eigen::Vector3d m_w = R_world_trunk * mag_in_trunk;
+  const double psi = yaw_of(R_world_trunk) + angle_to_north(m_w.x(), m_w.y(), declination_rad);
+  return std::remainder(psi, 2.0 * std::numbers::pi);
+}
+
+void update_attitude(const AttitudeEstimatorModel& model, AttitudeEstimatorData& d,
+                     const ImuSample& s, double dt_s) noexcept {
+  if (!s.valid) return;
+  const EstimatorParams& p = model.params;
+  ++d.updates;
+  d.acc_used = d.mag_used = false;
+  if (s.stale) {  // hold the last rate, no corrections
+    if (d.initialised) {
+      const Eigen::Vector3d wdt = d.omega_trunk_in_trunk * dt_s;
+      const double angle = wdt.norm();
+      if (angle > 0.0) d.q_world_trunk = (d.q_world_trunk * Eigen::Quaterniond(Eigen::AngleAxisd(angle, wdt / angle))).normalized();
+      d.R_world_trunk = d.q_world_trunk.toRotationMatrix();
+      d.heading_rad = yaw_of(d.R_world_trunk);
+    }
+    return;
+  }
+  const Eigen::Vector3d gyro = model.R_trunk_imu * Eigen::Vector3d(s.gyro_in_imu_rad_s.data());
+  const Eigen::Vector3d acc = model.R_trunk_imu * Eigen::Vector3d(s.acc_in_imu_m_s2.data());
+  const Eigen::Vector3d mag =
+      model.R_trunk_compass * (Eigen::Vector3d(s.mag_in_imu.data()) - p.hard_iron);
+  const double acc_norm = acc.norm();
+  const double mag_norm = mag.norm();
+  if (!d.initialised) {
+    if (!(acc_norm > 0.1 * kStandardGravity) || !std::isfinite(acc_norm)) return;
+    d.q_world_trunk = from_acc_mag(acc, mag, model.use_magnetometer, p.declination_rad);
+    d.mag_norm_mean = mag_norm;
+    d.initialised = true;
+  }
+  const Eigen::Matrix3d R = d.q_world_trunk.toRotationMatrix();
+  Eigen::Vector3d correction = Eigen::Vector3d::Zero();
+  // Accelerometer: tilt correction and bias, only near 1 g.
+  if (std::abs(acc_norm - kStandardGravity) < p.acc_gate_m_s2 && std::isfinite(acc_norm)) {
+    const Eigen::Vector3d v = R.row(2).transpose();  // R^T e_z
+    const Eigen::Vector3d e = (acc / acc_norm).cross(v);
+    if (e.squaredNorm() < kBiasWindow * kBiasWindow) {  // no wind-up while converging from far
+      d.gyro_bias_in_trunk -= p.ki_acc * e * dt_s;
+      d.gyro_bias_in_trunk =
+          d.gyro_bias_in_trunk.cwiseMax(-p.bias_limit_rad_s).cwiseMin(p.bias_limit_rad_s);
+    }
+    correction += p.kp_acc * e;
+    d.acc_used = true;
+  } else {
+    ++d.acc_rejected;
+  }
+  // Magnetometer: heading only, about world z.
+  if (model.use_magnetometer && mag_norm > 0.0 && std::isfinite(mag_norm)) {
+    const Eigen::Vector3d m_w = R * mag;
+    const double horizontal = std::hypot(m_w.x(), m_w.y());
+    const bool norm_ok = std::abs(mag_norm - d.mag_norm_mean) < p.mag_gate * d.mag_norm_mean;
+    d.mag_norm_mean += std::min(1.0, dt_s / 10.0) * (mag_norm - d.mag_norm_mean);  // ~10 s mean
+    if (norm_ok && horizontal > 0.05 * mag_norm) {
+      const double e_psi = angle_to_north(m_w.x(), m_w.y(), p.declination_rad);
+      d.mag_heading_rad = std::remainder(yaw_of(R) + e_psi, 2.0 * std::numbers::pi);
+      const Eigen::Vector3d e_mag = R.row(2).transpose() * e_psi;  // about world z, trunk frame
+      if (std::abs(e_psi) < kBiasWindow) {
+        d.gyro_bias_in_trunk -= p.ki_mag * e_mag * dt_s;
+        d.gyro_bias_in_trunk =
+            d.gyro_bias_in_trunk.cwiseMax(-p.bias_limit_rad_s).cwiseMin(p.bias_limit_rad_s);
+      }
+      correction += p.kp_mag * e_mag;
+      d.mag_used = true;
+    } else {
+      ++d.mag_rejected;
+    }
+  }
+  d.omega_trunk_in_trunk = gyro - d.gyro_bias_in_trunk;
+  const Eigen::Vector3d wdt = (d.omega_trunk_in_trunk + correction) * dt_s;
+  const double angle = wdt.norm();
+  if (angle > 0.0) {
+    d.q_world_trunk = d.q_world_trunk * Eigen::Quaterniond(Eigen::AngleAxisd(angle, wdt / angle));
+  }
+  d.q_world_trunk.normalize();
+  d.R_world_trunk = d.q_world_trunk.toRotationMatrix();
+  d.heading_rad = yaw_of(d.R_world_trunk);
+}
+
+}  // namespace capstep::control

@@ -1,0 +1,184 @@
+// Mahony attitude and heading estimator on synthetic IMU/compass data.
+#include "control/estimation/attitude_estimator.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+namespace capstep::control {
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+
+const std::string kUrdf = std::string(CAPSTEP_SOURCE_DIR) + "/models/teensize.urdf";
+const std::string kConfig = std::string(CAPSTEP_SOURCE_DIR) + "/config/robot.yaml";
+
+Eigen::Matrix3d rpy(double r, double p, double y) {
+  return (Eigen::AngleAxisd(y, Eigen::Vector3d::UnitZ()) * Eigen::AngleAxisd(p, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(r, Eigen::Vector3d::UnitX()))
+      .toRotationMatrix();
+}
+
+// Earth field: north = world +x, y west; inclination 60 deg down; magnetic north `decl` east of true.
+Eigen::Vector3d field_in_world(double decl) {
+  const double incl = 60.0 * kDeg;
+  return Eigen::AngleAxisd(-decl, Eigen::Vector3d::UnitZ()) *
+         Eigen::Vector3d(std::cos(incl), 0.0, -std::sin(incl));
+}
+
+// The angle between two attitudes' z axes (tilt error) and their yaw difference.
+double tilt_error(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b) {
+  return std::acos(std::clamp(a.row(2).dot(b.row(2)), -1.0, 1.0));
+}
+double yaw_error(double a, double b) { return std::abs(std::remainder(a - b, 2 * M_PI)); }
+
+struct Sim {
+  RobotModel m = RobotModel::load(kUrdf, kConfig);
+  AttitudeEstimatorModel em = make_attitude_estimator_model(m);
+  AttitudeEstimatorData d;
+  std::mt19937_64 rng{9};
+  std::normal_distribution<double> noise{0.0, 1.0};
+  double decl = em.params.declination_rad;
+
+  // A static robot at attitude R (trunk); IMU and compass in the configured mounting.
+  ImuSample sample(const Eigen::Matrix3d& R, const Eigen::Vector3d& gyro_bias, double acc_noise = 0.02,
+                   const Eigen::Vector3d& extra_acc_world = Eigen::Vector3d::Zero()) {
+    ImuSample s;
+    s.valid = true;
+    s.stale = false;
+    const Eigen::Vector3d acc_t = R.transpose() * (Eigen::Vector3d(0, 0, kStandardGravity) + extra_acc_world);
+    const Eigen::Vector3d mag_t = R.transpose() * field_in_world(decl);
+    const Eigen::Vector3d gyro_t = gyro_bias;
+    const Eigen::Vector3d acc_i = em.R_trunk_imu.transpose() * acc_t;
+    const Eigen::Vector3d gyro_i = em.R_trunk_imu.transpose() * gyro_t;
+    const Eigen::Vector3d mag_i = em.R_trunk_compass.transpose() * mag_t + em.params.hard_iron;
+    for (int k = 0; k < 3; ++k) {
+      s.acc_in_imu_m_s2[static_cast<std::size_t>(k)] = acc_i[k] + acc_noise * noise(rng);
+      s.gyro_in_imu_rad_s[static_cast<std::size_t>(k)] = gyro_i[k] + 0.002 * noise(rng);
+      s.mag_in_imu[static_cast<std::size_t>(k)] = mag_i[k] + 0.005 * noise(rng);
+    }
+    return s;
+  }
+};
+
+TEST(AttitudeEstimator, ConvergesToStaticTiltAndTiltedCompassHeading) {
+  Sim sim;
+  const Eigen::Matrix3d truth = rpy(15 * kDeg, -20 * kDeg, 130 * kDeg);
+  reset_attitude(sim.d, Eigen::Matrix3d::Identity());  // start wrong on purpose
+  const Eigen::Vector3d bias(0.01, -0.015, 0.02);
+  for (int i = 0; i < 60000; ++i) update_attitude(sim.em, sim.d, sim.sample(truth, bias), 0.001);
+  EXPECT_LT(tilt_error(sim.d.R_world_trunk, truth), 0.5 * kDeg);
+  EXPECT_LT(yaw_error(sim.d.heading_rad, 130 * kDeg), 2.0 * kDeg);
+  EXPECT_LT((sim.d.gyro_bias_in_trunk - bias).norm(), 0.003);  // of 0.027 rad/s
+  // The instantaneous tilt-compensated compass heading agrees too.
+  EXPECT_LT(yaw_error(sim.d.mag_heading_rad, 130 * kDeg), 2.0 * kDeg);
+}
+
+TEST(AttitudeEstimator, HeadingWithTiltedCompassMount) {
+  // Compass board mounted turned and tilted relative to the trunk, IMU upside down; robot tilted.
+  Sim sim;
+  sim.em.R_trunk_compass = rpy(30 * kDeg, -40 * kDeg, 100 * kDeg);
+  sim.em.R_trunk_imu = rpy(M_PI, 0.0, 0.5);
+  const Eigen::Matrix3d truth = rpy(-12 * kDeg, 18 * kDeg, -100 * kDeg);
+  reset_attitude(sim.d, Eigen::Matrix3d::Identity());
+  for (int i = 0; i < 60000; ++i) update_attitude(sim.em, sim.d, sim.sample(truth, Eigen::Vector3d::Zero()), 0.001);
+  EXPECT_LT(tilt_error(sim.d.R_world_trunk, truth), 0.5 * kDeg);
+  EXPECT_LT(yaw_error(sim.d.heading_rad, -100 * kDeg), 2.0 * kDeg);
+}
+
+TEST(AttitudeEstimator, FirstSampleInitialisesFromAccelerometerAndCompass) {
+  Sim sim;
+  const Eigen::Matrix3d truth = rpy(-10 * kDeg, 25 * kDeg, -70 * kDeg);
+  update_attitude(sim.em, sim.d, sim.sample(truth, Eigen::Vector3d::Zero(), 0.0), 0.001);
+  EXPECT_TRUE(sim.d.initialised);
+  EXPECT_LT(tilt_error(sim.d.R_world_trunk, truth), 0.5 * kDeg);
+  EXPECT_LT(yaw_error(sim.d.heading_rad, -70 * kDeg), 2.0 * kDeg);
+}
+
+TEST(AttitudeEstimator, TiltCompensatedHeadingClosedForm) {
+  const double decl = 3.0 * kDeg;
+  for (double yaw : {-170.0, -45.0, 0.0, 60.0, 179.0}) {
+    const Eigen::Matrix3d R = rpy(25 * kDeg, -30 * kDeg, yaw * kDeg);
+    const Eigen::Vector3d m_t = R.transpose() * field_in_world(decl);
+    // Any yaw in the attitude passed in: only its tilt is used.
+    const Eigen::Matrix3d wrong_yaw = rpy(25 * kDeg, -30 * kDeg, 0.0);
+    EXPECT_NEAR(yaw_error(tilt_compensated_heading(wrong_yaw, m_t, decl), yaw * kDeg), 0.0, 1e-9);
+  }
+}
+
+// Converge, then hit the accelerometer with 5 g spikes lasting 20 ms; returns the worst tilt error.
+double spike_run(double gate) {
+  Sim sim;
+  sim.em.params.acc_gate_m_s2 = gate;
+  const Eigen::Matrix3d truth = rpy(5 * kDeg, 8 * kDeg, 30 * kDeg);
+  reset_attitude(sim.d, truth);
+  for (int i = 0; i < 2000; ++i) update_attitude(sim.em, sim.d, sim.sample(truth, Eigen::Vector3d::Zero()), 0.001);
+  double worst = 0.0;
+  const Eigen::Vector3d spike_dirs[] = {{1, 0, 0}, {0, -1, 0}, {0.6, 0.8, 0}, {0, 0, -1}};
+  for (const auto& dir : spike_dirs) {
+    for (int i = 0; i < 20; ++i) {
+      update_attitude(sim.em, sim.d, sim.sample(truth, Eigen::Vector3d::Zero(), 0.02,
+                                                5.0 * kStandardGravity * dir.normalized()), 0.001);
+      worst = std::max(worst, tilt_error(sim.d.R_world_trunk, truth));
+    }
+    for (int i = 0; i < 500; ++i) {
+      update_attitude(sim.em, sim.d, sim.sample(truth, Eigen::Vector3d::Zero()), 0.001);
+      worst = std::max(worst, tilt_error(sim.d.R_world_trunk, truth));
+    }
+  }
+  return worst;
+}
+
+TEST(AttitudeEstimator, KeepsAttitudeThroughFiveGSpikes) {
+  EXPECT_LT(spike_run(1.5), 0.5 * kDeg);
+  // The same run without the gate loses more than 0.5 deg: the test can fail.
+  EXPECT_GT(spike_run(1e3), 0.5 * kDeg);
+}
+
+TEST(AttitudeEstimator, TracksRotationFromGyro) {
+  Sim sim;
+  Eigen::Matrix3d truth = rpy(0, 0, 0.3);
+  reset_attitude(sim.d, truth);
+  const Eigen::Vector3d w(0.4, -0.3, 0.8);  // body rate
+  double worst = 0.0;
+  for (int i = 0; i < 2000; ++i) {
+    truth = truth * Eigen::AngleAxisd(w.norm() * 0.001, w.normalized()).toRotationMatrix();
+    ImuSample s = sim.sample(truth, w, 0.0);
+    update_attitude(sim.em, sim.d, s, 0.001);
+    worst = std::max(worst, tilt_error(sim.d.R_world_trunk, truth));
+  }
+  EXPECT_LT(worst, 0.5 * kDeg);
+}
+
+TEST(AttitudeEstimator, InvalidAndStaleSamples) {
+  Sim sim;
+  ImuSample s;
+  s.valid = false;
+  update_attitude(sim.em, sim.d, s, 0.001);
+  EXPECT_FALSE(sim.d.initialised);
+  reset_attitude(sim.d, Eigen::Matrix3d::Identity());
+  s = sim.sample(Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero());
+  s.stale = true;
+  update_attitude(sim.em, sim.d, s, 0.001);
+  EXPECT_FALSE(sim.d.acc_used);
+}
+
+TEST(AttitudeEstimator, SensorOnMovingLinkIsRejected) {
+  std::ifstream in(kConfig);
+  std::stringstream yaml;
+  yaml << in.rdbuf();
+  std::string text = yaml.str();
+  const auto pos = text.find("  link: imu_link");
+  text.replace(pos, std::string("  link: imu_link").size(), "  link: head");
+  std::ifstream u(kUrdf);
+  std::stringstream urdf;
+  urdf << u.rdbuf();
+  const RobotModel m = RobotModel::from_strings(urdf.str(), text, "teensize.urdf", "robot.yaml");
+  EXPECT_THROW(make_attitude_estimator_model(m), std::runtime_error);
+}
+
+}  // namespace
+}  // namespace capstep::control
