@@ -1,3 +1,6 @@
+// One pass over the links in topological order (parents first) with frames whose columns are
+// padded to four doubles (Eigen::Vector4d: two SSE2 or one AVX register per column), the CoM sums
+// accumulated in the same pass, and all joint sines/cosines from one batched call.
 #include "control/kinematics/forward_kinematics.hpp"
 
 #include "control/kinematics/sincos.hpp"
@@ -5,71 +8,118 @@
 namespace capstep::control {
 namespace {
 
-// Child rotation for a revolute joint: R_parent * R0 * Rot(axis, q). For the aligned kinds the
-// origin is a pure translation, so only two columns of the parent's rotation mix.
-inline void rotate(const Link& l, const Joint& j, const Eigen::Matrix3d& Rp, double s, double c,
-                   Eigen::Matrix3d& R) noexcept {
-  switch (l.fk_kind) {
+using V4 = Eigen::Vector4d;
+
+// F = P * (translation t, rotation R0 Rot(axis, q)) for the entry's kind.
+inline void place(const RobotModel& model, const FkEntry& e, const KinematicsData::Frame4& P,
+                  double s, double c, KinematicsData::Frame4& F) noexcept {
+  switch (e.t_kind) {
+    case VecKind::zero: F.p = P.p; break;
+    case VecKind::z_only: F.p = P.p + P.c2 * e.t[2]; break;
+    case VecKind::general: F.p = P.p + P.c0 * e.t[0] + P.c1 * e.t[1] + P.c2 * e.t[2]; break;
+  }
+  switch (e.kind) {
     case FkKind::axis_x:
-      R.col(0) = Rp.col(0);
-      R.col(1) = c * Rp.col(1) + s * Rp.col(2);
-      R.col(2) = c * Rp.col(2) - s * Rp.col(1);
+      F.c0 = P.c0;
+      F.c1 = c * P.c1 + s * P.c2;
+      F.c2 = c * P.c2 - s * P.c1;
       break;
     case FkKind::axis_y:
-      R.col(0) = c * Rp.col(0) - s * Rp.col(2);
-      R.col(1) = Rp.col(1);
-      R.col(2) = s * Rp.col(0) + c * Rp.col(2);
+      F.c0 = c * P.c0 - s * P.c2;
+      F.c1 = P.c1;
+      F.c2 = s * P.c0 + c * P.c2;
       break;
     case FkKind::axis_z:
-      R.col(0) = c * Rp.col(0) + s * Rp.col(1);
-      R.col(1) = c * Rp.col(1) - s * Rp.col(0);
-      R.col(2) = Rp.col(2);
+      F.c0 = c * P.c0 + s * P.c1;
+      F.c1 = c * P.c1 - s * P.c0;
+      F.c2 = P.c2;
       break;
-    default: {  // general: Rodrigues, Rot = I + s K + (1 - c) K^2
-      const Eigen::Vector3d& a = j.axis_in_child;
-      Eigen::Matrix3d K;
-      K << 0.0, -a.z(), a.y(), a.z(), 0.0, -a.x(), -a.y(), a.x(), 0.0;
-      const Eigen::Matrix3d rot = Eigen::Matrix3d::Identity() + s * K + (1.0 - c) * (K * K);
-      R.noalias() = Rp * (j.X_parent_child_zero.R * rot);
+    case FkKind::fixed_translation:
+      F.c0 = P.c0;
+      F.c1 = P.c1;
+      F.c2 = P.c2;
+      break;
+    case FkKind::fixed:
+    case FkKind::general:
+    case FkKind::root: {
+      // R_local = R0 (fixed) or R0 Rot(axis, q) (general, Rodrigues: I + s K + (1 - c) K^2).
+      const Joint& j = model.joint(static_cast<std::size_t>(e.joint));
+      Eigen::Matrix3d R = j.X_parent_child_zero.R;
+      if (e.kind == FkKind::general) {
+        const Eigen::Vector3d& a = j.axis_in_child;
+        Eigen::Matrix3d K;
+        K << 0.0, -a.z(), a.y(), a.z(), 0.0, -a.x(), -a.y(), a.x(), 0.0;
+        R = R * (Eigen::Matrix3d::Identity() + s * K + (1.0 - c) * (K * K));
+      }
+      F.c0 = P.c0 * R(0, 0) + P.c1 * R(1, 0) + P.c2 * R(2, 0);
+      F.c1 = P.c0 * R(0, 1) + P.c1 * R(1, 1) + P.c2 * R(2, 1);
+      F.c2 = P.c0 * R(0, 2) + P.c1 * R(1, 2) + P.c2 * R(2, 2);
       break;
     }
   }
+}
+
+inline void store(const KinematicsData::Frame4& F, Transform& X) noexcept {
+  X.R.col(0) = F.c0.head<3>();
+  X.R.col(1) = F.c1.head<3>();
+  X.R.col(2) = F.c2.head<3>();
+  X.p = F.p.head<3>();
 }
 
 template <bool kVelocity>
 inline void fk_pass(const RobotModel& model, KinematicsData& d, const JointVector& q,
                     const JointVector* dq) noexcept {
   sincos_batch(q.data(), d.sin_q.data(), d.cos_q.data(), model.dof());
+  const auto& table = model.fk_table();
+  const std::size_t n = model.link_count();
+  auto& f = d.frame4;
+  f[0].c0 = V4(1, 0, 0, 0);
+  f[0].c1 = V4(0, 1, 0, 0);
+  f[0].c2 = V4(0, 0, 1, 0);
+  f[0].p.setZero();
   d.X_trunk_link[0] = Transform{};
+  V4 sum = table[0].mass_com;  // trunk: sum m (p + R com) with p = 0, R = I
+  Eigen::Vector3d sum_v = Eigen::Vector3d::Zero();
   if constexpr (kVelocity) {
     d.omega_link_in_trunk[0].setZero();
     d.v_link_in_trunk[0].setZero();
   }
-  const std::size_t n = model.link_count();
   for (std::size_t i = 1; i < n; ++i) {
-    const Link& l = model.link(i);
-    const Joint& j = model.joint(static_cast<std::size_t>(l.parent_joint));
-    const std::size_t p = static_cast<std::size_t>(l.parent);
-    const Transform& Xp = d.X_trunk_link[p];
-    Transform& X = d.X_trunk_link[i];
-    X.p.noalias() = Xp.p + Xp.R * j.X_parent_child_zero.p;
-    if (l.fk_kind == FkKind::fixed) {
-      X.R.noalias() = Xp.R * j.X_parent_child_zero.R;
-    } else {
-      const std::size_t k = static_cast<std::size_t>(j.q_index);
-      rotate(l, j, Xp.R, d.sin_q[k], d.cos_q[k], X.R);
+    const FkEntry& e = table[i];
+    const std::size_t p = static_cast<std::size_t>(e.parent);
+    const bool moving = e.q_index >= 0;
+    const std::size_t k = moving ? static_cast<std::size_t>(e.q_index) : 0;
+    const double s = moving ? d.sin_q[k] : 0.0;
+    const double c = moving ? d.cos_q[k] : 1.0;
+    KinematicsData::Frame4& F = f[i];
+    place(model, e, f[p], s, c, F);
+    V4 r = V4::Zero();  // R * (m com)
+    switch (e.mass_com_kind) {
+      case VecKind::zero: break;
+      case VecKind::z_only: r = F.c2 * e.mass_com[2]; break;
+      case VecKind::general:
+        r = F.c0 * e.mass_com[0] + F.c1 * e.mass_com[1] + F.c2 * e.mass_com[2];
+        break;
     }
+    if (e.mass > 0.0) sum += e.mass * F.p + r;
     if constexpr (kVelocity) {
-      const Eigen::Vector3d& wp = d.omega_link_in_trunk[p];
-      d.v_link_in_trunk[i] = d.v_link_in_trunk[p] + wp.cross(X.p - Xp.p);
-      if (l.fk_kind == FkKind::fixed) {
-        d.omega_link_in_trunk[i] = wp;
-      } else {
-        const double qd = (*dq)[j.q_index];
-        d.omega_link_in_trunk[i] = wp + (X.R * j.axis_in_child) * qd;
+      const Eigen::Vector3d wp = d.omega_link_in_trunk[p];
+      Eigen::Vector3d& v = d.v_link_in_trunk[i];
+      Eigen::Vector3d& w = d.omega_link_in_trunk[i];
+      v = d.v_link_in_trunk[p];
+      if (e.t_kind != VecKind::zero) v += wp.cross((F.p - f[p].p).head<3>());
+      w = wp;
+      if (moving) {
+        const V4 axis_w = F.c0 * e.axis[0] + F.c1 * e.axis[1] + F.c2 * e.axis[2];
+        w += axis_w.head<3>() * (*dq)[e.q_index];
       }
+      if (e.mass > 0.0) sum_v += e.mass * v + w.cross(r.head<3>());
     }
+    store(F, d.X_trunk_link[i]);
   }
+  const double inv_mass = 1.0 / model.total_mass();
+  d.com_in_trunk = sum.head<3>() * inv_mass;
+  if constexpr (kVelocity) d.com_vel_in_trunk = sum_v * inv_mass;
 }
 
 }  // namespace
@@ -89,32 +139,12 @@ void forward_kinematics(const RobotModel& model, KinematicsData& data, const Joi
   fk_pass<true>(model, data, q, &dq);
 }
 
-const Eigen::Vector3d& center_of_mass(const RobotModel& model, KinematicsData& data) noexcept {
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  const std::size_t n = model.link_count();
-  for (std::size_t i = 0; i < n; ++i) {
-    const Link& l = model.link(i);
-    const Transform& X = data.X_trunk_link[i];
-    sum += l.mass * (X.p + X.R * l.com_in_link);
-  }
-  data.com_in_trunk = sum / model.total_mass();
-  return data.com_in_trunk;
+const Eigen::Vector3d& center_of_mass(const RobotModel&, KinematicsData& data) noexcept {
+  return data.com_in_trunk;  // accumulated during the forward-kinematics pass
 }
 
-const Eigen::Vector3d& center_of_mass_velocity(const RobotModel& model, KinematicsData& data) noexcept {
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  Eigen::Vector3d sum_v = Eigen::Vector3d::Zero();
-  const std::size_t n = model.link_count();
-  for (std::size_t i = 0; i < n; ++i) {
-    const Link& l = model.link(i);
-    const Transform& X = data.X_trunk_link[i];
-    const Eigen::Vector3d r = X.R * l.com_in_link;
-    sum += l.mass * (X.p + r);
-    sum_v += l.mass * (data.v_link_in_trunk[i] + data.omega_link_in_trunk[i].cross(r));
-  }
-  data.com_in_trunk = sum / model.total_mass();
-  data.com_vel_in_trunk = sum_v / model.total_mass();
-  return data.com_vel_in_trunk;
+const Eigen::Vector3d& center_of_mass_velocity(const RobotModel&, KinematicsData& data) noexcept {
+  return data.com_vel_in_trunk;  // accumulated during the velocity pass
 }
 
 }  // namespace capstep::control

@@ -42,10 +42,8 @@ void sincos_batch(const double* x, double* s, double* c, std::size_t n) noexcept
     const double r = ((x[i] - k * kPio2_1) - k * kPio2_2) - k * kPio2_3;
     const double z = r * r;
     const double sin_r = r + r * z * (S1 + z * (S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)))));
-    const double hz = 0.5 * z;
-    const double w = 1.0 - hz;
     const double cos_r =
-        w + (((1.0 - w) - hz) + z * z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6))))));
+        (1.0 - 0.5 * z) + z * z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
     // Quadrant q: sin = (s, c, -s, -c)[q], cos = (c, -s, -c, s)[q].
     const std::uint64_t swap = 0 - (quadrant & 1u);  // all ones when odd
     const std::uint64_t sb = bits(sin_r), cb = bits(cos_r);

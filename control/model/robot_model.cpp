@@ -69,7 +69,31 @@ class RobotModelBuilder {
     add_subtree(*urdf, urdf->getRoot(), 0);
     resolve_frames();
     m_.total_mass_ = 0.0;
-    for (std::size_t i = 0; i < m_.link_count_; ++i) m_.total_mass_ += m_.links_[i].mass;
+    for (std::size_t i = 0; i < m_.link_count_; ++i) {
+      const Link& l = m_.links_[i];
+      m_.total_mass_ += l.mass;
+      FkEntry& e = m_.fk_[i];
+      e.mass = l.mass;
+      e.mass_com.head<3>() = l.mass * l.com_in_link;
+      e.parent = l.parent;
+      e.joint = l.parent_joint;
+      e.kind = l.fk_kind;
+      if (l.parent_joint >= 0) {
+        const Joint& j = m_.joints_[static_cast<std::size_t>(l.parent_joint)];
+        e.t.head<3>() = j.X_parent_child_zero.p;
+        e.axis.head<3>() = j.axis_in_child;
+        e.q_index = j.q_index;
+        if (e.kind == FkKind::fixed && j.X_parent_child_zero.R.isIdentity(0.0)) {
+          e.kind = FkKind::fixed_translation;
+        }
+      }
+      auto kind_of = [](const Eigen::Vector4d& v) {
+        if (v.head<3>().isZero(0.0)) return VecKind::zero;
+        return v.head<2>().isZero(0.0) ? VecKind::z_only : VecKind::general;
+      };
+      e.t_kind = kind_of(e.t);
+      e.mass_com_kind = kind_of(e.mass_com);
+    }
     return std::move(m_);
   }
 

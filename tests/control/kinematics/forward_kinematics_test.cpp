@@ -56,6 +56,9 @@ TEST(ForwardKinematics, MatchesKdlOn1000RandomConfigurations) {
     KDL::Vector kcom, kvel;
     kdl.fk_com_vel(q.data(), dq.data(), kcom, kvel);
     const KDL::Vector kcom2 = kdl.fk_com(q.data());
+    KDL::JntArray q_kdl(kdl.tree.getNrOfJoints());
+    kdl.to_kdl_order(q.data(), q_kdl);
+    const KDL::Vector kcom3 = kdl.fk_com_tree_recursive(q_kdl);
     for (std::size_t i = 0; i < m.link_count(); ++i) {
       const KDL::Frame& f = kdl.frames[static_cast<std::size_t>(kdl_index[i])];
       const Transform& X = d.X_trunk_link[i];
@@ -67,6 +70,7 @@ TEST(ForwardKinematics, MatchesKdlOn1000RandomConfigurations) {
     for (int r = 0; r < 3; ++r) {
       worst_com = std::max(worst_com, std::abs(d.com_in_trunk[r] - kcom(r)));
       worst_com = std::max(worst_com, std::abs(d.com_in_trunk[r] - kcom2(r)));
+      worst_com = std::max(worst_com, std::abs(d.com_in_trunk[r] - kcom3(r)));
       worst_vel = std::max(worst_vel, std::abs(d.com_vel_in_trunk[r] - kvel(r)));
     }
     // The position-only overload and center_of_mass agree with the velocity pass.

@@ -7,6 +7,7 @@
 // KDL::FrameVel and Segment::twist(q, qdot) as ChainFkSolverVel_recursive does.
 #include <kdl/frames.hpp>
 #include <kdl/framevel.hpp>
+#include <kdl/jntarray.hpp>
 #include <kdl/tree.hpp>
 #include <kdl_parser/kdl_parser.hpp>
 
@@ -71,6 +72,13 @@ struct KdlReference {
       for (const auto& child : el->children) stack.emplace_back(&child->second, self);
     }
     frames.resize(items.size());
+    frames_rec.resize(items.size() + 1);
+    kdl_q_nr.assign(model.dof(), 0);
+    for (const auto& [name, el] : segs) {
+      if (el.segment.getJoint().getType() != KDL::Joint::None) {
+        kdl_q_nr[static_cast<std::size_t>(model.find_joint(el.segment.getJoint().getName()))] = el.q_nr;
+      }
+    }
     frame_vels.resize(items.size());
     q.assign(model.dof(), 0.0);
     dq.assign(model.dof(), 0.0);
@@ -82,6 +90,34 @@ struct KdlReference {
     }
     return -1;
   }
+
+  // The textbook recursion over KDL::Tree (children through TreeElement::children, joint values
+  // through TreeElement::q_nr), frames stored in DFS order; slower than fk_com (pointer chasing),
+  // kept for comparison. q_kdl is indexed by KDL's q_nr (see to_kdl_order).
+  KDL::Vector fk_com_tree_recursive(const KDL::JntArray& q_kdl) {
+    KDL::Vector sum = KDL::Vector::Zero();
+    std::size_t next = 0;
+    recurse(tree.getRootSegment(), KDL::Frame::Identity(), q_kdl, sum, next);
+    return sum / total_mass;
+  }
+  // Our joint order -> KDL's q_nr order.
+  void to_kdl_order(const double* qv, KDL::JntArray& q_kdl) const {
+    for (std::size_t j = 0; j < kdl_q_nr.size(); ++j) q_kdl(kdl_q_nr[j]) = qv[j];
+  }
+  std::vector<unsigned> kdl_q_nr;  // per capstep joint
+
+  void recurse(KDL::SegmentMap::const_iterator it, const KDL::Frame& parent, const KDL::JntArray& q_kdl,
+               KDL::Vector& sum, std::size_t& next) {
+    const KDL::TreeElement& el = it->second;
+    const KDL::Segment& seg = el.segment;
+    const double qi = seg.getJoint().getType() != KDL::Joint::None ? q_kdl(el.q_nr) : 0.0;
+    const KDL::Frame f = parent * seg.pose(qi);
+    frames_rec[next++] = f;
+    const KDL::RigidBodyInertia& I = seg.getInertia();
+    sum += I.getMass() * (f * I.getCOG());
+    for (const auto& child : el.children) recurse(child, f, q_kdl, sum, next);
+  }
+  std::vector<KDL::Frame> frames_rec;
 
   // FK of all segments + CoM in the trunk frame.
   KDL::Vector fk_com(const double* qv) {

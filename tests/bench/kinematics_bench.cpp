@@ -1,0 +1,162 @@
+// Whole-body forward kinematics + CoM (+ CoM velocity) on the shipped URDF: capstep side by side
+// with orocos-kdl doing the same work in its fastest way (tests/control/kinematics/kdl_reference.hpp:
+// one pass over the KDL tree's segments in a precomputed parent-first order with Segment::pose and
+// KDL::Frame products, FrameVel/Segment::twist for velocities -- no solver call per link, no map
+// lookups). Plus the batched sincos against libm, and the analytic leg IK.
+//
+// Run: build/tests/bench/kinematics_bench --benchmark_repetitions=5
+//        --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <fstream>
+#include <random>
+#include <sstream>
+
+#include "control/kinematics/forward_kinematics.hpp"
+#include "control/kinematics/leg_ik.hpp"
+#include "control/kinematics/sincos.hpp"
+#include "tests/control/kinematics/kdl_reference.hpp"
+
+namespace {
+
+using namespace capstep::control;
+
+const std::string kUrdf = std::string(CAPSTEP_SOURCE_DIR) + "/models/teensize.urdf";
+const std::string kConfig = std::string(CAPSTEP_SOURCE_DIR) + "/config/robot.yaml";
+
+const RobotModel& model() {
+  static const RobotModel m = RobotModel::load(kUrdf, kConfig);
+  return m;
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+JointVector random_q(std::uint64_t seed) {
+  const RobotModel& m = model();
+  std::mt19937_64 rng(seed);
+  JointVector q(static_cast<Eigen::Index>(m.dof()));
+  for (std::size_t j = 0; j < m.dof(); ++j) {
+    q[static_cast<Eigen::Index>(j)] =
+        std::uniform_real_distribution<double>(m.joint(j).lower_rad, m.joint(j).upper_rad)(rng);
+  }
+  return q;
+}
+
+void BM_fk_com_capstep(benchmark::State& st) {
+  const RobotModel& m = model();
+  KinematicsData d(m);
+  JointVector q = random_q(1);
+  for (auto _ : st) {
+    q[0] += 1e-9;  // fresh input every iteration
+    forward_kinematics(m, d, q);
+    benchmark::DoNotOptimize(center_of_mass(m, d));
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_fk_com_capstep);
+
+void BM_fk_com_kdl(benchmark::State& st) {
+  test::KdlReference kdl(slurp(kUrdf), model());
+  JointVector q = random_q(1);
+  for (auto _ : st) {
+    q[0] += 1e-9;
+    benchmark::DoNotOptimize(kdl.fk_com(q.data()));
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_fk_com_kdl);
+
+// The textbook KDL recursion over the tree (children pointers, q_nr), for reference.
+void BM_fk_com_kdl_tree_recursive(benchmark::State& st) {
+  test::KdlReference kdl(slurp(kUrdf), model());
+  JointVector q = random_q(1);
+  KDL::JntArray q_kdl(kdl.tree.getNrOfJoints());
+  for (auto _ : st) {
+    q[0] += 1e-9;
+    kdl.to_kdl_order(q.data(), q_kdl);
+    benchmark::DoNotOptimize(kdl.fk_com_tree_recursive(q_kdl));
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_fk_com_kdl_tree_recursive);
+
+void BM_fk_com_vel_capstep(benchmark::State& st) {
+  const RobotModel& m = model();
+  KinematicsData d(m);
+  JointVector q = random_q(1), dq = random_q(2);
+  for (auto _ : st) {
+    q[0] += 1e-9;
+    forward_kinematics(m, d, q, dq);
+    benchmark::DoNotOptimize(center_of_mass_velocity(m, d));
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_fk_com_vel_capstep);
+
+void BM_fk_com_vel_kdl(benchmark::State& st) {
+  test::KdlReference kdl(slurp(kUrdf), model());
+  JointVector q = random_q(1), dq = random_q(2);
+  KDL::Vector com, vel;
+  for (auto _ : st) {
+    q[0] += 1e-9;
+    kdl.fk_com_vel(q.data(), dq.data(), com, vel);
+    benchmark::DoNotOptimize(com);
+    benchmark::DoNotOptimize(vel);
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_fk_com_vel_kdl);
+
+void BM_sincos_batch_20(benchmark::State& st) {
+  JointVector q = random_q(1);
+  alignas(64) std::array<double, kMaxDof> s{}, c{};
+  for (auto _ : st) {
+    q[0] += 1e-9;
+    sincos_batch(q.data(), s.data(), c.data(), model().dof());
+    benchmark::DoNotOptimize(s);
+    benchmark::DoNotOptimize(c);
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_sincos_batch_20);
+
+void BM_libm_sincos_20(benchmark::State& st) {
+  JointVector q = random_q(1);
+  std::array<double, kMaxDof> s{}, c{};
+  for (auto _ : st) {
+    q[0] += 1e-9;
+    for (std::size_t i = 0; i < model().dof(); ++i) {
+      s[i] = std::sin(q[static_cast<Eigen::Index>(i)]);
+      c[i] = std::cos(q[static_cast<Eigen::Index>(i)]);
+    }
+    benchmark::DoNotOptimize(s);
+    benchmark::DoNotOptimize(c);
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_libm_sincos_20);
+
+void BM_leg_ik(benchmark::State& st) {
+  const LegIkModel leg = make_leg_ik_model(model(), Foot::left);
+  Transform X;
+  X.p = Eigen::Vector3d(0.03, 0.01, -0.52);
+  X.R = Eigen::AngleAxisd(0.1, Eigen::Vector3d(0.2, 0.3, 1.0).normalized()).toRotationMatrix();
+  std::array<double, 6> a{};
+  for (auto _ : st) {
+    X.p.x() += 1e-9;
+    benchmark::DoNotOptimize(leg_ik(leg, X, a));
+    benchmark::DoNotOptimize(a);
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_leg_ik);
+
+}  // namespace
+
+BENCHMARK_MAIN();
