@@ -10,8 +10,26 @@ namespace {
 
 using V4 = Eigen::Vector4d;
 
+// Rotation part for fixed joints with a rotated origin and general axes (not on the shipped
+// robot's hot path): R_local = R0 (fixed) or R0 Rot(axis, q) (Rodrigues: I + s K + (1 - c) K^2).
+[[gnu::noinline]] void place_general(const RobotModel& model, const FkEntry& e,
+                                     const KinematicsData::Frame4& P, double s, double c,
+                                     KinematicsData::Frame4& F) noexcept {
+  const Joint& j = model.joint(static_cast<std::size_t>(e.joint));
+  Eigen::Matrix3d R = j.X_parent_child_zero.R;
+  if (e.kind == FkKind::general) {
+    const Eigen::Vector3d& a = j.axis_in_child;
+    Eigen::Matrix3d K;
+    K << 0.0, -a.z(), a.y(), a.z(), 0.0, -a.x(), -a.y(), a.x(), 0.0;
+    R = R * (Eigen::Matrix3d::Identity() + s * K + (1.0 - c) * (K * K));
+  }
+  F.c0 = P.c0 * R(0, 0) + P.c1 * R(1, 0) + P.c2 * R(2, 0);
+  F.c1 = P.c0 * R(0, 1) + P.c1 * R(1, 1) + P.c2 * R(2, 1);
+  F.c2 = P.c0 * R(0, 2) + P.c1 * R(1, 2) + P.c2 * R(2, 2);
+}
+
 // F = P * (translation t, rotation R0 Rot(axis, q)) for the entry's kind.
-inline void place(const RobotModel& model, const FkEntry& e, const KinematicsData::Frame4& P,
+[[gnu::always_inline]] inline void place(const RobotModel& model, const FkEntry& e, const KinematicsData::Frame4& P,
                   double s, double c, KinematicsData::Frame4& F) noexcept {
   switch (e.t_kind) {
     case VecKind::zero: F.p = P.p; break;
@@ -41,21 +59,9 @@ inline void place(const RobotModel& model, const FkEntry& e, const KinematicsDat
       break;
     case FkKind::fixed:
     case FkKind::general:
-    case FkKind::root: {
-      // R_local = R0 (fixed) or R0 Rot(axis, q) (general, Rodrigues: I + s K + (1 - c) K^2).
-      const Joint& j = model.joint(static_cast<std::size_t>(e.joint));
-      Eigen::Matrix3d R = j.X_parent_child_zero.R;
-      if (e.kind == FkKind::general) {
-        const Eigen::Vector3d& a = j.axis_in_child;
-        Eigen::Matrix3d K;
-        K << 0.0, -a.z(), a.y(), a.z(), 0.0, -a.x(), -a.y(), a.x(), 0.0;
-        R = R * (Eigen::Matrix3d::Identity() + s * K + (1.0 - c) * (K * K));
-      }
-      F.c0 = P.c0 * R(0, 0) + P.c1 * R(1, 0) + P.c2 * R(2, 0);
-      F.c1 = P.c0 * R(0, 1) + P.c1 * R(1, 1) + P.c2 * R(2, 1);
-      F.c2 = P.c0 * R(0, 2) + P.c1 * R(1, 2) + P.c2 * R(2, 2);
+    case FkKind::root:
+      place_general(model, e, P, s, c, F);
       break;
-    }
   }
 }
 
@@ -84,7 +90,9 @@ inline void fk_pass(const RobotModel& model, KinematicsData& d, const JointVecto
     d.omega_link_in_trunk[0].setZero();
     d.v_link_in_trunk[0].setZero();
   }
-  for (std::size_t i = 1; i < n; ++i) {
+  const auto& order = model.fk_order();
+  for (std::size_t k_link = 1; k_link < n; ++k_link) {
+    const std::size_t i = static_cast<std::size_t>(order[k_link]);
     const FkEntry& e = table[i];
     const std::size_t p = static_cast<std::size_t>(e.parent);
     const bool moving = e.q_index >= 0;

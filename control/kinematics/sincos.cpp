@@ -40,10 +40,14 @@ void sincos_batch(const double* x, double* s, double* c, std::size_t n) noexcept
     const std::uint64_t quadrant = bits(t);  // low mantissa bits hold n (two's complement)
     const double k = t - kRound;
     const double r = ((x[i] - k * kPio2_1) - k * kPio2_2) - k * kPio2_3;
+    // Estrin's scheme: short dependency chains, so consecutive elements overlap in the pipeline.
     const double z = r * r;
-    const double sin_r = r + r * z * (S1 + z * (S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)))));
-    const double cos_r =
-        (1.0 - 0.5 * z) + z * z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6)))));
+    const double z2 = z * z;
+    const double z4 = z2 * z2;
+    const double ps = (S1 + S2 * z) + z2 * (S3 + S4 * z) + z4 * (S5 + S6 * z);
+    const double pc = (C1 + C2 * z) + z2 * (C3 + C4 * z) + z4 * (C5 + C6 * z);
+    const double sin_r = r + (r * z) * ps;
+    const double cos_r = (1.0 - 0.5 * z) + z2 * pc;
     // Quadrant q: sin = (s, c, -s, -c)[q], cos = (c, -s, -c, s)[q].
     const std::uint64_t swap = 0 - (quadrant & 1u);  // all ones when odd
     const std::uint64_t sb = bits(sin_r), cb = bits(cos_r);

@@ -94,6 +94,13 @@ class RobotModelBuilder {
       e.t_kind = kind_of(e.t);
       e.mass_com_kind = kind_of(e.mass_com);
     }
+    std::array<int, kMaxLinks> depth{};
+    for (std::size_t i = 1; i < m_.link_count_; ++i) {
+      depth[i] = depth[static_cast<std::size_t>(m_.links_[i].parent)] + 1;
+    }
+    for (std::size_t i = 0; i < m_.link_count_; ++i) m_.fk_order_[i] = static_cast<std::int32_t>(i);
+    std::stable_sort(m_.fk_order_.begin(), m_.fk_order_.begin() + static_cast<long>(m_.link_count_),
+                     [&](int a, int b) { return depth[static_cast<std::size_t>(a)] < depth[static_cast<std::size_t>(b)]; });
     return std::move(m_);
   }
 

@@ -156,6 +156,9 @@ class RobotModel {
   const std::array<double, kMaxDof>& standing_pose() const noexcept { return standing_pose_; }
   /// Per-link forward-kinematics table (index = link index), see FkEntry.
   const std::array<FkEntry, kMaxLinks>& fk_table() const noexcept { return fk_; }
+  /// Link indices ordered by depth in the tree (parents still first): consecutive entries belong
+  /// to different limbs, so a forward pass in this order overlaps the limbs' dependency chains.
+  const std::array<std::int32_t, kMaxLinks>& fk_order() const noexcept { return fk_order_; }
 
  private:
   friend class RobotModelBuilder;
@@ -170,6 +173,7 @@ class RobotModel {
   RobotConfig config_;
   std::array<double, kMaxDof> standing_pose_{};
   std::array<FkEntry, kMaxLinks> fk_{};
+  std::array<std::int32_t, kMaxLinks> fk_order_{};
 };
 
 }  // namespace capstep::control
