@@ -83,7 +83,10 @@ void update_attitude(const AttitudeEstimatorModel& model, AttitudeEstimatorData&
   const EstimatorParams& p = model.params;
   ++d.updates;
   d.acc_used = d.mag_used = false;
-  if (s.stale) {  // hold the last rate, no corrections
+  const bool gyro_ok = std::isfinite(s.gyro_in_imu_rad_s[0]) && std::isfinite(s.gyro_in_imu_rad_s[1]) &&
+                       std::isfinite(s.gyro_in_imu_rad_s[2]) && dt_s > 0.0 && dt_s < 1.0;
+  if (s.stale || !gyro_ok) {  // hold the last rate, no corrections (a NaN must not poison R)
+    if (!(dt_s > 0.0 && dt_s < 1.0)) return;
     if (d.initialised) {
       const Eigen::Vector3d wdt = d.omega_trunk_in_trunk * dt_s;
       const double angle = wdt.norm();

@@ -67,7 +67,8 @@ void reset_attitude(AttitudeEstimatorData& data) noexcept;
 void reset_attitude(AttitudeEstimatorData& data, const Eigen::Matrix3d& R_world_trunk) noexcept;
 
 /// One filter step over dt_s with a sample in the IMU's own axes. Invalid samples are ignored;
-/// stale samples propagate the last rate without corrections. Loop function.
+/// stale samples and samples with a non-finite gyro propagate the last rate without corrections;
+/// non-finite accelerometer or magnetometer readings fail their gates. Loop function.
 void update_attitude(const AttitudeEstimatorModel& model, AttitudeEstimatorData& data,
                      const ImuSample& sample, double dt_s) noexcept;
 

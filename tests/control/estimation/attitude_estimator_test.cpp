@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <limits>
 #include <random>
 #include <sstream>
 
@@ -164,6 +165,21 @@ TEST(AttitudeEstimator, InvalidAndStaleSamples) {
   s.stale = true;
   update_attitude(sim.em, sim.d, s, 0.001);
   EXPECT_FALSE(sim.d.acc_used);
+}
+
+TEST(AttitudeEstimator, NonFiniteReadingsDoNotPoisonTheAttitude) {
+  Sim sim;
+  const Eigen::Matrix3d truth = rpy(0.1, -0.05, 0.4);
+  reset_attitude(sim.d, truth);
+  for (int i = 0; i < 100; ++i) {
+    ImuSample s = sim.sample(truth, Eigen::Vector3d::Zero());
+    if (i % 3 == 0) s.gyro_in_imu_rad_s[1] = std::nan("");
+    if (i % 3 == 1) s.acc_in_imu_m_s2[0] = std::numeric_limits<double>::infinity();
+    if (i % 3 == 2) s.mag_in_imu[2] = std::nan("");
+    update_attitude(sim.em, sim.d, s, 0.001);
+  }
+  EXPECT_TRUE(sim.d.R_world_trunk.allFinite());
+  EXPECT_LT(tilt_error(sim.d.R_world_trunk, truth), 0.5 * kDeg);
 }
 
 TEST(AttitudeEstimator, SensorOnMovingLinkIsRejected) {
