@@ -73,7 +73,7 @@ inline void store(const KinematicsData::Frame4& F, Transform& X) noexcept {
 }
 
 template <bool kVelocity>
-inline void fk_pass(const RobotModel& model, KinematicsData& d, const JointVector& q,
+[[gnu::always_inline]] inline void fk_pass(const RobotModel& model, KinematicsData& d, const JointVector& q,
                     const JointVector* dq) noexcept {
   sincos_batch(q.data(), d.sin_q.data(), d.cos_q.data(), model.dof());
   const auto& table = model.fk_table();
@@ -132,16 +132,27 @@ inline void fk_pass(const RobotModel& model, KinematicsData& d, const JointVecto
 
 }  // namespace
 
+// Built twice on x86-64 with GCC (x86-64-v3 clone + baseline, chosen by the CPU at load time, as
+// sincos_batch): the default build stays portable and uses AVX2 where present. Same results
+// (no FMA contraction in ISO C++ mode).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__AVX2__)
+#define CAPSTEP_FK_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
+#else
+#define CAPSTEP_FK_CLONES
+#endif
+
 KinematicsData::KinematicsData(const RobotModel& model) noexcept
     : link_count(model.link_count()), dof(model.dof()), total_mass(model.total_mass()) {
   for (auto& w : omega_link_in_trunk) w.setZero();
   for (auto& v : v_link_in_trunk) v.setZero();
 }
 
+CAPSTEP_FK_CLONES
 void forward_kinematics(const RobotModel& model, KinematicsData& data, const JointVector& q) noexcept {
   fk_pass<false>(model, data, q, nullptr);
 }
 
+CAPSTEP_FK_CLONES
 void forward_kinematics(const RobotModel& model, KinematicsData& data, const JointVector& q,
                         const JointVector& dq) noexcept {
   fk_pass<true>(model, data, q, &dq);

@@ -34,6 +34,13 @@ inline double from_bits(std::uint64_t u) noexcept {
 
 }  // namespace
 
+// Built twice on x86-64 with GCC: an x86-64-v3 (AVX2) clone and the baseline, chosen at load time
+// by the CPU (GNU ifunc), so the default build stays portable yet uses 4-wide vectors where the
+// robot's computer has them. No FMA contraction in either (ISO C++ mode), so both give identical
+// results.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__AVX2__)
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+#endif
 void sincos_batch(const double* x, double* s, double* c, std::size_t n) noexcept {
   for (std::size_t i = 0; i < n; ++i) {
     const double t = x[i] * kTwoOverPi + kRound;
