@@ -1,0 +1,73 @@
+#pragma once
+/// Serial port for the servo bus: raw 8N1 at an arbitrary baud rate (termios2 / BOTHER, up to
+/// 4.5 Mbit/s), optional RS-485 half duplex (TIOCSRS485) for adapters that need the kernel to
+/// drive DE/RE, ASYNC_LOW_LATENCY, and a check of the FTDI latency timer. The fd is
+/// non-blocking; every wait is a poll() bounded by an absolute CLOCK_MONOTONIC deadline.
+/// open() may allocate and throws with a clear message; read/write/flush are loop functions.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+namespace capstep::drivers {
+
+struct SerialOptions {
+  std::uint32_t baud = 1'000'000;
+  /// Ask the kernel to toggle RTS for RS-485 direction (only for adapters without automatic
+  /// direction control; FTDI/U2D2 style adapters do it in hardware).
+  bool rs485 = false;
+  bool low_latency = true;
+  /// Warn on stderr once when an FTDI latency timer is above 1 ms.
+  bool warn_latency_timer = true;
+};
+
+/// What open() found out about the adapter.
+struct SerialInfo {
+  int latency_timer_ms = -1;  ///< FTDI /sys latency_timer, -1 when not an FTDI usb-serial
+  bool low_latency_set = false;
+  bool rs485_set = false;
+};
+
+class SerialPort {
+ public:
+  SerialPort() = default;
+  /// Opens and configures `path`. Throws std::runtime_error naming the device and the fix for a
+  /// missing device, a permission problem (dialout group / udev rule) or a non-tty.
+  SerialPort(const std::string& path, const SerialOptions& options);
+  ~SerialPort();
+  SerialPort(SerialPort&& other) noexcept;
+  SerialPort& operator=(SerialPort&& other) noexcept;
+  SerialPort(const SerialPort&) = delete;
+  SerialPort& operator=(const SerialPort&) = delete;
+
+  bool is_open() const noexcept { return fd_ >= 0; }
+  int fd() const noexcept { return fd_; }
+  const std::string& path() const noexcept { return path_; }
+  const SerialInfo& info() const noexcept { return info_; }
+  std::uint32_t baud() const noexcept { return baud_; }
+
+  /// Changes the baud rate (termios2 BOTHER). Throws on failure (not a loop function).
+  void set_baud(std::uint32_t baud);
+  /// Writes all `n` bytes before `deadline_ns`; false on timeout or error.
+  bool write_all(const std::uint8_t* data, std::size_t n, std::int64_t deadline_ns) noexcept;
+  /// Reads what is available, waiting until at least one byte arrives or `deadline_ns` passes.
+  /// Returns the byte count, 0 on timeout, -1 on error.
+  long read_some(std::uint8_t* buffer, std::size_t capacity, std::int64_t deadline_ns) noexcept;
+  /// Discards unread input (stale replies of a previous cycle).
+  void flush_input() noexcept;
+  /// Time on the wire for `bytes` bytes at the current baud (10 bits per byte, 8N1), in ns.
+  std::int64_t wire_time_ns(std::size_t bytes) const noexcept;
+  void close() noexcept;
+
+ private:
+  int fd_ = -1;
+  std::uint32_t baud_ = 0;
+  std::string path_;
+  SerialInfo info_{};
+};
+
+/// FTDI latency timer of a tty (/sys/bus/usb-serial/devices/<tty>/latency_timer), -1 if absent.
+/// `sysfs_root` is for tests.
+int read_latency_timer_ms(const std::string& tty_path,
+                          const std::string& sysfs_root = "/sys/bus/usb-serial/devices");
+
+}  // namespace capstep::drivers
