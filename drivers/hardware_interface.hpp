@@ -36,6 +36,10 @@ struct ImuSample {
   std::uint32_t age_cycles = 0;     ///< cycles since the last complete sample
   bool valid = false;               ///< false until the first complete sample
   bool stale = true;                ///< no new complete sample this cycle
+  /// Orientation estimate of the IMU's own filter (w, x, y, z), when the device sends one.
+  std::array<double, 4> orientation_wxyz{1.0, 0.0, 0.0, 0.0};
+  bool has_orientation = false;
+  std::uint32_t status_word = 0;  ///< device status bits (Xsens: bit 0 self test, bit 1 filter valid)
 };
 
 /// Everything the loop reads from the devices in one cycle.
@@ -60,6 +64,9 @@ struct ActuatorCommand {
   /// Stiffness scale in [0, 1] applied to each servo's configured P gain (1 = nominal).
   std::array<double, kMaxJoints> stiffness{};
   bool torque_enable = false;
+  /// Optional goal currents (current-based position mode); sent only when use_goal_current.
+  std::array<double, kMaxJoints> goal_current_a{};
+  bool use_goal_current = false;
 };
 
 static_assert(std::is_trivially_copyable_v<SensorFrame>);

@@ -46,7 +46,7 @@ bool PacketParser::next(Packet& out) noexcept {
     const std::uint8_t id = p[4];
     const std::size_t length = static_cast<std::size_t>(p[5] | (p[6] << 8));
     const bool id_ok = id <= kMaxId || id == kBroadcastId;
-    if (p[3] != 0x00 || !id_ok || length < 3 || length > kMaxLength) {
+    if (p[3] != 0x00 || !id_ok || length < 3 || length > max_length_) {
       ++counters_.bad_headers;
       drop(1);
       continue;
@@ -57,6 +57,7 @@ bool PacketParser::next(Packet& out) noexcept {
     const std::uint16_t crc_rx = static_cast<std::uint16_t>(p[total - 2] | (p[total - 1] << 8));
     if (crc16(p, total - 2) != crc_rx) {
       ++counters_.crc_errors;
+      crc_error_ids_[id >> 6] |= std::uint64_t{1} << (id & 63);
       drop(1);
       continue;
     }

@@ -57,6 +57,17 @@ class PacketParser {
   bool next(Packet& out) noexcept;
   /// Drops everything buffered (e.g. before a new transaction).
   void reset() noexcept { head_ = tail_ = 0; }
+  /// Largest LEN accepted (<= kMaxLength). A master that knows the size of the replies it waits
+  /// for sets it, so a corrupted length byte cannot make the parser wait for bytes that never come.
+  void set_max_length(std::size_t length) noexcept {
+    max_length_ = length < kMaxLength ? length : kMaxLength;
+  }
+  /// IDs of packets that failed their CRC since clear_crc_error_ids() (the ID byte may itself
+  /// be the corrupted one, so this attributes faults, it does not prove them).
+  bool had_crc_error(std::uint8_t id) const noexcept {
+    return (crc_error_ids_[id >> 6] >> (id & 63)) & 1u;
+  }
+  void clear_crc_error_ids() noexcept { crc_error_ids_ = {}; }
   std::size_t buffered() const noexcept { return tail_ - head_; }
   const ParserCounters& counters() const noexcept { return counters_; }
 
@@ -65,6 +76,8 @@ class PacketParser {
  private:
   void drop(std::size_t n) noexcept { head_ += n; }
   Mode mode_;
+  std::size_t max_length_ = kMaxLength;
+  std::array<std::uint64_t, 4> crc_error_ids_{};
   std::size_t head_ = 0;
   std::size_t tail_ = 0;
   ParserCounters counters_{};

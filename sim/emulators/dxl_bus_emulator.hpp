@@ -1,0 +1,102 @@
+#pragma once
+/// A Dynamixel Protocol 2.0 bus served on a pseudo-terminal: point any client (capstep's driver,
+/// `capstep dxl`, a DynamixelSDK program) at slave_path() and it talks to emulated servos that
+/// answer as real ones do: control table, status return level, return delay time, error bits
+/// and the alert bit, Sync/Bulk Read replies in the order the IDs were listed, Fast Sync/Bulk
+/// Read combined replies (X-series models only).
+///
+/// pty facts this relies on (protocols.md "Emulating a Dynamixel bus on a pty"): the emulator
+/// holds its own slave fd (so the master never reads EIO while a client reopens the port), sets
+/// raw termios once before publishing the path, and models wire time itself when asked (a pty
+/// ignores the baud rate). Runs on its own (non-real-time) thread.
+#include <atomic>
+#include <cstdint>
+#include <mutex>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "drivers/dxl/packet_parser.hpp"
+#include "sim/emulators/emulated_servo.hpp"
+#include "sim/emulators/servo_backend.hpp"
+
+namespace capstep::sim {
+
+/// Fault injection, applied to status packets (and their bytes) the emulator sends.
+struct DxlFaults {
+  double drop_status = 0.0;  ///< fraction of status packets never sent
+  double corrupt_byte = 0.0;  ///< fraction of sent bytes with one bit flipped
+  double delay_status = 0.0;  ///< fraction of status packets sent `delay_ns` late
+  std::int64_t delay_ns = 5'000'000;
+  std::uint64_t seed = 1;
+};
+
+/// What the emulator did (injected faults are counted so tests can compare with the driver).
+struct DxlEmulatorCounters {
+  std::uint64_t instructions = 0;
+  std::uint64_t status_sent = 0;
+  std::uint64_t status_dropped = 0;
+  std::uint64_t status_corrupted = 0;  ///< status packets with at least one flipped bit
+  std::uint64_t bytes_corrupted = 0;
+  std::uint64_t status_delayed = 0;
+  std::uint64_t to_removed_servo = 0;  ///< replies a removed servo would have sent
+};
+
+struct DxlBusEmulatorOptions {
+  /// Model wire time: each status is written when its last byte would have arrived at `baud`
+  /// (10 bits per byte) after the instruction's own wire time and the return delay.
+  bool model_wire_time = false;
+  std::uint32_t baud = 1'000'000;
+  DxlFaults faults{};
+};
+
+class DxlBusEmulator {
+ public:
+  DxlBusEmulator(std::vector<EmulatedServoConfig> servos, ServoBackend& backend,
+                 const DxlBusEmulatorOptions& options = {});
+  ~DxlBusEmulator();
+  DxlBusEmulator(const DxlBusEmulator&) = delete;
+  DxlBusEmulator& operator=(const DxlBusEmulator&) = delete;
+
+  /// The pty slave path clients open (valid from construction).
+  const std::string& slave_path() const noexcept { return slave_path_; }
+  /// Starts / stops the serving thread (the destructor stops it).
+  void start();
+  void stop();
+
+  /// Fault injection, callable from any thread.
+  void set_faults(const DxlFaults& faults);
+  void remove_servo(std::uint8_t id);
+  void restore_servo(std::uint8_t id);
+  void set_hardware_error(std::uint8_t id, std::uint8_t bits);
+  void set_model_wire_time(bool on, std::uint32_t baud);
+  DxlEmulatorCounters counters();
+
+ private:
+  void run();
+  void handle(const dxl::Packet& packet, std::int64_t received_ns);
+  EmulatedServo* find(std::uint8_t id);
+  bool answers(const EmulatedServo& s, std::uint8_t inst) const;
+  void send_status(EmulatedServo& s, std::uint8_t error_number, const std::uint8_t* data,
+                   std::size_t n);
+  void send_raw(const std::uint8_t* data, std::size_t n, std::uint8_t return_delay_2us);
+  void wait_until(std::int64_t t_ns);
+
+  std::mutex mutex_;  ///< guards servos_, faults_, options_, counters_
+  std::vector<EmulatedServo> servos_;
+  std::vector<bool> removed_;
+  DxlBusEmulatorOptions options_;
+  DxlEmulatorCounters counters_{};
+  std::mt19937_64 rng_;
+  dxl::PacketParser parser_{dxl::PacketParser::Mode::instruction};
+  int master_ = -1;
+  int slave_hold_ = -1;
+  std::string slave_path_;
+  std::atomic<bool> running_{false};
+  std::thread thread_;
+  std::int64_t wire_free_ns_ = 0;  ///< when the modelled wire is next idle
+  std::vector<std::uint8_t> out_;
+};
+
+}  // namespace capstep::sim
