@@ -1,0 +1,130 @@
+#include "control/balance/capture_step_controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace capstep::control {
+
+const char* to_string(BalanceMode mode) noexcept {
+  switch (mode) {
+    case BalanceMode::open_loop: return "open_loop";
+    case BalanceMode::timing: return "timing";
+    case BalanceMode::timing_step: return "timing_step";
+    case BalanceMode::timing_step_learning: return "timing_step_learning";
+  }
+  return "?";
+}
+
+bool parse_balance_mode(const std::string& name, BalanceMode& mode) noexcept {
+  for (const BalanceMode m : {BalanceMode::open_loop, BalanceMode::timing, BalanceMode::timing_step,
+                              BalanceMode::timing_step_learning}) {
+    if (name == to_string(m)) {
+      mode = m;
+      return true;
+    }
+  }
+  return false;
+}
+
+const char* to_string(CaptureStepCase c) noexcept {
+  switch (c) {
+    case CaptureStepCase::nominal: return "nominal";
+    case CaptureStepCase::overdue: return "overdue";
+    case CaptureStepCase::stalling: return "stalling";
+    case CaptureStepCase::crossing: return "crossing";
+    case CaptureStepCase::invalid: return "invalid";
+    case CaptureStepCase::open_loop: return "open_loop";
+  }
+  return "?";
+}
+
+std::string validate(const CaptureStepParams& p) {
+  std::ostringstream err;
+  auto positive = [&](const char* name, double v) {
+    if (!(v > 0.0) || !std::isfinite(v)) err << name << " = " << v << " must be > 0; ";
+  };
+  positive("omega", p.omega);
+  positive("alpha", p.alpha);
+  positive("delta", p.delta);
+  positive("open_loop_step_time", p.open_loop_step_time);
+  positive("nominal_step_size", p.nominal_step_size);
+  positive("crossing_wait_time", p.crossing_wait_time);
+  positive("max_step_time", p.max_step_time);
+  positive("min_step_size", p.min_step_size);
+  positive("max_step_size", p.max_step_size);
+  if (!(p.delta > p.alpha)) {
+    err << "delta = " << p.delta << " must exceed alpha = " << p.alpha
+        << " (the CoM reaches the exchange location after the apex; rerun `capstep identify`); ";
+  }
+  if (!(p.min_step_size < p.max_step_size)) {
+    err << "min_step_size must be < max_step_size; ";
+  }
+  if (p.nominal_step_size < p.min_step_size || p.nominal_step_size > p.max_step_size) {
+    err << "nominal_step_size must lie in [min_step_size, max_step_size]; ";
+  }
+  return err.str();
+}
+
+double nominal_half_step_time(const CaptureStepParams& p) noexcept {
+  return std::acosh(p.delta / p.alpha) / p.omega;
+}
+
+StepCommand compute_capture_step(const CaptureStepParams& p, BalanceMode mode,
+                                 const CaptureStepInput& in) noexcept {
+  const double l = in.support_sign >= 0 ? 1.0 : -1.0;
+  const LipState m{l * in.y, l * in.ydot};  // mirrored to right support
+  StepCommand out;
+
+  // Step timing T (mirrored frame).
+  double t_step = 0.0;
+  CaptureStepCase status = CaptureStepCase::nominal;
+  const double energy = lip_orbital_energy(m, p.omega);
+  if (!std::isfinite(m.y) || !std::isfinite(m.ydot)) {
+    status = CaptureStepCase::invalid;
+    t_step = p.crossing_wait_time;
+  } else if (mode == BalanceMode::open_loop) {
+    status = CaptureStepCase::open_loop;
+    t_step = p.open_loop_step_time - in.time_in_step;
+  } else if (m.y <= 0.0 || (energy > 0.0 && m.ydot < 0.0)) {
+    status = CaptureStepCase::crossing;
+    t_step = p.crossing_wait_time;
+  } else if (m.y >= p.delta && m.ydot >= 0.0) {
+    status = CaptureStepCase::overdue;
+    t_step = 0.0;
+  } else if (energy < lip_energy_of_apex(p.delta, p.omega)) {
+    status = CaptureStepCase::stalling;  // turns back outside delta: step at the apex
+    t_step = lip_time_to_apex(m, p.omega);
+  } else {
+    t_step = lip_time_to_location(m, p.omega, p.delta);
+  }
+  if (!std::isfinite(t_step)) t_step = 0.0;  // cannot happen for the branches above; defensive
+  t_step = std::clamp(t_step, 0.0, p.max_step_time);
+
+  // Step size in the mirrored frame: S_m = y' + F_m - f.
+  const LipState ex = lip_propagate(m, p.omega, t_step);
+  const double f_model = std::sqrt(ex.ydot * ex.ydot / (p.omega * p.omega) + p.alpha * p.alpha);
+  double s_m = p.nominal_step_size;
+  const bool use_model_step =
+      (mode == BalanceMode::timing_step || mode == BalanceMode::timing_step_learning) &&
+      (status == CaptureStepCase::nominal || status == CaptureStepCase::overdue ||
+       status == CaptureStepCase::stalling);
+  if (use_model_step) {
+    s_m = ex.y + f_model;
+    if (mode == BalanceMode::timing_step_learning && std::isfinite(in.learned_correction)) {
+      s_m -= in.learned_correction;
+    }
+  }
+  const double s_clamped = std::clamp(s_m, p.min_step_size, p.max_step_size);
+  out.clamped = s_clamped != s_m;
+
+  out.T = t_step;
+  out.F = l * (s_clamped - ex.y);
+  out.step_size = l * s_clamped;
+  out.F_model = f_model;
+  out.at_exchange = {l * ex.y, l * ex.ydot};
+  out.status = status;
+  return out;
+}
+
+}  // namespace capstep::control

@@ -1,0 +1,228 @@
+#include "control/balance/capture_step_controller.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "tests/control/balance/lip_plant.hpp"
+
+namespace capstep::control {
+namespace {
+
+CaptureStepParams params() {
+  CaptureStepParams p;
+  p.omega = 4.0;
+  p.alpha = 0.04;
+  p.delta = 0.055;
+  p.nominal_step_size = 0.11;
+  p.min_step_size = 0.06;
+  p.max_step_size = 0.40;
+  p.max_step_time = 2.0;
+  p.crossing_wait_time = 0.4;
+  return p;
+}
+
+double exchange_speed(const CaptureStepParams& p) {
+  return p.omega * std::sqrt(p.delta * p.delta - p.alpha * p.alpha);
+}
+
+StepCommand eval(const CaptureStepParams& p, BalanceMode mode, double y, double yd, int l,
+                 double f = 0.0, double t_in_step = 0.0) {
+  return compute_capture_step(p, mode, CaptureStepInput{y, yd, l, t_in_step, f});
+}
+
+TEST(CaptureStepController, ValidateNamesTheBadField) {
+  EXPECT_EQ(validate(params()), "");
+  CaptureStepParams p = params();
+  p.delta = 0.03;
+  EXPECT_NE(validate(p).find("delta"), std::string::npos);
+  p = params();
+  p.omega = std::nan("");
+  EXPECT_NE(validate(p).find("omega"), std::string::npos);
+}
+
+TEST(CaptureStepController, NominalOrbitIsAFixedPoint) {
+  const CaptureStepParams p = params();
+  const double tau = nominal_half_step_time(p);
+  for (const int l : {1, -1}) {
+    const StepCommand c = eval(p, BalanceMode::timing_step, l * p.delta, -l * exchange_speed(p), l);
+    EXPECT_EQ(c.status, CaptureStepCase::nominal);
+    EXPECT_NEAR(c.T, 2 * tau, 1e-12);
+    EXPECT_NEAR(c.F, l * p.delta, 1e-12);
+    EXPECT_NEAR(c.step_size, l * 2 * p.delta, 1e-12);
+    EXPECT_FALSE(c.clamped);
+  }
+}
+
+// On the ideal LIP, T brings the CoM to delta and F puts the following apex at alpha.
+TEST(CaptureStepController, TimingReachesDeltaAndStepReachesAlpha) {
+  const CaptureStepParams p = params();
+  int checked = 0;
+  for (double y = 0.01; y < p.delta; y += 0.005) {
+    for (double yd = -0.6; yd <= 0.6; yd += 0.05) {
+      for (const int l : {1, -1}) {
+        const StepCommand c = eval(p, BalanceMode::timing_step, l * y, l * yd, l);
+        if (c.status != CaptureStepCase::nominal || c.clamped) continue;
+        test::LipPlant plant{p.omega, 0.0, {l * y, l * yd}, l};
+        plant.propagate(c.T);
+        EXPECT_NEAR(plant.s.y, l * p.delta, 1e-9) << y << " " << yd;
+        plant.exchange(c.step_size);
+        const double t_apex = lip_time_to_apex(plant.s, p.omega);
+        ASSERT_GT(t_apex, 0.0);
+        plant.propagate(t_apex);
+        // New support sign -l: the CoM sits at -l * alpha... mirrored: |apex| = alpha.
+        EXPECT_NEAR(plant.s.y, plant.support_sign * p.alpha, 1e-9);
+        EXPECT_NEAR(plant.s.ydot, 0.0, 1e-9);
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 100);
+}
+
+TEST(CaptureStepController, MirrorSymmetry) {
+  const CaptureStepParams p = params();
+  for (const BalanceMode mode : {BalanceMode::open_loop, BalanceMode::timing, BalanceMode::timing_step,
+                                 BalanceMode::timing_step_learning}) {
+    for (double y = -0.05; y < 0.2; y += 0.013) {
+      for (double yd = -0.7; yd <= 0.7; yd += 0.07) {
+        const StepCommand a = eval(p, mode, y, yd, 1, 0.01, 0.1);
+        const StepCommand b = eval(p, mode, -y, -yd, -1, 0.01, 0.1);
+        EXPECT_EQ(a.status, b.status);
+        EXPECT_EQ(a.clamped, b.clamped);
+        EXPECT_DOUBLE_EQ(a.T, b.T);
+        EXPECT_DOUBLE_EQ(a.F, -b.F);
+        EXPECT_DOUBLE_EQ(a.step_size, -b.step_size);
+        EXPECT_DOUBLE_EQ(a.at_exchange.y, -b.at_exchange.y);
+      }
+    }
+  }
+}
+
+TEST(CaptureStepController, CrossingWaitsWithNominalStep) {
+  const CaptureStepParams p = params();
+  // Wrong side of the support foot.
+  StepCommand c = eval(p, BalanceMode::timing_step, -0.01, 0.1, 1);
+  EXPECT_EQ(c.status, CaptureStepCase::crossing);
+  EXPECT_DOUBLE_EQ(c.T, p.crossing_wait_time);
+  EXPECT_DOUBLE_EQ(c.step_size, p.nominal_step_size);
+  // Right side but E > 0 moving inward: will cross the pivot. Left support mirrored.
+  c = eval(p, BalanceMode::timing_step, -0.03, 0.5, -1);
+  EXPECT_EQ(c.status, CaptureStepCase::crossing);
+  EXPECT_DOUBLE_EQ(c.step_size, -p.nominal_step_size);
+  // Just inside the zero-energy line (E < 0) is not crossing.
+  EXPECT_EQ(eval(p, BalanceMode::timing_step, 0.03, -0.119, 1).status, CaptureStepCase::nominal);
+}
+
+TEST(CaptureStepController, OverdueStepsNow) {
+  const CaptureStepParams p = params();
+  const StepCommand c = eval(p, BalanceMode::timing_step, 0.08, 0.3, 1);
+  EXPECT_EQ(c.status, CaptureStepCase::overdue);
+  EXPECT_DOUBLE_EQ(c.T, 0.0);
+  EXPECT_NEAR(c.F, std::sqrt(0.09 / 16 + p.alpha * p.alpha), 1e-15);
+  EXPECT_NEAR(c.step_size, 0.08 + c.F, 1e-15);
+}
+
+TEST(CaptureStepController, StallingStepsAtTheApex) {
+  const CaptureStepParams p = params();
+  // Outside delta moving inward slowly: turns back before reaching delta.
+  const LipState s{0.09, -0.1};
+  ASSERT_LT(lip_orbital_energy(s, p.omega), lip_energy_of_apex(p.delta, p.omega));
+  const StepCommand c = eval(p, BalanceMode::timing_step, s.y, s.ydot, 1);
+  EXPECT_EQ(c.status, CaptureStepCase::stalling);
+  EXPECT_NEAR(c.T, lip_time_to_apex(s, p.omega), 1e-15);
+  EXPECT_NEAR(c.at_exchange.ydot, 0.0, 1e-12);
+  EXPECT_NEAR(c.F, p.alpha, 1e-12);  // placed alpha beyond the CoM at rest: the apex is now
+}
+
+TEST(CaptureStepController, InvalidInputHoldsNominal) {
+  const CaptureStepParams p = params();
+  const StepCommand c = eval(p, BalanceMode::timing_step, std::nan(""), 0.0, 1);
+  EXPECT_EQ(c.status, CaptureStepCase::invalid);
+  EXPECT_TRUE(std::isfinite(c.T));
+  EXPECT_DOUBLE_EQ(c.step_size, p.nominal_step_size);
+}
+
+TEST(CaptureStepController, StepSizeIsClampedAndReported) {
+  const CaptureStepParams p = params();
+  StepCommand c = eval(p, BalanceMode::timing_step, 0.05, 1.6, 1);
+  EXPECT_TRUE(c.clamped);
+  EXPECT_DOUBLE_EQ(c.step_size, p.max_step_size);
+  EXPECT_NEAR(c.F, p.max_step_size - c.at_exchange.y, 1e-15);
+  // A large learned correction cannot pull the feet closer than the minimum inner step.
+  c = eval(p, BalanceMode::timing_step_learning, 0.05, -0.1, 1, 0.2);
+  EXPECT_TRUE(c.clamped);
+  EXPECT_DOUBLE_EQ(c.step_size, p.min_step_size);
+  c = eval(p, BalanceMode::timing_step_learning, -0.05, 0.1, -1, 0.2);
+  EXPECT_DOUBLE_EQ(c.step_size, -p.min_step_size);
+}
+
+TEST(CaptureStepController, ModesDifferAsSpecified) {
+  const CaptureStepParams p = params();
+  const double y = 0.05, yd = 0.25;
+  const StepCommand ol = eval(p, BalanceMode::open_loop, y, yd, 1, 0.01, 0.1);
+  EXPECT_EQ(ol.status, CaptureStepCase::open_loop);
+  EXPECT_NEAR(ol.T, p.open_loop_step_time - 0.1, 1e-15);
+  EXPECT_DOUBLE_EQ(ol.step_size, p.nominal_step_size);
+  EXPECT_DOUBLE_EQ(eval(p, BalanceMode::open_loop, y, yd, 1, 0, 5.0).T, 0.0);  // late: step now
+
+  const StepCommand ti = eval(p, BalanceMode::timing, y, yd, 1, 0.01);
+  const StepCommand ts = eval(p, BalanceMode::timing_step, y, yd, 1, 0.01);
+  const StepCommand tl = eval(p, BalanceMode::timing_step_learning, y, yd, 1, 0.01);
+  EXPECT_DOUBLE_EQ(ti.T, ts.T);
+  EXPECT_DOUBLE_EQ(ti.T, tl.T);  // learning never changes the timing
+  EXPECT_DOUBLE_EQ(ti.step_size, p.nominal_step_size);
+  EXPECT_GT(ts.step_size, p.nominal_step_size);  // faster outward: wider step
+  EXPECT_NEAR(tl.step_size, ts.step_size - 0.01, 1e-15);
+}
+
+// Closed loop at 1 kHz on the ideal LIP: after a lateral push, the capture step restores the
+// nominal apex in one step (timing_step), while timing-only does not.
+TEST(CaptureStepController, CaptureStepRecoversInOneStepOnIdealPlant) {
+  const CaptureStepParams p = params();
+  for (const double push : {-0.04, 0.2, 0.4}) {  // inward pushes beyond ~0.07 m/s cross
+    for (const BalanceMode mode : {BalanceMode::timing, BalanceMode::timing_step}) {
+      test::LipPlant plant{p.omega, 0.0, {p.delta, -exchange_speed(p)}, 1};
+      const double dt = 1e-3;
+      double t_in_step = 0.0;
+      int steps = 0;
+      bool pushed = false;
+      double apex_after_capture = std::nan("");
+      for (int i = 0; i < 10000 && steps < 4; ++i) {
+        if (!pushed && steps == 1 && t_in_step > 0.05) {
+          plant.s.ydot += plant.support_sign * push;  // > 0: away from the support foot
+          pushed = true;
+        }
+        const StepCommand c =
+            compute_capture_step(p, mode, {plant.s.y, plant.s.ydot, plant.support_sign, t_in_step, 0});
+        if (c.status == CaptureStepCase::crossing) {
+          // Timing alone keeps the nominal step: after a strong outward push the CoM then crosses
+          // the next support foot (a point foot cannot stop it). The model step never does.
+          ASSERT_EQ(mode, BalanceMode::timing) << push;
+          break;
+        }
+        if (c.T < dt) {
+          plant.propagate(c.T);
+          plant.exchange(c.step_size);
+          ++steps;
+          t_in_step = 0.0;
+          if (pushed && std::isnan(apex_after_capture)) {
+            apex_after_capture = lip_apex_location(plant.s, p.omega) * plant.support_sign;
+          }
+        } else {
+          plant.propagate(dt);
+          t_in_step += dt;
+        }
+      }
+      ASSERT_TRUE(pushed);
+      if (mode == BalanceMode::timing_step) {
+        EXPECT_NEAR(apex_after_capture, p.alpha, 1e-9) << push;
+      } else if (!std::isnan(apex_after_capture)) {  // NaN: no apex, the CoM crosses the foot
+        EXPECT_GT(std::abs(apex_after_capture - p.alpha), 0.002) << push;
+      }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace capstep::control
