@@ -8,10 +8,14 @@ namespace capstep::control {
 
 const char* to_string(BalanceMode mode) noexcept {
   switch (mode) {
-    case BalanceMode::open_loop: return "open_loop";
-    case BalanceMode::timing: return "timing";
-    case BalanceMode::timing_step: return "timing_step";
-    case BalanceMode::timing_step_learning: return "timing_step_learning";
+    case BalanceMode::open_loop:
+      return "open_loop";
+    case BalanceMode::timing:
+      return "timing";
+    case BalanceMode::timing_step:
+      return "timing_step";
+    case BalanceMode::timing_step_learning:
+      return "timing_step_learning";
   }
   return "?";
 }
@@ -29,12 +33,18 @@ bool parse_balance_mode(const std::string& name, BalanceMode& mode) noexcept {
 
 const char* to_string(CaptureStepCase c) noexcept {
   switch (c) {
-    case CaptureStepCase::nominal: return "nominal";
-    case CaptureStepCase::overdue: return "overdue";
-    case CaptureStepCase::stalling: return "stalling";
-    case CaptureStepCase::crossing: return "crossing";
-    case CaptureStepCase::invalid: return "invalid";
-    case CaptureStepCase::open_loop: return "open_loop";
+    case CaptureStepCase::nominal:
+      return "nominal";
+    case CaptureStepCase::overdue:
+      return "overdue";
+    case CaptureStepCase::stalling:
+      return "stalling";
+    case CaptureStepCase::crossing:
+      return "crossing";
+    case CaptureStepCase::invalid:
+      return "invalid";
+    case CaptureStepCase::open_loop:
+      return "open_loop";
   }
   return "?";
 }

@@ -4,21 +4,25 @@
 ///
 /// Frame: the support-foot frame, +y to the robot's left. Support sign l = +1 on right support
 /// (the CoM is then at y > 0), l = -1 on left support. Everything is computed in the mirrored
-/// (right-support) frame ym = l y, ydm = l ydot and mirrored back, so B(-y, -ydot; -l) = -B(y, ydot; l).
+/// (right-support) frame ym = l y, ydm = l ydot and mirrored back, so B(-y, -ydot; -l) = -B(y,
+/// ydot; l).
 ///
 /// Control laws (paper):
 ///  1. timing: T is the time until the CoM reaches the support exchange location delta,
 ///     T = later root of y(T) = delta  (lip_time_to_location);
 ///  2. step size: the new foot is placed so that the CoM passes the next apex at alpha,
 ///     F = l sqrt(ydot'^2/omega^2 + alpha^2), (y', ydot') = the state forwarded by T;
-///     F is the lateral offset from the CoM at exchange to the new foot. The step size handed to the
-///     gait is the new foot's lateral position relative to the current support foot, S = y' + F.
+///     F is the lateral offset from the CoM at exchange to the new foot. The step size handed to
+///     the gait is the new foot's lateral position relative to the current support foot, S = y' +
+///     F.
 /// States the formulas do not cover (notes section 4), in the mirrored frame, checked in order:
 ///  - invalid: non-finite input                      -> T = crossing_wait_time, nominal step;
-///  - crossing: ym <= 0 (CoM on/over the support foot) or E > 0 moving inward (ydm < 0, it will cross
+///  - crossing: ym <= 0 (CoM on/over the support foot) or E > 0 moving inward (ydm < 0, it will
+///  cross
 ///    the pivot) -> no step helps (it would be a cross-over): T = crossing_wait_time, nominal step;
 ///  - overdue: ym >= delta moving outward: the exchange location is behind us -> T = 0, step now;
-///  - stalling: E < E(delta, 0): the CoM turns back before delta -> T = time to apex, step at the apex;
+///  - stalling: E < E(delta, 0): the CoM turns back before delta -> T = time to apex, step at the
+///  apex;
 ///  - nominal: T = later root as above.
 /// T is clamped to [0, max_step_time]; S to [min_step_size, max_step_size] (reported).
 /// All per-cycle functions are noexcept and allocation-free.
@@ -44,33 +48,41 @@ bool parse_balance_mode(const std::string& name, BalanceMode& mode) noexcept;
 
 /// Immutable controller parameters (config/balance.yaml, section `controller`).
 struct CaptureStepParams {
-  double omega = 4.0;               ///< sqrt(g/h) [1/s], h the CoM height from the model
-  double alpha = 0.04;              ///< nominal apex distance [m]
-  double delta = 0.055;             ///< support exchange location [m], delta > alpha
+  double omega = 4.0;                 ///< sqrt(g/h) [1/s], h the CoM height from the model
+  double alpha = 0.04;                ///< nominal apex distance [m]
+  double delta = 0.055;               ///< support exchange location [m], delta > alpha
   double open_loop_step_time = 0.33;  ///< [s] step duration of the open-loop gait (1 / step rate)
-  double nominal_step_size = 0.11;  ///< [m] foot-to-foot lateral distance without step feedback
+  double nominal_step_size = 0.11;    ///< [m] foot-to-foot lateral distance without step feedback
   double crossing_wait_time = 0.33;   ///< [s] T reported while the CoM crosses the support foot
-  double max_step_time = 1.0;       ///< [s] upper bound on T
-  double min_step_size = 0.08;      ///< [m] minimal lateral foot distance (feet must not collide)
-  double max_step_size = 0.30;      ///< [m] largest reachable lateral foot distance
+  double max_step_time = 1.0;         ///< [s] upper bound on T
+  double min_step_size = 0.08;        ///< [m] minimal lateral foot distance (feet must not collide)
+  double max_step_size = 0.30;        ///< [m] largest reachable lateral foot distance
 };
 
 /// Empty if the parameters are usable, else a message naming the field and the fix.
 std::string validate(const CaptureStepParams& p);
 
-/// Nominal half step time tau = arccosh(delta/alpha)/omega [s] (apex -> delta); a nominal step is 2 tau.
+/// Nominal half step time tau = arccosh(delta/alpha)/omega [s] (apex -> delta); a nominal step is 2
+/// tau.
 double nominal_half_step_time(const CaptureStepParams& p) noexcept;
 
 /// Which branch of the controller produced the command.
-enum class CaptureStepCase : std::uint8_t { nominal, overdue, stalling, crossing, invalid, open_loop };
+enum class CaptureStepCase : std::uint8_t {
+  nominal,
+  overdue,
+  stalling,
+  crossing,
+  invalid,
+  open_loop
+};
 const char* to_string(CaptureStepCase c) noexcept;
 
 /// One controller evaluation, in the support-foot frame unless named mirrored.
 struct CaptureStepInput {
-  double y = 0.0;              ///< CoM lateral position in the support frame [m]
-  double ydot = 0.0;           ///< CoM lateral velocity in the support frame [m/s]
-  int support_sign = 1;        ///< +1 right support, -1 left support
-  double time_in_step = 0.0;   ///< [s] since the last support exchange (used by open_loop)
+  double y = 0.0;                   ///< CoM lateral position in the support frame [m]
+  double ydot = 0.0;                ///< CoM lateral velocity in the support frame [m/s]
+  int support_sign = 1;             ///< +1 right support, -1 left support
+  double time_in_step = 0.0;        ///< [s] since the last support exchange (used by open_loop)
   double learned_correction = 0.0;  ///< f(ym, ydm) [m], subtracted in timing_step_learning only
 };
 
@@ -81,7 +93,7 @@ struct StepCommand {
   double F_model = 0.0;    ///< [m] mirrored model F before learning and clamping (for logs)
   LipState at_exchange;    ///< predicted CoM state at the exchange, support frame
   CaptureStepCase status = CaptureStepCase::nominal;
-  bool clamped = false;    ///< step_size was limited to [min_step_size, max_step_size]
+  bool clamped = false;  ///< step_size was limited to [min_step_size, max_step_size]
 };
 
 /// (T, F) = B(y, ydot) - (0, f) for the selected mode. Pure function of its inputs.

@@ -82,8 +82,8 @@ TEST(CaptureStepController, TimingReachesDeltaAndStepReachesAlpha) {
 
 TEST(CaptureStepController, MirrorSymmetry) {
   const CaptureStepParams p = params();
-  for (const BalanceMode mode : {BalanceMode::open_loop, BalanceMode::timing, BalanceMode::timing_step,
-                                 BalanceMode::timing_step_learning}) {
+  for (const BalanceMode mode : {BalanceMode::open_loop, BalanceMode::timing,
+                                 BalanceMode::timing_step, BalanceMode::timing_step_learning}) {
     for (double y = -0.05; y < 0.2; y += 0.013) {
       for (double yd = -0.7; yd <= 0.7; yd += 0.07) {
         const StepCommand a = eval(p, mode, y, yd, 1, 0.01, 0.1);
@@ -193,8 +193,8 @@ TEST(CaptureStepController, CaptureStepRecoversInOneStepOnIdealPlant) {
           plant.s.ydot += plant.support_sign * push;  // > 0: away from the support foot
           pushed = true;
         }
-        const StepCommand c =
-            compute_capture_step(p, mode, {plant.s.y, plant.s.ydot, plant.support_sign, t_in_step, 0});
+        const StepCommand c = compute_capture_step(
+            p, mode, {plant.s.y, plant.s.ydot, plant.support_sign, t_in_step, 0});
         if (c.status == CaptureStepCase::crossing) {
           // Timing alone keeps the nominal step: after a strong outward push the CoM then crosses
           // the next support foot (a point foot cannot stop it). The model step never does.

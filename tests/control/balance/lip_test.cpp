@@ -96,7 +96,7 @@ TEST(Lip, TimeToApexAndApexLocation) {
   const LipState at_apex = rk4(s0, kOmega, ta);
   EXPECT_NEAR(at_apex.ydot, 0.0, 1e-9);
   EXPECT_NEAR(at_apex.y, lip_apex_location(s0, kOmega), 1e-9);
-  EXPECT_LT(lip_time_to_apex(LipState{0.09, 0.3}, kOmega), 0.0);  // apex in the past
+  EXPECT_LT(lip_time_to_apex(LipState{0.09, 0.3}, kOmega), 0.0);            // apex in the past
   EXPECT_TRUE(std::isnan(lip_time_to_apex(LipState{0.02, -0.5}, kOmega)));  // crosses
   EXPECT_TRUE(std::isnan(lip_apex_location(LipState{0.02, -0.5}, kOmega)));
   EXPECT_NEAR(lip_apex_location(LipState{-0.09, 0.3}, kOmega),
