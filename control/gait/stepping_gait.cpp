@@ -1,0 +1,101 @@
+#include "control/gait/stepping_gait.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace capstep::control {
+
+std::string validate(const SteppingGaitParams& p) {
+  std::ostringstream err;
+  if (!(p.hip_width > 0.0)) err << "hip_width must be > 0; ";
+  if (!(p.leg_height > 0.0)) err << "leg_height must be > 0; ";
+  if (!(p.step_height >= 0.0 && p.step_height < p.leg_height)) {
+    err << "step_height must be in [0, leg_height); ";
+  }
+  if (!(p.sway_amplitude >= 0.0 && p.sway_amplitude < p.hip_width)) {
+    err << "sway_amplitude must be in [0, hip_width); ";
+  }
+  if (!(p.min_step_time > 0.0)) err << "min_step_time must be > 0; ";
+  if (!(p.touchdown_hysteresis >= 0.0)) err << "touchdown_hysteresis must be >= 0; ";
+  if (!(p.early_touchdown_phase > 0.0 && p.early_touchdown_phase <= 1.0)) {
+    err << "early_touchdown_phase must be in (0, 1]; ";
+  }
+  return err.str();
+}
+
+SteppingGait::SteppingGait(const SteppingGaitParams& params) : params_(params) {
+  const std::string err = validate(params);
+  if (!err.empty()) throw std::invalid_argument("stepping gait: " + err);
+  reset(1);
+}
+
+void SteppingGait::reset(int support_sign) noexcept {
+  support_sign_ = support_sign >= 0 ? 1 : -1;
+  const double l = support_sign_;
+  phase_ = 0.0;
+  time_in_step_ = 0.0;
+  y_support0_ = -l * 0.5 * params_.hip_width;
+  offset0_ = l * params_.hip_width;
+  step_size_ = offset0_;
+  write_feet();
+}
+
+void SteppingGait::exchange() noexcept {
+  // The swing foot becomes the support foot where it stands now.
+  const double new_support = y_swing_;
+  const double old_support = y_support_;
+  support_sign_ = -support_sign_;
+  phase_ = 0.0;
+  time_in_step_ = 0.0;
+  y_support0_ = new_support;
+  offset0_ = old_support - new_support;
+}
+
+bool SteppingGait::update(double dt, const GaitCommand& cmd, double swing_sole_height) noexcept {
+  if (!(dt > 0.0) || !std::isfinite(dt)) dt = 0.0;
+  if (std::isfinite(cmd.step_size)) step_size_ = cmd.step_size;
+  const double t = std::isfinite(cmd.T) ? std::max(cmd.T, 0.0) : 1.0;
+  const double max_rate = 1.0 / params_.min_step_time;
+  double rate = t > dt ? (1.0 - phase_) / t : (dt > 0.0 ? (1.0 - phase_) / dt : 0.0);
+  rate = std::min(rate, max_rate);
+  phase_ = std::min(phase_ + rate * dt, 1.0);
+  time_in_step_ += dt;
+
+  const bool touched = std::isfinite(swing_sole_height) &&
+                       swing_sole_height < -params_.touchdown_hysteresis &&
+                       phase_ >= params_.early_touchdown_phase;
+  bool exchanged = false;
+  if (phase_ >= 1.0) {
+    write_feet();  // land the swing foot on the target before it takes the load
+    exchange();
+    exchanged = true;
+  } else if (touched) {
+    exchange();  // the foot met the ground early: it becomes the support where it is (last cycle)
+    exchanged = true;
+  }
+  write_feet();
+  return exchanged;
+}
+
+void SteppingGait::write_feet() noexcept {
+  const double l = support_sign_;
+  const double s = phase_;
+  const double b = 0.5 * (1.0 - std::cos(M_PI * s));
+  const double bump = std::sin(M_PI * s);
+  y_support_ = y_support0_ + (-l * 0.5 * params_.hip_width - y_support0_) * b +
+               l * params_.sway_amplitude * bump;
+  y_swing_ = y_support_ + offset0_ + (step_size_ - offset0_) * b;
+  z_swing_ = -params_.leg_height + params_.step_height * bump;
+
+  const double half = 0.5 * params_.hip_width;  // hip frames at y = +half (left), -half (right)
+  FootTarget& support = feet_[static_cast<std::size_t>(support_leg())];
+  FootTarget& swing =
+      feet_[static_cast<std::size_t>(support_sign_ > 0 ? GaitLeg::left : GaitLeg::right)];
+  const double support_hip_y = support_sign_ > 0 ? -half : half;
+  support.p_hip_sole = {0.0, y_support_ - support_hip_y, -params_.leg_height};
+  swing.p_hip_sole = {0.0, y_swing_ + support_hip_y, z_swing_};
+}
+
+}  // namespace capstep::control

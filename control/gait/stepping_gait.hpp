@@ -1,0 +1,89 @@
+#pragma once
+/// Stepping on the spot: a phase oscillator in the spirit of Missura & Behnke's open-loop walk
+/// (NimbRo DynamicGait) whose step time T and lateral step size are set by the capture-step
+/// controller every cycle.
+///
+/// One step is one unit of phase s in [0, 1); at s = 1 the swing foot touches down and the support
+/// exchanges (the gait's support sign l flips, s restarts at 0). The phase rate is
+///   ds/dt = (1 - s) / T,  limited to 1 / min_step_time,
+/// so the touchdown lands T seconds from now (a T shorter than one cycle finishes the step this
+/// cycle; a long T, e.g. while the CoM crosses the support foot, slows the swing down).
+/// Within a step, with b(s) = (1 - cos(pi s)) / 2 and lateral positions in the trunk frame:
+///   support foot   y_s(s) = y_s0 + (-l w/2 - y_s0) b(s) + l A sin(pi s)    (trunk sways over it)
+///   swing foot     y_w(s) = y_s(s) + S0 + (S - S0) b(s),   z_w = -h + H sin(pi s)
+///   support foot   z_s    = -h                              (the support leg is never shortened)
+/// w hip width, A sway amplitude, H step height, h leg height, S0 the swing foot's offset from the
+/// support foot at lift-off, S the commanded step size. Both feet stay flat and straight ahead.
+/// The sway shifts the trunk, and with it the CoM, over the stance foot: stepping in place without
+/// that lateral weight shift is marginal (the CoM sits at the inner edge of the stance foot).
+/// update() is noexcept and allocation-free.
+#include <array>
+#include <string>
+
+#include "control/gait/leg_ik.hpp"
+
+namespace capstep::control {
+
+/// config/balance.yaml, section `gait`.
+struct SteppingGaitParams {
+  double hip_width = 0.11;        ///< [m] lateral distance between the hip frames
+  double leg_height = 0.50;       ///< [m] hip-to-sole height while stepping (knees slightly bent)
+  double step_height = 0.035;     ///< [m] swing foot lift at mid-step
+  double sway_amplitude = 0.015;  ///< [m] lateral trunk shift toward the stance foot at mid-step
+  double min_step_time = 0.15;    ///< [s] fastest step the legs can swing (phase-rate limit)
+  double touchdown_hysteresis = 0.005;  ///< [m] early touchdown: swing sole this far below support
+  double early_touchdown_phase = 0.6;   ///< phase after which a measured touchdown ends the step
+};
+
+/// Empty if usable, else a message naming the field.
+std::string validate(const SteppingGaitParams& p);
+
+/// What the controller sets each cycle.
+struct GaitCommand {
+  double T = 0.3;           ///< [s] time until the support exchange
+  double step_size = 0.11;  ///< [m] signed lateral position of the swing foot's touchdown relative
+                            ///< to the support foot, support frame (+y left)
+};
+
+class SteppingGait {
+ public:
+  explicit SteppingGait(const SteppingGaitParams& params);
+
+  /// Standing on both feet under the hips, about to lift the foot opposite to `support_sign`.
+  void reset(int support_sign) noexcept;
+
+  /// Advances by dt [s] under `cmd`. `swing_sole_height` is the measured height of the swing sole
+  /// above the support sole [m] (NaN when not measured): below -touchdown_hysteresis after
+  /// early_touchdown_phase it ends the step early (the foot met the ground); the foot then becomes
+  /// the support where it was last commanded (no lateral jump; its leg extends to leg_height over
+  /// the next cycle). Returns true if the support exchanged this cycle.
+  bool update(double dt, const GaitCommand& cmd, double swing_sole_height) noexcept;
+
+  /// Sole target of a leg in its hip frame.
+  const FootTarget& foot(GaitLeg leg) const noexcept {
+    return feet_[static_cast<std::size_t>(leg)];
+  }
+  int support_sign() const noexcept { return support_sign_; }  ///< +1 right, -1 left support
+  GaitLeg support_leg() const noexcept {
+    return support_sign_ > 0 ? GaitLeg::right : GaitLeg::left;
+  }
+  double phase() const noexcept { return phase_; }  ///< s in [0, 1)
+  double time_in_step() const noexcept { return time_in_step_; }
+  const SteppingGaitParams& params() const noexcept { return params_; }
+
+ private:
+  void exchange() noexcept;
+  void write_feet() noexcept;
+
+  SteppingGaitParams params_;
+  int support_sign_ = 1;
+  double phase_ = 0.0;
+  double time_in_step_ = 0.0;
+  double y_support0_ = 0.0;  // support foot lateral position in the trunk frame at step start
+  double offset0_ = 0.0;     // swing foot minus support foot at step start
+  double step_size_ = 0.0;   // latest commanded step size
+  double y_support_ = 0.0, y_swing_ = 0.0, z_swing_ = 0.0;
+  std::array<FootTarget, 2> feet_{};
+};
+
+}  // namespace capstep::control

@@ -1,0 +1,161 @@
+#include "control/gait/stepping_gait.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "tests/control/balance/allocation_probe.hpp"
+
+namespace capstep::control {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+SteppingGaitParams params() { return SteppingGaitParams{}; }
+
+// Lateral sole position in the trunk frame (hip frames at +-w/2).
+double y_in_trunk(const SteppingGait& g, GaitLeg leg) {
+  const double half = 0.5 * g.params().hip_width;
+  return g.foot(leg).p_hip_sole[1] + (leg == GaitLeg::left ? half : -half);
+}
+GaitLeg swing_leg(const SteppingGait& g) {
+  return g.support_leg() == GaitLeg::left ? GaitLeg::right : GaitLeg::left;
+}
+
+static_assert(noexcept(std::declval<SteppingGait&>().update(0.0, GaitCommand{}, 0.0)));
+
+TEST(SteppingGait, StartsStandingUnderTheHips) {
+  SteppingGait g(params());
+  EXPECT_EQ(g.support_sign(), 1);
+  for (const GaitLeg leg : {GaitLeg::left, GaitLeg::right}) {
+    EXPECT_NEAR(g.foot(leg).p_hip_sole[1], 0.0, 1e-15);
+    EXPECT_NEAR(g.foot(leg).p_hip_sole[2], -g.params().leg_height, 1e-15);
+  }
+}
+
+TEST(SteppingGait, RejectsBadParameters) {
+  SteppingGaitParams p = params();
+  p.min_step_time = 0.0;
+  EXPECT_THROW(SteppingGait{p}, std::invalid_argument);
+}
+
+// The open-loop controller commands T = T_step - t: the exchange lands on T_step.
+TEST(SteppingGait, ExchangeLandsWhenTheCommandedTimeRunsOut) {
+  SteppingGait g(params());
+  const double dt = 0.001, t_step = 0.35;
+  double t = 0.0;
+  int exchanges = 0;
+  for (int i = 0; i < 1100; ++i) {
+    const double remaining = t_step - g.time_in_step();
+    if (g.update(dt, {remaining, 0.11 * g.support_sign()}, kNaN)) {
+      ++exchanges;
+      EXPECT_NEAR(t + dt, exchanges * t_step, 1.5 * dt);
+    }
+    t += dt;
+  }
+  EXPECT_EQ(exchanges, 3);
+}
+
+TEST(SteppingGait, PhaseRateIsLimitedByTheFastestStep) {
+  SteppingGait g(params());
+  const double dt = 0.001;
+  int cycles = 1;
+  while (!g.update(dt, {0.0, 0.11}, kNaN)) ++cycles;  // "step now" from the start of the step
+  EXPECT_NEAR(cycles * dt, g.params().min_step_time, 1.5 * dt);
+  // Late in a step, T shorter than a cycle finishes the step this cycle.
+  // A constant T only approaches the touchdown (the controller's T shrinks as the CoM nears delta).
+  while (g.phase() < 0.996) ASSERT_FALSE(g.update(dt, {0.3, -0.11}, kNaN));
+  EXPECT_TRUE(g.update(dt, {0.0005, -0.11}, kNaN));
+}
+
+TEST(SteppingGait, TouchdownPutsTheFootAtTheCommandedStepAndFeetStayContinuous) {
+  SteppingGait g(params());
+  const double dt = 0.001;
+  const double sizes[] = {0.11, 0.16, 0.09, 0.2};
+  double prev_l = y_in_trunk(g, GaitLeg::left), prev_r = y_in_trunk(g, GaitLeg::right);
+  double prev_zl = g.foot(GaitLeg::left).p_hip_sole[2];
+  int k = 0;
+  while (k < 4) {
+    const double s = g.support_sign() * sizes[k];
+    const double support_before = y_in_trunk(g, g.support_leg());
+    const GaitLeg swing_before = swing_leg(g);
+    const bool ex = g.update(dt, {0.3 - g.time_in_step(), s}, kNaN);
+    if (ex) {
+      // The old swing foot is now the support foot, at the commanded offset from the old one.
+      EXPECT_EQ(g.support_leg(), swing_before);
+      const double old_support_now = y_in_trunk(g, swing_leg(g));
+      EXPECT_NEAR(y_in_trunk(g, g.support_leg()) - old_support_now, s, 1e-12);
+      (void)support_before;
+      ++k;
+    }
+    const double l = y_in_trunk(g, GaitLeg::left), r = y_in_trunk(g, GaitLeg::right);
+    EXPECT_LT(std::abs(l - prev_l), 0.003) << "left foot jumps";
+    EXPECT_LT(std::abs(r - prev_r), 0.003) << "right foot jumps";
+    EXPECT_LT(std::abs(g.foot(GaitLeg::left).p_hip_sole[2] - prev_zl), 0.002);
+    prev_l = l;
+    prev_r = r;
+    prev_zl = g.foot(GaitLeg::left).p_hip_sole[2];
+  }
+}
+
+TEST(SteppingGait, SupportLegStaysExtendedSwingLiftsAndTrunkSwaysOverTheStanceFoot) {
+  SteppingGait g(params());
+  const SteppingGaitParams& p = g.params();
+  const double dt = 0.001;
+  double max_lift = 0.0, max_sway = 0.0;
+  for (int i = 0; i < 2000; ++i) {
+    const int l = g.support_sign();
+    const double phase = g.phase();
+    EXPECT_DOUBLE_EQ(g.foot(g.support_leg()).p_hip_sole[2], -p.leg_height);
+    max_lift = std::max(max_lift, g.foot(swing_leg(g)).p_hip_sole[2] + p.leg_height);
+    // Support foot under the trunk's side -l w/2 at rest; the sway moves it toward the midline
+    // (the trunk, and the CoM, over the stance foot), most at mid-step.
+    const double shift = l * (y_in_trunk(g, g.support_leg()) + l * 0.5 * p.hip_width);
+    if (std::abs(phase - 0.5) < 0.01) max_sway = std::max(max_sway, shift);
+    g.update(dt, {0.3 - g.time_in_step(), l * 0.11}, kNaN);
+  }
+  EXPECT_NEAR(max_lift, p.step_height, 1e-4);
+  EXPECT_NEAR(max_sway, p.sway_amplitude, 1e-4);
+}
+
+TEST(SteppingGait, EarlyTouchdownEndsTheStepWithoutLateralJump) {
+  SteppingGait g(params());
+  const double dt = 0.001;
+  for (int i = 0; i < 100; ++i) g.update(dt, {0.3 - g.time_in_step(), 0.11}, -0.02);
+  EXPECT_EQ(g.support_sign(), 1) << "touchdown before early_touchdown_phase is ignored";
+  bool ex = false;
+  double y_swing = 0.0;
+  while (!ex) {
+    y_swing = y_in_trunk(g, GaitLeg::left);
+    ex = g.update(dt, {0.3 - g.time_in_step(), 0.11}, g.phase() > 0.7 ? -0.01 : kNaN);
+  }
+  EXPECT_EQ(g.support_sign(), -1);
+  EXPECT_LT(g.time_in_step(), 1e-12);
+  EXPECT_NEAR(y_in_trunk(g, GaitLeg::left), y_swing, 0.002);
+}
+
+TEST(SteppingGait, MirrorSymmetric) {
+  SteppingGait a(params()), b(params());
+  a.reset(1);
+  b.reset(-1);
+  for (int i = 0; i < 900; ++i) {
+    const double ta = 0.31 - a.time_in_step();
+    const double tb = 0.31 - b.time_in_step();
+    a.update(0.001, {ta, a.support_sign() * 0.13}, kNaN);
+    b.update(0.001, {tb, b.support_sign() * 0.13}, kNaN);
+    ASSERT_EQ(a.support_sign(), -b.support_sign());
+    EXPECT_DOUBLE_EQ(a.foot(GaitLeg::left).p_hip_sole[1], -b.foot(GaitLeg::right).p_hip_sole[1]);
+    EXPECT_DOUBLE_EQ(a.foot(GaitLeg::left).p_hip_sole[2], b.foot(GaitLeg::right).p_hip_sole[2]);
+  }
+}
+
+TEST(SteppingGait, UpdateDoesNotAllocate) {
+  SteppingGait g(params());
+  test::AllocationScope scope;
+  for (int i = 0; i < 5000; ++i)
+    g.update(0.001, {0.3 - g.time_in_step(), 0.12 * g.support_sign()}, kNaN);
+  EXPECT_EQ(scope.allocations(), 0u);
+}
+
+}  // namespace
+}  // namespace capstep::control
