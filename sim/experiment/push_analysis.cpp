@@ -1,0 +1,200 @@
+#include "sim/experiment/push_analysis.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <random>
+#include <set>
+
+namespace capstep::sim {
+
+std::array<double, 2> wilson_interval(int k, int n, double z) {
+  if (n <= 0) return {0.0, 1.0};
+  const double p = static_cast<double>(k) / n, z2 = z * z, nn = n;
+  const double centre = (p + z2 / (2 * nn)) / (1 + z2 / nn);
+  const double half = z * std::sqrt(p * (1 - p) / nn + z2 / (4 * nn * nn)) / (1 + z2 / nn);
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+std::vector<FallBin> fall_probability(const std::vector<PushRecord>& records, double bin_n_s,
+                                      double max_n_s) {
+  const int bins = static_cast<int>(std::ceil(max_n_s / bin_n_s - 1e-9));
+  std::vector<FallBin> out(static_cast<std::size_t>(std::max(bins, 0)));
+  for (int b = 0; b < bins; ++b) {
+    out[b].impulse_lo_n_s = b * bin_n_s;
+    out[b].impulse_hi_n_s = (b + 1) * bin_n_s;
+  }
+  for (const auto& r : records) {
+    const int b = std::min(bins - 1, static_cast<int>(std::abs(r.impulse_n_s) / bin_n_s));
+    if (b < 0) continue;
+    ++out[b].pushes;
+    if (r.fell) ++out[b].falls;
+  }
+  for (auto& bin : out) {
+    bin.probability = bin.pushes ? static_cast<double>(bin.falls) / bin.pushes : 0.0;
+    const auto ci = wilson_interval(bin.falls, bin.pushes);
+    bin.ci_lo = ci[0];
+    bin.ci_hi = ci[1];
+  }
+  return out;
+}
+
+double minimal_fall_impulse(const std::vector<PushRecord>& records) {
+  double best = std::numeric_limits<double>::quiet_NaN();
+  for (const auto& r : records)
+    if (r.fell && !(std::abs(r.impulse_n_s) >= best)) best = std::abs(r.impulse_n_s);
+  return best;
+}
+
+void accumulate_fall_heat_map(const std::vector<PushRecord>& records, PhaseGrid& grid) {
+  grid.counts.assign(static_cast<std::size_t>(grid.ny) * grid.nydot, 0);
+  const double dy = (grid.y_max_m - grid.y_min_m) / grid.ny;
+  const double dv = (grid.ydot_max_m_s - grid.ydot_min_m_s) / grid.nydot;
+  std::vector<char> touched(grid.counts.size());
+  for (const auto& r : records) {
+    if (!r.fell) continue;
+    std::fill(touched.begin(), touched.end(), 0);
+    for (const auto& s : r.trajectory) {
+      const int iy = static_cast<int>(std::floor((s.y_m - grid.y_min_m) / dy));
+      const int iv = static_cast<int>(std::floor((s.ydot_m_s - grid.ydot_min_m_s) / dv));
+      if (iy < 0 || iy >= grid.ny || iv < 0 || iv >= grid.nydot) continue;
+      touched[static_cast<std::size_t>(iv) * grid.ny + iy] = 1;
+    }
+    for (std::size_t i = 0; i < touched.size(); ++i) grid.counts[i] += touched[i];
+  }
+}
+
+namespace {
+double quantile_sorted(const std::vector<double>& v, double q) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  const double pos = q * (v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const auto hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - lo) * (v[hi] - v[lo]);
+}
+}  // namespace
+
+Distribution describe(std::vector<double> values) {
+  Distribution d;
+  d.n = static_cast<int>(values.size());
+  if (values.empty()) {
+    d.mean = d.min = d.q1 = d.median = d.q3 = d.max = std::numeric_limits<double>::quiet_NaN();
+    return d;
+  }
+  std::sort(values.begin(), values.end());
+  double sum = 0.0;
+  for (double v : values) sum += v;
+  d.mean = sum / values.size();
+  d.min = values.front();
+  d.max = values.back();
+  d.q1 = quantile_sorted(values, 0.25);
+  d.median = quantile_sorted(values, 0.5);
+  d.q3 = quantile_sorted(values, 0.75);
+  return d;
+}
+
+std::vector<Distribution> energy_after_impact(const std::vector<PushRecord>& records,
+                                              std::size_t samples) {
+  std::vector<Distribution> out(samples);
+  std::vector<double> column;
+  for (std::size_t i = 0; i < samples; ++i) {
+    column.clear();
+    for (const auto& r : records)
+      if (!r.fell && i < r.excess_energy_series.size()) column.push_back(r.excess_energy_series[i]);
+    out[i] = describe(column);
+  }
+  return out;
+}
+
+std::vector<Distribution> energy_per_step(const std::vector<PushRecord>& records,
+                                          std::size_t steps) {
+  std::vector<Distribution> out(steps);
+  std::vector<double> column;
+  for (std::size_t s = 0; s < steps; ++s) {
+    column.clear();
+    for (const auto& r : records)
+      if (!r.fell && s < r.step_excess_energy.size()) column.push_back(r.step_excess_energy[s]);
+    out[s] = describe(column);
+  }
+  return out;
+}
+
+StepEfficiency step_efficiency(const std::vector<PushRecord>& records, std::size_t step,
+                               std::uint64_t seed, int resamples) {
+  StepEfficiency eff;
+  if (step == 0) return eff;
+  std::vector<double> before, after, ratios;
+  for (const auto& r : records) {
+    if (r.fell || r.step_excess_energy.size() <= step) continue;
+    const double e0 = r.step_excess_energy[step - 1], e1 = r.step_excess_energy[step];
+    if (!std::isfinite(e0) || !std::isfinite(e1)) continue;
+    before.push_back(e0);
+    after.push_back(e1);
+    if (e0 > 0.0) ratios.push_back(1.0 - e1 / e0);
+  }
+  eff.pushes = static_cast<int>(before.size());
+  const auto ratio_of_means = [](const std::vector<double>& b, const std::vector<double>& a) {
+    double sb = 0.0, sa = 0.0;
+    for (double v : b) sb += v;
+    for (double v : a) sa += v;
+    return sb > 0.0 ? 1.0 - sa / sb : std::numeric_limits<double>::quiet_NaN();
+  };
+  if (before.empty()) {
+    eff.mean = eff.ci_lo = eff.ci_hi = eff.median_per_push =
+        std::numeric_limits<double>::quiet_NaN();
+    return eff;
+  }
+  eff.mean = ratio_of_means(before, after);
+  eff.median_per_push = describe(ratios).median;
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<std::size_t> pick(0, before.size() - 1);
+  std::vector<double> boot, b(before.size()), a(before.size());
+  boot.reserve(static_cast<std::size_t>(resamples));
+  for (int k = 0; k < resamples; ++k) {
+    for (std::size_t i = 0; i < before.size(); ++i) {
+      const std::size_t j = pick(rng);
+      b[i] = before[j];
+      a[i] = after[j];
+    }
+    const double v = ratio_of_means(b, a);
+    if (std::isfinite(v)) boot.push_back(v);
+  }
+  std::sort(boot.begin(), boot.end());
+  eff.ci_lo = quantile_sorted(boot, 0.025);
+  eff.ci_hi = quantile_sorted(boot, 0.975);
+  return eff;
+}
+
+std::vector<LearningPoint> learning_curve(const std::vector<PushRecord>& records, int window) {
+  std::vector<LearningPoint> out;
+  if (window <= 0 || records.empty()) return out;
+  int last = 0;
+  for (const auto& r : records) last = std::max(last, r.push);
+  for (int first = 0; first <= last; first += window) {
+    std::vector<PushRecord> slice;
+    int falls = 0;
+    for (const auto& r : records)
+      if (r.push >= first && r.push < first + window) {
+        slice.push_back(r);
+        falls += r.fell ? 1 : 0;
+      }
+    if (slice.empty()) continue;
+    LearningPoint p;
+    p.first_push = first;
+    p.last_push = first + window - 1;
+    p.efficiency = step_efficiency(slice, kCaptureStep, 7, 500);
+    p.fall_rate = static_cast<double>(falls) / slice.size();
+    out.push_back(std::move(p));
+  }
+  return out;
+}
+
+std::vector<PushRecord> select_controller(const std::vector<PushRecord>& records,
+                                          const std::string& controller) {
+  std::vector<PushRecord> out;
+  for (const auto& r : records)
+    if (r.controller == controller) out.push_back(r);
+  return out;
+}
+
+}  // namespace capstep::sim

@@ -1,0 +1,84 @@
+#pragma once
+/// The push experiment's figures, computed from push records (paper, "Experimental Results"):
+/// 1. probability to fall against impulse magnitude, with Wilson 95 % intervals;
+/// 2. the phase-space fall heat map: each falling trajectory, backtracked from the fall to the
+///    first frame of its push, adds one to every (y, ydot) cell it touched;
+/// 3. lateral excess orbital energy after the push, synchronised at the impact and per step;
+/// 4. the step efficiency of the capture step, 1 - e_capture / e_pushed, with a bootstrap 95 %
+///    interval, and its learning curve over the push index.
+/// Offline code: allocates freely, never runs in the loop.
+#include "sim/experiment/push_record.hpp"
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace capstep::sim {
+
+/// Fall counts in one |J| bin.
+struct FallBin {
+  double impulse_lo_n_s = 0.0, impulse_hi_n_s = 0.0;
+  int pushes = 0, falls = 0;
+  double probability = 0.0, ci_lo = 0.0, ci_hi = 0.0;  ///< Wilson score interval, 95 %
+};
+
+/// Wilson score interval for k successes in n trials at z (1.96 for 95 %).
+std::array<double, 2> wilson_interval(int k, int n, double z = 1.96);
+
+/// Fall probability in bins of |J| of width `bin_n_s` from 0 to `max_n_s`.
+std::vector<FallBin> fall_probability(const std::vector<PushRecord>& records, double bin_n_s,
+                                      double max_n_s);
+
+/// Smallest |J| that made the robot fall; NaN when nothing fell.
+double minimal_fall_impulse(const std::vector<PushRecord>& records);
+
+/// A regular grid over the mirrored lateral phase plane.
+struct PhaseGrid {
+  double y_min_m = -0.3, y_max_m = 0.3;
+  double ydot_min_m_s = -1.2, ydot_max_m_s = 1.2;
+  int ny = 60, nydot = 60;
+  std::vector<int> counts;  ///< ny * nydot, row-major in ydot (counts[iydot * ny + iy])
+};
+
+/// Adds every falling trajectory to `grid` (each cell at most once per trajectory).
+void accumulate_fall_heat_map(const std::vector<PushRecord>& records, PhaseGrid& grid);
+
+/// Mean and quartiles of a quantity across pushes.
+struct Distribution {
+  int n = 0;
+  double mean = 0.0, min = 0.0, q1 = 0.0, median = 0.0, q3 = 0.0, max = 0.0;
+};
+Distribution describe(std::vector<double> values);
+
+/// Excess energy after the impact, per time sample, over the pushes that did not fall.
+std::vector<Distribution> energy_after_impact(const std::vector<PushRecord>& records,
+                                              std::size_t samples);
+
+/// Excess energy per step index (kPrePushStep...), over the pushes that did not fall.
+std::vector<Distribution> energy_per_step(const std::vector<PushRecord>& records,
+                                          std::size_t steps);
+
+/// Step efficiency 1 - e_s / e_{s-1} of step `step` (kCaptureStep for the paper's figure).
+struct StepEfficiency {
+  int pushes = 0;             ///< non-falling pushes with both energies recorded
+  double mean = 0.0;          ///< 1 - mean(e_s) / mean(e_{s-1}) (ratio of means)
+  double ci_lo = 0.0, ci_hi = 0.0;  ///< bootstrap percentile interval, 95 %
+  double median_per_push = 0.0;     ///< median of the per-push ratios, for comparison
+};
+StepEfficiency step_efficiency(const std::vector<PushRecord>& records, std::size_t step,
+                               std::uint64_t seed = 1, int resamples = 2000);
+
+/// Capture-step efficiency over consecutive windows of `window` pushes (by push index).
+struct LearningPoint {
+  int first_push = 0, last_push = 0;
+  StepEfficiency efficiency;
+  double fall_rate = 0.0;
+};
+std::vector<LearningPoint> learning_curve(const std::vector<PushRecord>& records, int window);
+
+/// The records of one controller.
+std::vector<PushRecord> select_controller(const std::vector<PushRecord>& records,
+                                          const std::string& controller);
+
+}  // namespace capstep::sim

@@ -1,0 +1,147 @@
+#include "sim/experiment/push_analysis.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+namespace capstep::sim {
+namespace {
+
+PushRecord make(const std::string& controller, int push, double j, bool fell,
+                std::vector<double> steps = {}) {
+  PushRecord r;
+  r.controller = controller;
+  r.push = push;
+  r.impulse_n_s = j;
+  r.fell = fell;
+  r.step_excess_energy = std::move(steps);
+  return r;
+}
+
+TEST(PushAnalysis, WilsonIntervalMatchesPublishedValues) {
+  // Wilson (1927) / Newcombe (1998), table I: 0/10 -> [0, 0.2775]; 1/29 -> [0.0061, 0.1718].
+  auto a = wilson_interval(0, 10);
+  EXPECT_NEAR(a[0], 0.0, 1e-4);
+  EXPECT_NEAR(a[1], 0.2775, 1e-4);
+  auto b = wilson_interval(1, 29);
+  EXPECT_NEAR(b[0], 0.0061, 1e-4);
+  EXPECT_NEAR(b[1], 0.1718, 1e-4);
+}
+
+TEST(PushAnalysis, FallProbabilityBinsByMagnitudeOnBothSides) {
+  std::vector<PushRecord> rs{make("a", 0, 0.2, false), make("a", 1, -0.4, true),
+                             make("a", 2, 8.9, true), make("a", 3, -9.0, false)};
+  const auto bins = fall_probability(rs, 0.5, 9.0);
+  ASSERT_EQ(bins.size(), 18u);
+  EXPECT_EQ(bins[0].pushes, 2);
+  EXPECT_EQ(bins[0].falls, 1);
+  EXPECT_DOUBLE_EQ(bins[0].probability, 0.5);
+  EXPECT_EQ(bins[17].pushes, 2);  // 8.9 and the edge value 9.0 land in the last bin
+  EXPECT_EQ(bins[17].falls, 1);
+  EXPECT_DOUBLE_EQ(minimal_fall_impulse(rs), 0.4);
+  EXPECT_TRUE(std::isnan(minimal_fall_impulse({make("a", 0, 3, false)})));
+}
+
+TEST(PushAnalysis, HeatMapCountsEachCellOncePerFallingTrajectory) {
+  PushRecord fall = make("a", 0, 5, true);
+  fall.trajectory = {{0.0, 0.01, 0.01}, {0.01, 0.011, 0.012}, {0.02, 0.25, 1.0}};
+  PushRecord stand = make("a", 1, 5, false);
+  stand.trajectory = fall.trajectory;
+  PhaseGrid grid;
+  accumulate_fall_heat_map({fall, fall, stand}, grid);
+  int total = 0;
+  for (int c : grid.counts) total += c;
+  EXPECT_EQ(total, 4);  // two falling trajectories x two distinct cells; the survivor adds none
+  const double dy = (grid.y_max_m - grid.y_min_m) / grid.ny;
+  const double dv = (grid.ydot_max_m_s - grid.ydot_min_m_s) / grid.nydot;
+  const int iy = static_cast<int>(std::floor((0.01 - grid.y_min_m) / dy));
+  const int iv = static_cast<int>(std::floor((0.01 - grid.ydot_min_m_s) / dv));
+  EXPECT_EQ(grid.counts[iv * grid.ny + iy], 2);
+}
+
+TEST(PushAnalysis, StepEfficiencyIsOneMinusRatioOfMeans) {
+  std::vector<PushRecord> rs;
+  for (int i = 0; i < 50; ++i) rs.push_back(make("a", i, 4, false, {0.0, 2.0, 1.0, 0.5}));
+  rs.push_back(make("a", 50, 9, true, {0.0, 100.0, 100.0}));  // falls are excluded
+  const auto e = step_efficiency(rs, kCaptureStep);
+  EXPECT_EQ(e.pushes, 50);
+  EXPECT_NEAR(e.mean, 0.5, 1e-12);
+  EXPECT_NEAR(e.ci_lo, 0.5, 1e-12);
+  EXPECT_NEAR(e.ci_hi, 0.5, 1e-12);
+  EXPECT_NEAR(step_efficiency(rs, kCaptureStep + 1).mean, 0.5, 1e-12);
+}
+
+TEST(PushAnalysis, BootstrapIntervalBracketsTheEstimateAndShrinksWithData) {
+  std::vector<PushRecord> small, large;
+  for (int i = 0; i < 400; ++i) {
+    const double e0 = 1.0 + (i % 7), e1 = 0.3 * e0 + 0.2 * (i % 3);
+    (i < 40 ? small : large).push_back(make("a", i, 4, false, {0, e0, e1}));
+    if (i < 40) large.push_back(make("a", i, 4, false, {0, e0, e1}));
+  }
+  const auto s = step_efficiency(small, kCaptureStep), l = step_efficiency(large, kCaptureStep);
+  EXPECT_LE(s.ci_lo, s.mean);
+  EXPECT_GE(s.ci_hi, s.mean);
+  EXPECT_LT(l.ci_hi - l.ci_lo, s.ci_hi - s.ci_lo);
+}
+
+TEST(PushAnalysis, LearningCurveWindowsByPushIndex) {
+  std::vector<PushRecord> rs;
+  for (int i = 0; i < 100; ++i)
+    rs.push_back(make("a", i, 4, i % 10 == 0, {0, 1.0, i < 50 ? 0.8 : 0.2}));
+  const auto curve = learning_curve(rs, 50);
+  ASSERT_EQ(curve.size(), 2u);
+  EXPECT_NEAR(curve[0].efficiency.mean, 0.2, 1e-12);
+  EXPECT_NEAR(curve[1].efficiency.mean, 0.8, 1e-12);
+  EXPECT_NEAR(curve[0].fall_rate, 0.1, 1e-12);
+}
+
+TEST(PushRecords, RoundTripThroughCsv) {
+  const auto dir = std::filesystem::temp_directory_path() / "capstep_push_records_test";
+  std::filesystem::remove_all(dir);
+  PushRecord r = make("timing", 3, -4.25, true, {0.1, 0.2, 0.3});
+  r.run = 2;
+  r.gait_phase = 0.375;
+  r.time_to_fall_s = 1.5;
+  r.excess_energy_series = {1, 2, 3};
+  r.trajectory = {{0, 0.1, -0.2}, {0.01, 0.11, -0.19}};
+  write_push_records(dir, {r, make("open_loop", 0, 1.0, false)});
+  const auto back = read_push_records(dir);
+  ASSERT_EQ(back.size(), 2u);
+  EXPECT_EQ(back[0].controller, "timing");
+  EXPECT_EQ(back[0].run, 2);
+  EXPECT_DOUBLE_EQ(back[0].impulse_n_s, -4.25);
+  EXPECT_TRUE(back[0].fell);
+  EXPECT_EQ(back[0].step_excess_energy, r.step_excess_energy);
+  EXPECT_EQ(back[0].excess_energy_series, r.excess_energy_series);
+  ASSERT_EQ(back[0].trajectory.size(), 2u);
+  EXPECT_DOUBLE_EQ(back[0].trajectory[1].ydot_m_s, -0.19);
+  EXPECT_FALSE(back[1].fell);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(PushRecords, MalformedShardNamesFileAndLine) {
+  const auto dir = std::filesystem::temp_directory_path() / "capstep_push_records_bad";
+  std::filesystem::remove_all(dir);
+  write_push_records(dir, {make("timing", 0, 1.0, false)});
+  {
+    std::ofstream out(dir / "pushes.csv", std::ios::app);
+    out << "timing,0,1,abc,0,0,0,0.01\n";
+  }
+  try {
+    read_push_records(dir);
+    FAIL() << "expected an error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("pushes.csv:3: 'abc' is not a number"), std::string::npos)
+        << e.what();
+  }
+  std::filesystem::remove(dir / "steps.csv");
+  std::ofstream(dir / "pushes.csv") << "controller,run,push,impulse_n_s,gait_phase,fell,"
+                                       "time_to_fall_s,energy_dt_s\n";
+  EXPECT_THROW(read_push_records(dir), std::runtime_error);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace capstep::sim
