@@ -2,6 +2,7 @@
 // (rt/latency_probe.hpp), optionally side by side with cyclictest in alternating slices.
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -35,7 +36,7 @@ struct LatencyArgs {
   std::string out = "latency-out";
   std::string json;
   bool vs_cyclictest = false;
-  int slices = 10;
+  int slices = 0;  // 0: auto, one slice per ~0.5 s per side (at least 10)
   bool no_mlock = false;
 };
 
@@ -70,7 +71,7 @@ void run_latency(const LatencyArgs& a) {
   }
   if (period_ns <= 0) usage_error("--period must be positive (got '" + a.period + "'), e.g. 1ms");
   if (duration_ns < period_ns) usage_error("--duration must be at least one --period");
-  if (a.slices < 1) usage_error("--slices must be at least 1");
+  if (a.slices < 0) usage_error("--slices must be at least 1 (or 0 for automatic)");
   if (a.vs_cyclictest && period_ns % rt::kNsPerUs != 0)
     usage_error("--vs-cyclictest needs a whole number of microseconds as --period (cyclictest -i)");
 
@@ -94,7 +95,14 @@ void run_latency(const LatencyArgs& a) {
   dma.acquire();
 
   const auto total_cycles = static_cast<std::uint64_t>(duration_ns / period_ns);
-  const int slices = a.vs_cyclictest ? a.slices : 1;
+  // Short slices interleave the two sides finely, so bursts of machine noise (seconds long on a
+  // shared host) hit both alike; each slice still holds hundreds of cycles.
+  int slices = 1;
+  if (a.vs_cyclictest) {
+    const auto by_time = static_cast<int>(std::min<std::int64_t>(duration_ns / (500 * rt::kNsPerMs), 120));
+    slices = a.slices > 0 ? a.slices : std::max(10, by_time);
+    slices = static_cast<int>(std::min<std::uint64_t>(static_cast<std::uint64_t>(slices), total_cycles));
+  }
   std::printf("capstep latency: period %s, %s per side%s, priority %d (%s), cpu %s, %d slice%s%s\n",
               rt::format_duration(period_ns).c_str(), rt::format_duration(duration_ns).c_str(),
               a.vs_cyclictest ? " (capstep and cyclictest alternating)" : "", a.priority,
@@ -205,7 +213,8 @@ const CommandRegistration kLatency{[](CLI::App& app) {
   cmd->add_option("--json", args->json, "Write a JSON summary to this file");
   cmd->add_flag("--vs-cyclictest", args->vs_cyclictest,
                 "Also run Debian's cyclictest with the same settings, in alternating slices");
-  cmd->add_option("--slices", args->slices, "Slices per side with --vs-cyclictest")
+  cmd->add_option("--slices", args->slices,
+                  "Slices per side with --vs-cyclictest (0 = one per ~0.5 s, at least 10)")
       ->capture_default_str();
   cmd->add_flag("--no-mlock", args->no_mlock, "Do not lock memory (mlockall, cyclictest -m)");
   cmd->callback([args] { run_latency(*args); });
