@@ -21,6 +21,12 @@ void validate_loop_options(const LoopOptions& options) {
     throw std::invalid_argument("histogram range must be at least 1 us");
   }
   validate_realtime_options(options.realtime);
+  if (options.thread_stack_bytes < options.realtime.prefault_stack_bytes + 64U * 1024U) {
+    throw std::invalid_argument("thread stack (" + std::to_string(options.thread_stack_bytes) +
+                                " bytes) must exceed the stack pre-fault (" +
+                                std::to_string(options.realtime.prefault_stack_bytes) +
+                                " bytes) by at least 64 KiB");
+  }
 }
 
 namespace {
@@ -104,9 +110,7 @@ void PeriodicLoop::start_thread(std::function<void()> main) {
   thread_main_ = std::move(main);
   pthread_attr_t attr;
   pthread_attr_init(&attr);
-  // Room for the pre-fault plus the body's own frames.
-  const std::size_t stack = options_.realtime.prefault_stack_bytes + 8U * 1024U * 1024U;
-  pthread_attr_setstacksize(&attr, stack);
+  pthread_attr_setstacksize(&attr, options_.thread_stack_bytes);
   const int rc = pthread_create(&thread_, &attr, &PeriodicLoop::thread_entry, this);
   pthread_attr_destroy(&attr);
   if (rc != 0) throw std::system_error(rc, std::generic_category(), "pthread_create (loop thread)");

@@ -37,6 +37,10 @@ struct LoopOptions {
   std::uint64_t warmup_cycles = 1;      ///< allocations are counted from this cycle's wake-up on
   std::int64_t histogram_range_us = 1000;  ///< 1 us bins up to this; beyond: exact outliers
   std::size_t outlier_capacity = 1024;
+  /// Stack of the thread start() creates; must exceed realtime.prefault_stack_bytes by 64 KiB.
+  /// Kept small because with mlockall(MCL_FUTURE) the whole stack is locked and counts against
+  /// RLIMIT_MEMLOCK.
+  std::size_t thread_stack_bytes = 2U * 1024U * 1024U;
   bool stop_on_signal = true;   ///< also stop when rt::stop_signal_received()
   bool print_warnings = true;   ///< print the missing-rights warning (once per process)
 };

@@ -51,6 +51,9 @@ TEST(RtPeriodicLoop, RejectsBadOptionsWithClearMessages) {
   o.realtime.priority = 99;
   o.realtime.cpu = 0;
   EXPECT_EQ(error_of(o), "");
+  o = quick(1);
+  o.realtime.prefault_stack_bytes = 4U * 1024U * 1024U;  // larger than the 2 MiB thread stack
+  EXPECT_NE(error_of(o).find("must exceed the stack pre-fault"), std::string::npos) << error_of(o);
   LoopOptions bad = quick(1);
   bad.period_ns = -5;
   EXPECT_THROW(PeriodicLoop{bad}, std::invalid_argument);
