@@ -92,6 +92,15 @@ void validate_realtime_options(const RealtimeOptions& options) {
   }
 }
 
+int first_allowed_cpu() noexcept {
+  cpu_set_t allowed;
+  CPU_ZERO(&allowed);
+  if (sched_getaffinity(0, sizeof(allowed), &allowed) != 0) return 0;
+  for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu)
+    if (CPU_ISSET(cpu, &allowed)) return cpu;
+  return 0;
+}
+
 bool CpuDmaLatencyRequest::acquire() noexcept {
   if (fd_ >= 0) return true;
   const int fd = open("/dev/cpu_dma_latency", O_WRONLY | O_CLOEXEC);

@@ -35,6 +35,10 @@ struct RealtimeOptions {
 /// process's affinity mask, an absurd stack pre-fault.
 void validate_realtime_options(const RealtimeOptions& options);
 
+/// The lowest-numbered CPU in this process's affinity mask (0 if the mask cannot be read).
+/// cyclictest 2.x pins its first measurement thread there when no -a is given.
+int first_allowed_cpu() noexcept;
+
 /// Rights that were needed and refused.
 enum MissingRight : unsigned {
   kMissingRtPrio = 1U << 0,      ///< SCHED_FIFO refused: CAP_SYS_NICE / RLIMIT_RTPRIO

@@ -75,9 +75,18 @@ void run_latency(const LatencyArgs& a) {
   if (a.vs_cyclictest && period_ns % rt::kNsPerUs != 0)
     usage_error("--vs-cyclictest needs a whole number of microseconds as --period (cyclictest -i)");
 
+  // cyclictest 2.x pins its thread to the first allowed CPU even without -a, and wake-up
+  // latency differs per CPU (device interrupts are not spread evenly). Without --cpu the
+  // comparison therefore pins both sides to that CPU, explicitly, so they run alike.
+  int cpu = a.cpu;
+  std::string cpu_note;
+  if (a.vs_cyclictest && cpu < 0) {
+    cpu = rt::first_allowed_cpu();
+    cpu_note = " (cyclictest's default placement; both sides pinned there)";
+  }
   rt::LatencyProbeOptions probe_options;
   probe_options.period_ns = period_ns;
-  probe_options.realtime = rt::RealtimeOptions::full(a.priority, a.cpu);
+  probe_options.realtime = rt::RealtimeOptions::full(a.priority, cpu);
   probe_options.realtime.lock_memory = !a.no_mlock;
   probe_options.histogram_range_us = a.histogram_range_us;
   std::unique_ptr<rt::LatencyProbe> probe;
@@ -103,11 +112,12 @@ void run_latency(const LatencyArgs& a) {
     slices = a.slices > 0 ? a.slices : std::max(10, by_time);
     slices = static_cast<int>(std::min<std::uint64_t>(static_cast<std::uint64_t>(slices), total_cycles));
   }
-  std::printf("capstep latency: period %s, %s per side%s, priority %d (%s), cpu %s, %d slice%s%s\n",
+  std::printf("capstep latency: period %s, %s per side%s, priority %d (%s), cpu %s%s, %d slice%s%s\n",
               rt::format_duration(period_ns).c_str(), rt::format_duration(duration_ns).c_str(),
               a.vs_cyclictest ? " (capstep and cyclictest alternating)" : "", a.priority,
               a.priority > 0 ? "SCHED_FIFO" : "SCHED_OTHER",
-              a.cpu >= 0 ? std::to_string(a.cpu).c_str() : "any", slices, slices > 1 ? "s each" : "",
+              cpu >= 0 ? std::to_string(cpu).c_str() : "any", cpu_note.c_str(), slices,
+              slices > 1 ? "s each" : "",
               load.empty() ? "" : (", load " + a.load).c_str());
   std::fflush(stdout);
 
@@ -118,7 +128,7 @@ void run_latency(const LatencyArgs& a) {
   rt::CyclictestOptions ct;
   ct.period_us = period_ns / rt::kNsPerUs;
   ct.priority = a.priority;
-  ct.cpu = a.cpu;
+  ct.cpu = cpu;
   ct.histogram_range_us = a.histogram_range_us;
   ct.lock_memory = !a.no_mlock;
 
@@ -170,7 +180,7 @@ void run_latency(const LatencyArgs& a) {
     std::string header = "\"period_us\": " + std::to_string(static_cast<double>(period_ns) / 1e3) +
                          ", \"duration_s\": " + std::to_string(static_cast<double>(duration_ns) / 1e9) +
                          ", \"priority\": " + std::to_string(a.priority) +
-                         ", \"cpu\": " + std::to_string(a.cpu) +
+                         ", \"cpu\": " + std::to_string(cpu) +
                          ", \"slices\": " + std::to_string(slices) +
                          ", \"histogram_range_us\": " + std::to_string(a.histogram_range_us) +
                          ", \"load\": \"" + a.load + "\",\n  " + realtime_json(r) +
