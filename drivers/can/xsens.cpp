@@ -134,9 +134,10 @@ bool XsensDecoder::on_frame(const Frame& f) noexcept {
       ++counters_.unknown_ids;
     return false;
   }
-  const bool have_marker = marker_time_seen_ || marker_counter_seen_;
-  if (!have_marker && (pending_.fields & bit)) {
-    start_group();  // no markers configured: a repeated field means the next sample began
+  if (pending_.fields & bit) {
+    // A repeated field means the next sample began without (or after a lost) marker: never
+    // mix two samples' fields into one.
+    start_group();
     scratch.fields = 0;
   }
   pending_ = scratch;

@@ -10,7 +10,8 @@
 ///
 /// Grouping: a sample starts at SampleTime or GroupCounter (whichever the device sends first);
 /// it is delivered once every required field has arrived, and dropped (counted incomplete) when
-/// the next sample starts first. Without either marker, a repeated field starts a new sample.
+/// the next sample starts first. A repeated field also starts a new sample (no markers
+/// configured, or a marker frame lost), so fields of two samples are never mixed.
 #include <array>
 #include <cstdint>
 
