@@ -161,7 +161,7 @@ TEST(StepLearner, OutOfRangeStatesAreCountedNotRecorded) {
 TEST(StepLearner, LoopFunctionsDoNotAllocate) {
   StepLearner l(StepLearnerParams{}, kAlpha);
   double sink = 0.0;
-  test::AllocationScope scope;
+  capstep::test::AllocationScope scope;
   for (int step = 0; step < 20; ++step) {
     for (int i = 0; i < 300; ++i) {
       const double t = i / 300.0;

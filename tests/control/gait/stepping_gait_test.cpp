@@ -151,7 +151,7 @@ TEST(SteppingGait, MirrorSymmetric) {
 
 TEST(SteppingGait, UpdateDoesNotAllocate) {
   SteppingGait g(params());
-  test::AllocationScope scope;
+  capstep::test::AllocationScope scope;
   for (int i = 0; i < 5000; ++i)
     g.update(0.001, {0.3 - g.time_in_step(), 0.12 * g.support_sign()}, kNaN);
   EXPECT_EQ(scope.allocations(), 0u);

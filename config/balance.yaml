@@ -1,0 +1,52 @@
+# capstep balance configuration: the lateral capture-step controller, the online step-size learner
+# and the stepping gait (control/balance, control/gait; loaded by control/balance/balance_config.cpp,
+# which rejects unknown or missing keys naming this file, the line and the key).
+# Maths and choices: docs/capture_steps.md.
+
+# Which of the paper's four controllers runs: open_loop | timing | timing_step | timing_step_learning
+mode: timing_step_learning
+# Steps taken open-loop after a (re)start, so the sway builds the lateral oscillation before the
+# feedback takes over (standing still, the CoM is at delta with no velocity: "step now" forever).
+startup_open_loop_steps: 2
+
+controller:
+  # LIP parameters of models/teensize.urdf. omega = sqrt(g/h) with h the CoM height above the sole
+  # in the stepping pose (~0.72 m with the knees at 40 deg). alpha (apex distance) and delta (support
+  # exchange location) are PROVISIONAL geometric estimates (delta = half the 0.16 m hip width, alpha
+  # from a 2 cm sway); `capstep identify` measures them on the simulated robot and rewrites them.
+  omega: 3.69              # 1/s
+  alpha: 0.06              # m
+  delta: 0.08              # m; nominal step = 2 tau = 2 acosh(delta/alpha)/omega = 0.43 s
+  open_loop_step_time: 0.43  # s, step duration of the open-loop gait (2.3 steps/s)
+  nominal_step_size: 0.16  # m, foot-to-foot lateral distance without step-size feedback (hip width)
+  crossing_wait_time: 0.43 # s, T while the CoM crosses over the support foot (2 tau, as Hebi's port)
+  max_step_time: 1.0       # s
+  min_step_size: 0.13      # m, feet are 0.12 m wide: closer would make them collide
+  max_step_size: 0.35      # m, reachable with the legs' 0.56 m thigh + shank
+
+learner:
+  # Grid over the mirrored lateral CoM state (support foot at y = 0, swing side y > 0).
+  # y: from 5 cm over the outer edge (crossing states) to beyond a maximal step; 1 cm spacing gives
+  # 2 cells across the nominal orbit (alpha..delta) and keeps the generalisation wide enough to learn
+  # from a few hundred pushes. ydot: the nominal exchange speed omega*sqrt(delta^2-alpha^2) = 0.20 m/s
+  # plus a 9 N*s push on 13.5 kg (0.67 m/s) is 0.87 m/s; +-1 m/s with 0.05 m/s spacing.
+  y_min: -0.05
+  y_max: 0.35
+  y_nodes: 41
+  ydot_min: -1.0
+  ydot_max: 1.0
+  ydot_nodes: 41
+  eta: 0.2                 # learning rate (paper)
+  max_correction: 0.05     # m, bound on |f|
+  max_error: 0.05          # m, bound on one update's |y_apex - alpha|
+  update_mode: per_cell    # per_cell (paper's rule, default) | per_sample
+  table: learned_steps.txt # saved on exit, loaded on start; relative to the run's output folder
+
+gait:
+  hip_width: 0.16          # m, distance between the hip frames (models/teensize.urdf: 2 x 0.08)
+  leg_height: 0.57         # m, hip centre to sole with the knees at 40 deg
+  step_height: 0.04        # m, swing foot lift
+  sway_amplitude: 0.02     # m, lateral trunk shift over the stance foot at mid-step
+  min_step_time: 0.15      # s, fastest step
+  touchdown_hysteresis: 0.005   # m
+  early_touchdown_phase: 0.6

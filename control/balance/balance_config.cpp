@@ -1,0 +1,227 @@
+#include "control/balance/balance_config.hpp"
+
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+namespace capstep::control {
+namespace {
+
+[[noreturn]] void fail(const std::string& name, const YAML::Node& node, const std::string& key,
+                       const std::string& what) {
+  std::ostringstream os;
+  os << name;
+  if (node.IsDefined() && node.Mark().line >= 0) os << ":" << node.Mark().line + 1;
+  os << ": " << key << ": " << what;
+  throw std::runtime_error(os.str());
+}
+
+// Reads the keys of one mapping section, rejecting unknown and missing ones.
+class Section {
+ public:
+  Section(const std::string& file, const YAML::Node& root, const std::string& key)
+      : file_(file), key_(key), node_(key.empty() ? root : root[key]) {
+    if (!node_.IsDefined())
+      fail(file_, root, key_, "section missing; copy it from config/balance.yaml");
+    if (!node_.IsMap()) fail(file_, node_, key_, "must be a mapping of key: value");
+  }
+  double number(const std::string& k) {
+    const YAML::Node v = get(k);
+    try {
+      return v.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(file_, v, path(k), "expected a number, got '" + v.Scalar() + "'");
+    }
+  }
+  int integer(const std::string& k) {
+    const YAML::Node v = get(k);
+    try {
+      return v.as<int>();
+    } catch (const YAML::Exception&) {
+      fail(file_, v, path(k), "expected an integer, got '" + v.Scalar() + "'");
+    }
+  }
+  std::string text(const std::string& k) {
+    const YAML::Node v = get(k);
+    if (!v.IsScalar()) fail(file_, v, path(k), "expected a string");
+    return v.Scalar();
+  }
+  YAML::Node node(const std::string& k) { return get(k); }
+  // Call after all reads: anything left is a typo.
+  void finish(const std::set<std::string>& also_allowed = {}) {
+    for (const auto& kv : node_) {
+      const std::string k = kv.first.as<std::string>();
+      if (!used_.count(k) && !also_allowed.count(k)) {
+        fail(file_, kv.first, path(k),
+             "unknown key (typo?); the known keys are in config/balance.yaml");
+      }
+    }
+  }
+  std::string path(const std::string& k) const { return key_.empty() ? k : key_ + "." + k; }
+  const std::string& file() const { return file_; }
+
+ private:
+  YAML::Node get(const std::string& k) {
+    used_.insert(k);
+    const YAML::Node v = node_[k];
+    if (!v.IsDefined() || v.IsNull())
+      fail(file_, node_, path(k), "missing; add it (see config/balance.yaml)");
+    return v;
+  }
+  std::string file_, key_;
+  YAML::Node node_;
+  std::set<std::string> used_;
+};
+
+void check(const std::string& file, const YAML::Node& node, const std::string& section,
+           const std::string& err) {
+  if (!err.empty()) fail(file, node, section, err);
+}
+
+}  // namespace
+
+BalanceConfig parse_balance_config(const std::string& yaml_text, const std::string& name) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml_text);
+  } catch (const YAML::ParserException& e) {
+    throw std::runtime_error(name + ":" + std::to_string(e.mark.line + 1) +
+                             ": YAML syntax error: " + e.msg);
+  }
+  BalanceConfig c;
+  Section top(name, root, "");
+  const std::string mode = top.text("mode");
+  if (!parse_balance_mode(mode, c.mode)) {
+    fail(name, root["mode"], "mode",
+         "'" + mode + "' is not one of open_loop, timing, timing_step, timing_step_learning");
+  }
+
+  c.startup_open_loop_steps = top.integer("startup_open_loop_steps");
+  if (c.startup_open_loop_steps < 0 || c.startup_open_loop_steps > 100) {
+    fail(name, root["startup_open_loop_steps"], "startup_open_loop_steps", "must be in [0, 100]");
+  }
+
+  Section ctl(name, root, "controller");
+  CaptureStepParams& p = c.controller;
+  p.omega = ctl.number("omega");
+  p.alpha = ctl.number("alpha");
+  p.delta = ctl.number("delta");
+  p.open_loop_step_time = ctl.number("open_loop_step_time");
+  p.nominal_step_size = ctl.number("nominal_step_size");
+  p.crossing_wait_time = ctl.number("crossing_wait_time");
+  p.max_step_time = ctl.number("max_step_time");
+  p.min_step_size = ctl.number("min_step_size");
+  p.max_step_size = ctl.number("max_step_size");
+  ctl.finish();
+  check(name, root["controller"], "controller", validate(p));
+
+  Section lrn(name, root, "learner");
+  StepLearnerParams& l = c.learner;
+  l.y_min = lrn.number("y_min");
+  l.y_max = lrn.number("y_max");
+  l.y_nodes = lrn.integer("y_nodes");
+  l.ydot_min = lrn.number("ydot_min");
+  l.ydot_max = lrn.number("ydot_max");
+  l.ydot_nodes = lrn.integer("ydot_nodes");
+  l.eta = lrn.number("eta");
+  l.max_correction = lrn.number("max_correction");
+  l.max_error = lrn.number("max_error");
+  const std::string mode_text = lrn.text("update_mode");
+  if (mode_text == "per_cell") {
+    l.update_mode = LearnerUpdateMode::per_cell;
+  } else if (mode_text == "per_sample") {
+    l.update_mode = LearnerUpdateMode::per_sample;
+  } else {
+    fail(name, root["learner"]["update_mode"], "learner.update_mode",
+         "'" + mode_text + "' is not per_cell or per_sample");
+  }
+  c.learner_table = lrn.text("table");
+  lrn.finish();
+  check(name, root["learner"], "learner", validate(l));
+
+  Section gait(name, root, "gait");
+  SteppingGaitParams& g = c.gait;
+  g.hip_width = gait.number("hip_width");
+  g.leg_height = gait.number("leg_height");
+  g.step_height = gait.number("step_height");
+  g.sway_amplitude = gait.number("sway_amplitude");
+  g.min_step_time = gait.number("min_step_time");
+  g.touchdown_hysteresis = gait.number("touchdown_hysteresis");
+  g.early_touchdown_phase = gait.number("early_touchdown_phase");
+  gait.finish();
+  check(name, root["gait"], "gait", validate(g));
+
+  top.finish({"controller", "learner", "gait"});
+  return c;
+}
+
+BalanceConfig load_balance_config(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open: " + std::strerror(errno));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_balance_config(ss.str(), path);
+}
+
+void write_alpha_delta(const std::string& path, double alpha, double delta) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open: " + std::strerror(errno));
+  std::ostringstream out;
+  std::string line;
+  bool in_controller = false;
+  int replaced = 0;
+  const std::regex key_re(R"(^(\s+)(alpha|delta):\s*[^#\s]+(\s*#.*)?$)");
+  while (std::getline(in, line)) {
+    if (!line.empty() && line[0] != ' ' && line[0] != '#')
+      in_controller = line.rfind("controller:", 0) == 0;
+    std::smatch m;
+    if (in_controller && std::regex_match(line, m, key_re)) {
+      char value[32];
+      std::snprintf(value, sizeof value, "%.4f", m[2] == "alpha" ? alpha : delta);
+      std::string comment = m[3].matched ? m[3].str() : "";
+      std::string head = m[1].str() + m[2].str() + ": " + value;
+      // Keep a comment aligned where it was, at least one space after the value.
+      if (!comment.empty()) {
+        const std::size_t first = comment.find('#');
+        const std::size_t col = line.size() - (comment.size() - first);
+        head += std::string(col > head.size() ? col - head.size() : 1, ' ') + comment.substr(first);
+      }
+      line = head;
+      ++replaced;
+    }
+    out << line << "\n";
+  }
+  if (replaced != 2) {
+    throw std::runtime_error(path +
+                             ": controller.alpha / controller.delta lines not found; restore "
+                             "the file from config/balance.yaml");
+  }
+  const std::string text = out.str();
+  parse_balance_config(text, path);  // refuse to write something we could not load back
+  const std::string tmp = path + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream f(tmp, std::ios::trunc);
+    f << text;
+    f.flush();
+    if (!f) {
+      std::remove(tmp.c_str());
+      throw std::runtime_error(path + ": cannot write '" + tmp + "'");
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int e = errno;
+    std::remove(tmp.c_str());
+    throw std::runtime_error(path + ": cannot replace: " + std::strerror(e));
+  }
+}
+
+}  // namespace capstep::control

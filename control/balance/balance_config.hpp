@@ -1,0 +1,30 @@
+#pragma once
+/// config/balance.yaml: controller, learner and gait parameters plus the selected mode. Loading is
+/// configure-time only (allocates, throws).
+#include <string>
+
+#include "control/balance/capture_step_controller.hpp"
+#include "control/balance/step_learner.hpp"
+#include "control/gait/stepping_gait.hpp"
+
+namespace capstep::control {
+
+struct BalanceConfig {
+  BalanceMode mode = BalanceMode::timing_step_learning;
+  int startup_open_loop_steps = 2;  ///< open-loop steps after a (re)start before `mode` applies
+  CaptureStepParams controller;
+  StepLearnerParams learner;
+  std::string learner_table = "learned_steps.txt";
+  SteppingGaitParams gait;
+};
+
+/// Parses and validates a balance config. Every key is required and unknown keys are rejected;
+/// errors throw std::runtime_error "<name>:<line>: <key>: <what>; <fix>".
+BalanceConfig load_balance_config(const std::string& path);
+BalanceConfig parse_balance_config(const std::string& yaml_text, const std::string& name);
+
+/// Writes alpha and delta into an existing balance config file in place (keeping comments and
+/// every other line), atomically (temp file + rename). Used by `capstep identify`.
+void write_alpha_delta(const std::string& path, double alpha, double delta);
+
+}  // namespace capstep::control

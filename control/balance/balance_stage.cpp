@@ -1,0 +1,86 @@
+#include "control/balance/balance_stage.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace capstep::control {
+
+BalanceStage::BalanceStage(const BalanceConfig& config, const LegIk& ik,
+                           const std::array<std::array<int, 6>, 2>& leg_joints)
+    : config_(config),
+      ik_(ik),
+      leg_joints_(leg_joints),
+      learner_(config.learner, config.controller.alpha),
+      gait_(config.gait) {
+  const std::string err = validate(config.controller);
+  if (!err.empty()) throw std::invalid_argument("balance controller: " + err);
+  for (const auto& leg : leg_joints) {
+    for (const int j : leg) {
+      if (j < 0) throw std::invalid_argument("balance stage: negative leg joint index");
+    }
+  }
+  reset(0.0, 1);
+  have_time_ = false;
+}
+
+void BalanceStage::reset(double time, int support_sign) noexcept {
+  gait_.reset(support_sign);
+  learner_.reset_step();
+  last_time_ = time;
+  have_time_ = true;
+  steps_since_reset_ = 0;
+  out_ = BalanceOutput{};
+  out_.support_sign = gait_.support_sign();
+}
+
+const BalanceOutput& BalanceStage::update(const BalanceInput& in, double* q_target,
+                                          std::size_t q_size) noexcept {
+  double dt = have_time_ ? in.time - last_time_ : 0.0;
+  if (!(dt >= 0.0) || dt > 0.1) dt = 0.0;  // clock jump or first call: do not integrate
+  last_time_ = in.time;
+  have_time_ = true;
+
+  const int l = gait_.support_sign();
+  const double ym = l * in.com_y_in_support;
+  const double ydm = l * in.com_ydot_in_support;
+  const BalanceMode mode =
+      steps_since_reset_ < static_cast<std::uint64_t>(config_.startup_open_loop_steps)
+          ? BalanceMode::open_loop
+          : config_.mode;
+  const bool learning = config_.mode == BalanceMode::timing_step_learning;
+  double f = 0.0;
+  if (learning) {
+    learner_.record(ym, ydm);
+    f = learner_.correction(ym, ydm);
+  }
+  const CaptureStepInput ci{in.com_y_in_support, in.com_ydot_in_support, l, gait_.time_in_step(),
+                            f};
+  out_.command = compute_capture_step(config_.controller, mode, ci);
+  out_.mode_used = mode;
+  out_.learned_correction = mode == BalanceMode::timing_step_learning ? f : 0.0;
+
+  out_.exchanged = gait_.update(dt, {out_.command.T, out_.command.step_size}, in.swing_sole_height);
+  if (out_.exchanged) {
+    ++steps_since_reset_;
+    if (learning) learner_.support_exchanged();
+  }
+  out_.support_sign = gait_.support_sign();
+  out_.phase = gait_.phase();
+  out_.steps = steps_since_reset_;
+
+  out_.ik_ok = true;
+  for (const GaitLeg leg : {GaitLeg::left, GaitLeg::right}) {
+    LegAngles q{};
+    out_.ik_ok &= ik_.solve(leg, gait_.foot(leg), q);
+    const auto& idx = leg_joints_[static_cast<std::size_t>(leg)];
+    for (std::size_t k = 0; k < 6; ++k) {
+      const auto j = static_cast<std::size_t>(idx[k]);
+      if (j < q_size) q_target[j] = q[k];
+    }
+  }
+  return out_;
+}
+
+}  // namespace capstep::control

@@ -1,0 +1,102 @@
+#include "control/balance/balance_config.hpp"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace capstep::control {
+namespace {
+
+const std::string kRepoConfig = std::string(CAPSTEP_SOURCE_DIR) + "/config/balance.yaml";
+
+std::string repo_text() {
+  std::ifstream in(kRepoConfig);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string replaced(const std::string& from, const std::string& to) {
+  std::string s = repo_text();
+  const auto pos = s.find(from);
+  EXPECT_NE(pos, std::string::npos) << from;
+  return s.replace(pos, from.size(), to);
+}
+
+void expect_error(const std::string& text, const std::string& needle) {
+  try {
+    parse_balance_config(text, "test.yaml");
+    ADD_FAILURE() << "accepted, expected " << needle;
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()).rfind("test.yaml:", 0), 0u) << e.what();
+  }
+}
+
+TEST(BalanceConfig, RepositoryConfigLoadsAndIsConsistent) {
+  const BalanceConfig c = load_balance_config(kRepoConfig);
+  EXPECT_EQ(c.mode, BalanceMode::timing_step_learning);
+  EXPECT_EQ(validate(c.controller), "");
+  EXPECT_DOUBLE_EQ(c.learner.eta, 0.2);
+  // The open-loop step time matches the LIP's nominal step 2 tau (within a cycle or so).
+  EXPECT_NEAR(c.controller.open_loop_step_time, 2 * nominal_half_step_time(c.controller), 0.01);
+  // The learner's velocity range covers the nominal exchange speed plus a 9 N*s push on 13.5 kg.
+  const double v_nom = c.controller.omega * std::sqrt(c.controller.delta * c.controller.delta -
+                                                      c.controller.alpha * c.controller.alpha);
+  EXPECT_GE(c.learner.ydot_max, v_nom + 9.0 / 13.5);
+  EXPECT_LE(c.learner.ydot_min, -(v_nom + 9.0 / 13.5));
+  EXPECT_GE(c.learner.y_max, c.controller.max_step_size);
+}
+
+TEST(BalanceConfig, ErrorsNameLineKeyAndFix) {
+  expect_error(replaced("mode: timing_step_learning", "mode: fast"), "mode: 'fast' is not one of");
+  expect_error(replaced("  eta: 0.2", "  eta: 0.2\n  etaa: 1"), "learner.etaa: unknown key");
+  expect_error(replaced("  omega: 3.69", "  omega: fast"), "controller.omega: expected a number");
+  expect_error(replaced("  hip_width: 0.16", ""), "gait.hip_width: missing");
+  expect_error(replaced("  delta: 0.08 ", "  delta: 0.05 "), "delta = 0.05 must exceed alpha");
+  expect_error(replaced("  update_mode: per_cell", "  update_mode: often"), "not per_cell");
+  expect_error("mode: [", "YAML syntax error");
+  // Line numbers are 1-based and point at the offending key.
+  try {
+    parse_balance_config(replaced("  omega: 3.69", "  omega: fast"), "test.yaml");
+  } catch (const std::runtime_error& e) {
+    std::istringstream lines(repo_text());
+    std::string line;
+    int n = 0, omega_line = 0;
+    while (std::getline(lines, line)) {
+      ++n;
+      if (line.rfind("  omega:", 0) == 0) omega_line = n;
+    }
+    EXPECT_NE(std::string(e.what()).find("test.yaml:" + std::to_string(omega_line) + ":"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(BalanceConfig, WriteAlphaDeltaKeepsEverythingElse) {
+  const auto dir = std::filesystem::temp_directory_path() / "capstep_balance_config_test";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "balance.yaml").string();
+  std::filesystem::copy_file(kRepoConfig, path, std::filesystem::copy_options::overwrite_existing);
+  write_alpha_delta(path, 0.0512, 0.0734);
+  const BalanceConfig c = load_balance_config(path);
+  EXPECT_DOUBLE_EQ(c.controller.alpha, 0.0512);
+  EXPECT_DOUBLE_EQ(c.controller.delta, 0.0734);
+  const BalanceConfig orig = load_balance_config(kRepoConfig);
+  EXPECT_DOUBLE_EQ(c.controller.omega, orig.controller.omega);
+  EXPECT_EQ(c.learner_table, orig.learner_table);
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  EXPECT_NE(ss.str().find("alpha: 0.0512"), std::string::npos);
+  EXPECT_NE(ss.str().find("# m; nominal step"), std::string::npos) << "comment kept";
+  // Refuses values that would not load back, and leaves the file unchanged.
+  EXPECT_THROW(write_alpha_delta(path, 0.08, 0.07), std::runtime_error);
+  EXPECT_DOUBLE_EQ(load_balance_config(path).controller.alpha, 0.0512);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace capstep::control

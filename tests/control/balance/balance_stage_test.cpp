@@ -1,0 +1,201 @@
+// The whole balance cycle (controller + learner + gait + IK) closed around an ideal LIP walker
+// whose foot lands where the gait put it.
+#include "control/balance/balance_stage.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "control/gait/simple_leg_ik.hpp"
+#include "tests/control/balance/allocation_probe.hpp"
+#include "tests/control/balance/lip_plant.hpp"
+
+namespace capstep::control {
+namespace {
+
+constexpr std::array<std::array<int, 6>, 2> kLegJoints{{{0, 1, 2, 3, 4, 5}, {6, 7, 8, 9, 10, 11}}};
+
+BalanceConfig config(BalanceMode mode) {
+  BalanceConfig c = load_balance_config(std::string(CAPSTEP_SOURCE_DIR) + "/config/balance.yaml");
+  c.mode = mode;
+  c.startup_open_loop_steps = 0;  // the LIP plant has no sway dynamics: start on the orbit
+  return c;
+}
+
+struct Trace {
+  std::vector<double> apex;        // mirrored apex after every exchange
+  std::vector<double> step_times;  // duration of every step
+  std::vector<double> push_apex;   // apex after the exchange following a push
+  int crossings = 0;
+};
+
+Trace run(BalanceStage& stage, test::LipPlant& plant, double seconds, int push_every = 0,
+          double push = 0.0) {
+  const double dt = 0.001;
+  std::array<double, 20> q{};
+  Trace r;
+  double t = 0.0, t_step = 0.0;
+  std::uint64_t last_push_step = 0;
+  bool pending = false;
+  stage.reset(0.0, plant.support_sign);
+  for (int i = 0; t < seconds; ++i) {
+    const auto steps = stage.output().steps;
+    if (push_every > 0 && steps > 0 && steps % push_every == 0 && steps != last_push_step &&
+        stage.gait().time_in_step() > 0.05) {
+      plant.s.ydot += plant.support_sign * push;
+      last_push_step = steps;
+      pending = true;
+    }
+    EXPECT_EQ(stage.support_sign(), plant.support_sign);
+    const BalanceOutput& out = stage.update({t, plant.s.y, plant.s.ydot}, q.data(), q.size());
+    if (out.command.status == CaptureStepCase::crossing) ++r.crossings;
+    plant.propagate(dt);
+    t += dt;
+    if (out.exchanged) {
+      plant.exchange(out.command.step_size);
+      const double a = plant.support_sign * lip_apex_location(plant.s, plant.omega);
+      r.apex.push_back(a);
+      r.step_times.push_back(t - t_step);
+      t_step = t;
+      if (pending) r.push_apex.push_back(a);
+      pending = false;
+    }
+  }
+  return r;
+}
+
+TEST(BalanceStage, WalksTheNominalOrbitOnAnIdealPlant) {
+  const BalanceConfig c = config(BalanceMode::timing_step);
+  const SimpleLegIk ik(0.28, 0.28, 0.045);
+  BalanceStage stage(c, ik, kLegJoints);
+  const CaptureStepParams& p = c.controller;
+  const double v = p.omega * std::sqrt(p.delta * p.delta - p.alpha * p.alpha);
+  test::LipPlant plant{p.omega, 0.0, {p.delta, -v}, 1};
+  const Trace r = run(stage, plant, 5.0);
+  ASSERT_GT(r.apex.size(), 8u);
+  for (std::size_t i = 0; i < r.apex.size(); ++i) {
+    EXPECT_NEAR(r.apex[i], p.alpha, 0.001) << i;
+    // The exchange lands on the 1 ms cycle after the predicted instant; the CoM is then up to
+    // 0.2 mm past delta, which moves the next apex by a fraction of a mm and the step time by a few
+    // ms (d(2 tau)/d(apex) is ~10 s/m here).
+    EXPECT_NEAR(r.step_times[i], 2 * nominal_half_step_time(p), 0.008) << i;
+  }
+  EXPECT_EQ(r.crossings, 0);
+  EXPECT_TRUE(stage.output().ik_ok);
+}
+
+TEST(BalanceStage, CaptureStepAbsorbsPushesThatDefeatTimingAlone) {
+  const CaptureStepParams p = config(BalanceMode::timing_step).controller;
+  const double v = p.omega * std::sqrt(p.delta * p.delta - p.alpha * p.alpha);
+  const SimpleLegIk ik(0.28, 0.28, 0.045);
+  BalanceStage step(config(BalanceMode::timing_step), ik, kLegJoints);
+  test::LipPlant a{p.omega, 0.0, {p.delta, -v}, 1};
+  const Trace rs = run(step, a, 12.0, 6, 0.35);
+  ASSERT_GE(rs.push_apex.size(), 3u);
+  for (const double apex : rs.push_apex) EXPECT_NEAR(apex, p.alpha, 0.003);
+  EXPECT_EQ(rs.crossings, 0);
+
+  BalanceStage timing(config(BalanceMode::timing), ik, kLegJoints);
+  test::LipPlant b{p.omega, 0.0, {p.delta, -v}, 1};
+  const Trace rt = run(timing, b, 12.0, 6, 0.35);
+  EXPECT_GT(rt.crossings, 0) << "the nominal step after a 0.35 m/s push lets the CoM cross";
+}
+
+TEST(BalanceStage, LearnsAWrongComHeightThroughTheWholeCycle) {
+  BalanceConfig c = config(BalanceMode::timing_step);
+  const CaptureStepParams& p = c.controller;
+  const double omega_plant = p.omega * 0.9;  // the true CoM is 23 % higher than the model's
+  const double v = omega_plant * std::sqrt(p.delta * p.delta - p.alpha * p.alpha);
+  const SimpleLegIk ik(0.28, 0.28, 0.045);
+  BalanceStage model_only(c, ik, kLegJoints);
+  test::LipPlant a{omega_plant, 0.0, {p.delta, -v}, 1};
+  const Trace r0 = run(model_only, a, 30.0, 5, 0.25);
+  c.mode = BalanceMode::timing_step_learning;
+  BalanceStage learning(c, ik, kLegJoints);
+  test::LipPlant b{omega_plant, 0.0, {p.delta, -v}, 1};
+  const Trace r1 = run(learning, b, 30.0, 5, 0.25);
+  ASSERT_GE(r0.push_apex.size(), 10u);
+  ASSERT_GE(r1.push_apex.size(), 10u);
+  auto late_error = [&](const std::vector<double>& v2) {
+    double s = 0;
+    for (std::size_t i = v2.size() - 5; i < v2.size(); ++i) s += std::abs(v2[i] - p.alpha);
+    return s / 5;
+  };
+  const double e0 = late_error(r0.push_apex), e1 = late_error(r1.push_apex);
+  EXPECT_GT(e0, 0.003);
+  EXPECT_LE(e1, 0.2 * e0) << "model only " << e0 << ", learned " << e1;
+  EXPECT_GT(learning.learner().stats().updates, 20u);
+  EXPECT_EQ(model_only.learner().stats().updates, 0u) << "only the learning mode learns";
+}
+
+TEST(BalanceStage, WritesLegTargetsAtTheModelIndices) {
+  const BalanceConfig c = config(BalanceMode::timing_step);
+  const SimpleLegIk ik(0.28, 0.28, 0.045);
+  BalanceStage stage(c, ik, {{{10, 11, 12, 13, 14, 15}, {2, 3, 4, 5, 6, 7}}});
+  std::array<double, 20> q;
+  q.fill(99.0);
+  stage.reset(0.0, 1);
+  stage.update({0.001, c.controller.delta, -0.1}, q.data(), q.size());
+  LegAngles left{}, right{};
+  ik.solve(GaitLeg::left, stage.gait().foot(GaitLeg::left), left);
+  ik.solve(GaitLeg::right, stage.gait().foot(GaitLeg::right), right);
+  for (int k = 0; k < 6; ++k) {
+    EXPECT_DOUBLE_EQ(q[10 + k], left[k]);
+    EXPECT_DOUBLE_EQ(q[2 + k], right[k]);
+  }
+  EXPECT_EQ(q[0], 99.0);
+  EXPECT_EQ(q[19], 99.0);
+  EXPECT_GT(q[13], 0.1) << "bent knee";
+}
+
+TEST(BalanceStage, StartupStepsRunOpenLoop) {
+  BalanceConfig c = config(BalanceMode::timing_step);
+  c.startup_open_loop_steps = 2;
+  const SimpleLegIk ik(0.28, 0.28, 0.045);
+  BalanceStage stage(c, ik, kLegJoints);
+  std::array<double, 12> q{};
+  stage.reset(0.0, 1);
+  int sign = 1;
+  double t = 0.0;
+  BalanceMode first = BalanceMode::timing, last = BalanceMode::open_loop;
+  bool started = false;
+  while (stage.output().steps < 3) {
+    t += 0.001;
+    const BalanceOutput& o = stage.update({t, sign * c.controller.delta, 0.0}, q.data(), q.size());
+    if (!started) first = o.mode_used;
+    started = true;
+    last = o.mode_used;
+    sign = o.support_sign;
+  }
+  EXPECT_EQ(first, BalanceMode::open_loop);
+  EXPECT_EQ(last, BalanceMode::timing_step);
+  EXPECT_NEAR(t, 2 * c.controller.open_loop_step_time, 0.3);
+}
+
+TEST(BalanceStage, UpdateIsAllocationFree) {
+  const BalanceConfig c = config(BalanceMode::timing_step_learning);
+  const SimpleLegIk ik(0.28, 0.28, 0.045);
+  BalanceStage stage(c, ik, kLegJoints);
+  const CaptureStepParams& p = c.controller;
+  const double v = p.omega * std::sqrt(p.delta * p.delta - p.alpha * p.alpha);
+  test::LipPlant plant{p.omega * 0.95, 0.0, {p.delta, -v}, 1};
+  std::array<double, 12> q{};
+  stage.reset(0.0, 1);
+  capstep::test::AllocationScope scope;
+  double t = 0.0;
+  for (int i = 0; i < 5000; ++i) {
+    t += 0.001;
+    const BalanceOutput& o = stage.update({t, plant.s.y, plant.s.ydot}, q.data(), q.size());
+    plant.propagate(0.001);
+    if (o.exchanged) plant.exchange(o.command.step_size);
+  }
+  EXPECT_EQ(scope.allocations(), 0u);
+  EXPECT_GT(stage.output().steps, 5u);
+  EXPECT_GT(stage.learner().stats().updates, 3u);
+}
+
+static_assert(noexcept(std::declval<BalanceStage&>().update(BalanceInput{}, nullptr, 0)));
+
+}  // namespace
+}  // namespace capstep::control
