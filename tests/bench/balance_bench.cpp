@@ -12,11 +12,21 @@
 #include <vector>
 
 #include "control/balance/balance_stage.hpp"
+#include "control/gait/model_leg_ik.hpp"
 #include "control/gait/simple_leg_ik.hpp"
+#include "control/model/robot_model.hpp"
+#include "control/model/robot_state.hpp"
 
 namespace {
 
 using namespace capstep::control;
+
+const RobotModel& model() {
+  static const RobotModel m =
+      RobotModel::load(std::string(CAPSTEP_SOURCE_DIR) + "/models/teensize.urdf",
+                       std::string(CAPSTEP_SOURCE_DIR) + "/config/robot.yaml");
+  return m;
+}
 
 BalanceConfig config() {
   return load_balance_config(std::string(CAPSTEP_SOURCE_DIR) + "/config/balance.yaml");
@@ -47,20 +57,22 @@ std::vector<Sample> record_walk(const BalanceConfig& c, int cycles) {
   return out;
 }
 
+// The robot's configuration: the model's analytic leg IK, targets written into a JointVector.
 void BM_BalanceStageCycle(benchmark::State& state) {
   const BalanceConfig c = config();
   const std::vector<Sample> walk = record_walk(c, 20000);
-  const SimpleLegIk ik(0.28, 0.28, 0.045);
+  const ModelLegIk ik(model());
   BalanceConfig cc = c;
   cc.startup_open_loop_steps = 0;
-  BalanceStage stage(cc, ik, {{{0, 1, 2, 3, 4, 5}, {6, 7, 8, 9, 10, 11}}});
-  std::array<double, 20> q{};
+  BalanceStage stage(cc, ik, ik.leg_joints());
+  JointVector q = standing_pose(model());
   std::size_t i = 0;
   double t = 0.0;
   for (auto _ : state) {
     const Sample& s = walk[i];
     t += 1e-3;
-    const BalanceOutput& o = stage.update({t, s.y, s.ydot}, q.data(), q.size());
+    const BalanceOutput& o =
+        stage.update({t, s.y, s.ydot}, q.data(), static_cast<std::size_t>(q.size()));
     benchmark::DoNotOptimize(o.command.T);
     benchmark::DoNotOptimize(q.data());
     if (++i == walk.size()) {
@@ -126,6 +138,20 @@ void BM_SimpleLegIkBothLegs(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_SimpleLegIkBothLegs);
+
+void BM_ModelLegIkBothLegs(benchmark::State& state) {
+  const ModelLegIk ik(model());
+  FootTarget l, r;
+  l.p_hip_sole = {0.0, 0.01, -0.55};
+  r.p_hip_sole = {0.0, -0.02, -0.57};
+  LegAngles ql{}, qr{};
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(ik.solve(GaitLeg::left, l, ql));
+    benchmark::DoNotOptimize(ik.solve(GaitLeg::right, r, qr));
+    l.p_hip_sole[2] += 1e-9;
+  }
+}
+BENCHMARK(BM_ModelLegIkBothLegs);
 
 }  // namespace
 
