@@ -50,7 +50,7 @@ double ticks_to_angle(std::int32_t ticks) noexcept { return (ticks - 2048) * kRa
 
 ServoDrive servo_drive(const ServoParams& p, ServoState& s, double q_goal_rad,
                        double q_measured_rad, double stiffness, bool enabled,
-                       double supply_voltage_v, double dt_s) noexcept {
+                       double supply_voltage_v, double dt_s, bool implicit_stiffness) noexcept {
   ServoDrive d;
   if (!enabled || s.torque_off) {
     s.integral_ticks_ms = 0.0;
@@ -75,13 +75,23 @@ ServoDrive servo_drive(const ServoParams& p, ServoState& s, double q_goal_rad,
   }
   const double u = kp * e + p.ki_pwm_per_tick_ms * s.integral_ticks_ms + p.kd_pwm_per_tick * de_per_ms;
   s.pwm = std::clamp(u, -p.pwm_limit, p.pwm_limit);
+  const bool saturated = s.pwm != u;
   const double duty = s.pwm / kPwmFull;
   const double v_scale = supply_voltage_v / p.nominal_voltage_v;
-  d.v_star_rad_s = std::clamp(p.no_load_speed_rad_s * duty * v_scale, -p.velocity_limit_rad_s,
+  double b = p.damping_nm_s_rad;
+  if (implicit_stiffness && !saturated) {
+    b += p.stall_torque_nm * v_scale * kp / (kPwmFull * kRadPerTick) * dt_s;
+  }
+  d.v_star_rad_s = std::clamp(p.stall_torque_nm * duty * v_scale / b, -p.velocity_limit_rad_s,
                               p.velocity_limit_rad_s);
   d.torque_max_nm = p.torque_limit_nm * std::min(1.0, v_scale);
-  d.damping_nm_s_rad = p.damping_nm_s_rad;
+  d.damping_nm_s_rad = b;
   return d;
+}
+
+double servo_stiffness_nm_rad(const ServoParams& p, double supply_voltage_v) noexcept {
+  return p.stall_torque_nm * supply_voltage_v / p.nominal_voltage_v * p.kp_pwm_per_tick /
+         (kPwmFull * kRadPerTick);
 }
 
 double servo_torque(const ServoDrive& d, double omega_rad_s) noexcept {

@@ -17,6 +17,10 @@
 /// Above the temperature limit the servo sets the overheating bit (addr 70 bit 2) and drops
 /// torque, as its default Shutdown (addr 63 = 0x34) does, until reset.
 /// Optional gear play: the error inside +-backlash/2 produces no drive (a dead band).
+/// Implicit stiffness (for the implicit motor): while the PWM is not saturated, the P term is
+/// evaluated at the end of the step, K*e(q + h*omega) = K*e(q) - K*h*omega, which moves K*h into
+/// the damping: tau = (b + K h) * (v_star' - omega), v_star' = tau_stall*d*V/V_nom / (b + K h).
+/// Same continuous law, but stable for stiff gains on light links at 1 ms.
 #include "sim/robot_description.hpp"
 #include "sim/sim_config.hpp"
 
@@ -82,7 +86,10 @@ double ticks_to_angle(std::int32_t ticks) noexcept;
 /// `stiffness` scales P in [0, 1]; `enabled` false makes the servo limp. Loop function.
 ServoDrive servo_drive(const ServoParams& p, ServoState& s, double q_goal_rad,
                        double q_measured_rad, double stiffness, bool enabled,
-                       double supply_voltage_v, double dt_s) noexcept;
+                       double supply_voltage_v, double dt_s, bool implicit_stiffness) noexcept;
+
+/// Position stiffness of the unsaturated servo, dtau/dq (N*m/rad), at full stiffness.
+double servo_stiffness_nm_rad(const ServoParams& p, double supply_voltage_v) noexcept;
 
 /// Torque the drive applies at output speed `omega` (the explicit law, also used to report it).
 double servo_torque(const ServoDrive& d, double omega_rad_s) noexcept;

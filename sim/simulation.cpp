@@ -100,7 +100,7 @@ void Simulation::step() noexcept {
     const double goal = j < commanded ? active_.q_goal_rad[j] : q_meas;
     const double stiffness = j < commanded ? active_.stiffness[j] : 0.0;
     drives_[j] = servo_drive(servo_params_[j], servo_states_[j], goal, q_meas, stiffness, on,
-                             supply_v_, h);
+                             supply_v_, h, implicit);
     if (implicit) {
       world_.set_motor(j, drives_[j].v_star_rad_s, drives_[j].torque_max_nm,
                        world_.motor_cfm_for_damping(drives_[j].damping_nm_s_rad));
