@@ -10,7 +10,7 @@ physics:
   gravity_m_s2: 9.81
   erp: 0.2
   cfm: 1.0e-10
-  actuation: implicit_motor  # implicit_motor | explicit_torque (see docs/simulation.md)
+  actuation: explicit_torque  # explicit_torque | implicit_motor (see docs/simulation.md)
 
 contact:                   # soft contacts: ERP/CFM from a spring and damper per contact point
   surface_layer_m: 0.001
@@ -24,7 +24,11 @@ servo:                     # Dynamixel MX(2.0) in position mode
   position_p_gain: 850     # control-table units (addr 84), KpP = P/128
   position_i_gain: 0       # addr 82, KpI = I/65536
   position_d_gain: 0       # addr 80, KpD = D/16
-  joint_gains: {}          # per joint name: {p: .., i: .., d: ..}
+  model_gains:             # per servo model (config/robot.yaml names); beats the default above
+    # 13.5 kg on MX-106 legs: at P = 850 the ankles' stiffness (2 x 41 N*m/rad) barely exceeds
+    # the robot's gravity stiffness m*g*h (~80 N*m/rad) and it falls (docs/simulation.md).
+    MX-106-2.0: {p: 6000, i: 0, d: 0}
+  joint_gains: {}          # per joint name: {p: .., i: .., d: ..}; beats model_gains
   pwm_limit: 885           # addr 36, 885 = 100 %
   velocity_limit_rpm: 0    # addr 44 in rpm; 0: only the no-load speed limits
   backlash_deg: 0.0        # total gear play (0: none)

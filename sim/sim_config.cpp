@@ -130,6 +130,7 @@ void SimConfig::validate() const {
   const auto& s = servo;
   check_gains(s.gains, "servo.gains");
   for (const auto& [name, g] : s.joint_gains) check_gains(g, "servo.joint_gains." + name);
+  for (const auto& [name, g] : s.model_gains) check_gains(g, "servo.model_gains." + name);
   check(s.pwm_limit > 0 && s.pwm_limit <= 885, "servo.pwm_limit", "must be in 1..885");
   check(s.velocity_limit_rad_s >= 0.0, "servo.velocity_limit_rpm", "must be >= 0 (0: none)");
   check(s.backlash_rad >= 0.0 && s.backlash_rad < 0.1, "servo.backlash_deg",
@@ -213,6 +214,18 @@ SimConfig parse_sim_config(const std::string& yaml_text, const std::string& sour
     s.get("position_p_gain", v.gains.p, "an integer 0..16383");
     s.get("position_i_gain", v.gains.i, "an integer 0..16383");
     s.get("position_d_gain", v.gains.d, "an integer 0..16383");
+    const YAML::Node mg = s.child("model_gains");
+    if (mg) {
+      if (!mg.IsMap()) s.error(mg, "servo.model_gains", "must map servo models to {p, i, d}");
+      for (const auto& kv : mg) {
+        const auto name = kv.first.as<std::string>();
+        PidGainsTicks g = v.gains;
+        Section ms(kv.second, "servo.model_gains." + name, source_name);
+        read_gains(ms, g);
+        ms.finish();
+        v.model_gains.emplace_back(name, g);
+      }
+    }
     const YAML::Node jg = s.child("joint_gains");
     if (jg) {
       if (!jg.IsMap()) s.error(jg, "servo.joint_gains", "must map joint names to {p, i, d}");

@@ -22,7 +22,7 @@ struct PhysicsConfig {
   double gravity_m_s2 = 9.81;
   double erp = 0.2;
   double cfm = 1e-10;
-  Actuation actuation = Actuation::implicit_motor;
+  Actuation actuation = Actuation::explicit_torque;
 };
 
 /// Soft contacts for a legged robot: soft ERP/CFM from a contact spring and damper per point,
@@ -45,6 +45,9 @@ struct PidGainsTicks {
 
 struct ServoConfig {
   PidGainsTicks gains;  ///< default for every joint
+  /// Per-servo-model gains, by model name as in config/robot.yaml ("MX-106-2.0"); override
+  /// `gains` for joints driven by that model.
+  std::vector<std::pair<std::string, PidGainsTicks>> model_gains;
   /// Per-joint overrides, by joint name (resolved to indices when the simulation is built).
   std::vector<std::pair<std::string, PidGainsTicks>> joint_gains;
   int pwm_limit = 885;                 ///< addr 36, 885 = 100 %

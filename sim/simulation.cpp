@@ -29,6 +29,19 @@ Simulation::Simulation(const RobotDescription& robot, const SimConfig& config)
                                 std::to_string(kMaxJoints) + " are supported");
   }
   std::vector<PidGainsTicks> gains(n, config_.servo.gains);
+  for (const auto& [model, g] : config_.servo.model_gains) {
+    bool used = false;
+    for (std::size_t j = 0; j < n; ++j) {
+      if (robot.joints[j].servo.model == model) {
+        gains[j] = g;
+        used = true;
+      }
+    }
+    if (!used) {
+      throw std::invalid_argument("sim config: servo.model_gains." + model +
+                                  ": no joint of the robot uses that servo model");
+    }
+  }
   for (const auto& [name, g] : config_.servo.joint_gains) {
     const int j = robot.find_joint(name);
     if (j < 0) {
