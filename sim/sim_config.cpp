@@ -19,6 +19,7 @@ class Section {
  public:
   Section(const YAML::Node& node, std::string path, const std::string& source)
       : node_(node), path_(std::move(path)), source_(source) {
+    if (node_ && node_.IsNull()) node_ = YAML::Node(YAML::NodeType::Undefined);  // keep defaults
     if (node_ && !node_.IsMap()) error(node_, path_, "must be a mapping of key: value");
   }
 
@@ -33,7 +34,9 @@ class Section {
 
   YAML::Node child(const std::string& key) {
     used_.insert(key);
-    return node_ ? node_[key] : YAML::Node();
+    if (!node_) return YAML::Node(YAML::NodeType::Undefined);
+    const YAML::Node v = node_[key];
+    return v && !v.IsNull() ? v : YAML::Node(YAML::NodeType::Undefined);
   }
 
   template <typename T>
