@@ -1,0 +1,73 @@
+#include "sim/experiment/push_segmenter.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+namespace capstep::sim {
+namespace {
+
+// An ideal LIP stepping on the spot: apex alpha, exchange at delta, mirrored each step.
+struct IdealWalker {
+  double omega = 4.0, alpha = 0.04, delta = 0.06;
+  double y = delta, ydot = 0.0;
+  int l = 1;
+  double t = 0.0;
+  bool exchanged = false;
+  IdealWalker() { ydot = -omega * std::sqrt(delta * delta - alpha * alpha); }
+  LateralSample step(double dt) {
+    // Exact LIP propagation in the mirrored frame.
+    const double ym = l * y, ydm = l * ydot;
+    const double c = std::cosh(omega * dt), s = std::sinh(omega * dt);
+    double ym1 = ym * c + ydm / omega * s, ydm1 = ym * omega * s + ydm * c;
+    exchanged = false;
+    if (ym1 >= delta && ydm1 > 0) {  // exchange: new support on the other side
+      l = -l;
+      ym1 = delta;  // the nominal exchange state, so the orbit energy stays exactly nominal
+      ydm1 = -omega * std::sqrt(delta * delta - alpha * alpha);
+      exchanged = true;
+    }
+    y = l * ym1;
+    ydot = l * ydm1;
+    t += dt;
+    return {t, y, ydot, l, exchanged};
+  }
+};
+
+TEST(PushSegmenter, NominalWalkingHasNoExcessEnergy) {
+  IdealWalker w;
+  PushSegmenter seg({w.omega, w.alpha, 2.0, 0.01, 0.005});
+  for (int i = 0; i < 2000; ++i) seg.on_cycle(w.step(0.001));
+  seg.on_push(w.t, 0.0, 0.5, "timing", 0, 0);
+  for (int i = 0; i < 2100; ++i) seg.on_cycle(w.step(0.001));
+  auto r = seg.take_finished();
+  ASSERT_TRUE(r.has_value());
+  EXPECT_FALSE(r->fell);
+  ASSERT_GE(r->step_excess_energy.size(), 3u);
+  for (double e : r->step_excess_energy) EXPECT_LT(e, 1e-4);
+  EXPECT_NEAR(static_cast<double>(r->excess_energy_series.size()), 200.0, 2.0);
+  EXPECT_NEAR(static_cast<double>(r->trajectory.size()), 400.0, 2.0);
+  for (const auto& p : r->trajectory) EXPECT_GT(p.y_m, 0.0);  // mirrored: always support side
+}
+
+TEST(PushSegmenter, AVelocityKickShowsAsExcessEnergyOfThePushedStep) {
+  IdealWalker w;
+  PushSegmenter seg({w.omega, w.alpha, 2.0, 0.01, 0.005});
+  for (int i = 0; i < 1500; ++i) seg.on_cycle(w.step(0.001));
+  seg.on_push(w.t, 1.0, 0.3, "timing", 0, 0);
+  w.ydot += 0.05 * w.l;  // kick outward in the mirrored frame: more energy
+  const double expected = std::abs(PushSegmenter::orbital_energy(w.y, w.ydot, w.omega) +
+                                   0.5 * w.omega * w.omega * w.alpha * w.alpha);
+  for (int i = 0; i < 300; ++i) seg.on_cycle(w.step(0.001));
+  seg.on_fall(w.t);
+  auto r = seg.take_finished();
+  ASSERT_TRUE(r.has_value());
+  EXPECT_TRUE(r->fell);
+  EXPECT_NEAR(r->time_to_fall_s, 0.3, 1e-9);
+  ASSERT_GE(r->excess_energy_series.size(), 1u);
+  EXPECT_NEAR(r->excess_energy_series[0], expected, 1e-3 * expected + 1e-9);
+  EXPECT_LT(r->step_excess_energy[kPrePushStep], 1e-4);
+}
+
+}  // namespace
+}  // namespace capstep::sim
