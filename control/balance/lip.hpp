@@ -9,6 +9,7 @@
 ///   E     = yd^2/2 - omega^2 y^2 / 2   (orbital energy per unit mass, constant on a trajectory)
 /// All positions are relative to the pivot (point foot, zero ZMP offset) in metres, velocities in
 /// m/s, times in s. Every function here is pure, noexcept and allocation-free: safe in the loop.
+#include "control/physical_constants.hpp"
 #include <cmath>
 #include <limits>
 
@@ -20,7 +21,6 @@ struct LipState {
   double ydot = 0.0;
 };
 
-inline constexpr double kStandardGravity = 9.80665;  ///< m/s^2
 
 /// omega = sqrt(g / h) [1/s] for a CoM height h [m] above the pivot; NaN unless h > 0 and g > 0.
 double lip_omega(double com_height, double gravity = kStandardGravity) noexcept;

@@ -20,6 +20,7 @@
 ///   R   <- R Exp(w dt)                 (unit quaternion, exact exponential, renormalised)
 /// The first valid sample initialises R from the accelerometer (tilt) and magnetometer (yaw).
 /// All update functions are loop functions: noexcept, allocation-free.
+#include "control/physical_constants.hpp"
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
@@ -29,7 +30,6 @@
 
 namespace capstep::control {
 
-inline constexpr double kStandardGravity = 9.80665;
 
 /// The estimator's fixed parameters, resolved from a RobotModel at configure time.
 struct AttitudeEstimatorModel {

@@ -11,7 +11,9 @@ target_link_options(vcan_init PRIVATE -static -s)
 add_executable(can_vcan_tests vcan_test.cpp)
 target_link_libraries(can_vcan_tests PRIVATE capstep_drivers capstep_options GTest::gtest
                       GTest::gtest_main)
-target_link_options(can_vcan_tests PRIVATE -static)
+# Static for the initramfs. rt/allocation_counter.cpp interposes malloc and forwards to
+# __libc_malloc; in a static link libc.a defines malloc too, so let the first definition win.
+target_link_options(can_vcan_tests PRIVATE -static -Wl,--allow-multiple-definition)
 
 add_test(NAME vcan.socketcan_under_qemu
          COMMAND ${PROJECT_SOURCE_DIR}/scripts/vcan-qemu-run.sh $<TARGET_FILE:can_vcan_tests>
