@@ -174,8 +174,9 @@ void run_latency(const LatencyArgs& a) {
                             ", priority " + std::to_string(a.priority) +
                             (a.vs_cyclictest ? ", capstep vs cyclictest" : "");
   write_latency_histograms(a.out, sides, title);
-  std::printf("wrote %s/latency_histogram.csv, %s/latency_histogram.png, %s/latency_outliers.csv\n",
-              a.out.c_str(), a.out.c_str(), a.out.c_str());
+  std::printf("wrote %s/latency_histogram.csv with latency_histogram.png, latency_tail.png and "
+              "latency_outliers.csv\n",
+              a.out.c_str());
   if (!a.json.empty()) {
     std::string header = "\"period_us\": " + std::to_string(static_cast<double>(period_ns) / 1e3) +
                          ", \"duration_s\": " + std::to_string(static_cast<double>(duration_ns) / 1e9) +

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
+#include <utility>
 
 #include "tools/plot.hpp"
 
@@ -121,6 +122,28 @@ void write_latency_histograms(const std::string& dir, const std::vector<LatencyS
     plot.series.push_back(PlotSeries{csv, 1, static_cast<int>(table.columns.size()), side.name,
                                      "steps lw 2"});
   }
+  // Tail view: fraction of samples at or above each latency (log y), where p99/p99.9 read off
+  // directly as the 1e-2 / 1e-3 crossings.
+  PlotSpec tail = plot;
+  tail.ylabel = "fraction of samples >= latency";
+  tail.yrange = "[1e-5:1]";
+  tail.series.clear();
+  for (const LatencySide& side : sides) {
+    table.header.push_back(side.name + "_fraction_at_or_above");
+    // One pass from the top: samples >= us = overflows + bins [us, range).
+    const rt::LatencyHistogram& h = *side.histogram;
+    std::vector<double> at_or_above(static_cast<std::size_t>(last) + 1, 0.0);
+    auto running = static_cast<double>(h.overflows());
+    for (std::int64_t us = h.range_us() - 1; us >= 0; --us) {
+      running += static_cast<double>(h.bin(us));
+      if (us <= last) at_or_above[static_cast<std::size_t>(us)] = running;
+    }
+    const double total = running;
+    for (double& v : at_or_above) v = total > 0 ? v / total : 0.0;
+    table.columns.push_back(std::move(at_or_above));
+    tail.series.push_back(PlotSeries{csv, 1, static_cast<int>(table.columns.size()), side.name,
+                                     "steps lw 2"});
+  }
   write_csv(csv, table);
 
   CsvTable outliers;
@@ -135,6 +158,7 @@ void write_latency_histograms(const std::string& dir, const std::vector<LatencyS
   }
   write_csv(dir + "/latency_outliers.csv", outliers);
   render_png(plot, dir + "/latency_histogram.png");
+  render_png(tail, dir + "/latency_tail.png");
 }
 
 }  // namespace capstep::tools

@@ -33,7 +33,8 @@ void print_latency_table(const std::vector<LatencySide>& sides, const LatencyRat
 void write_latency_json(const std::string& path, const std::string& header_json,
                         const std::vector<LatencySide>& sides, const LatencyRatios* ratios);
 
-/// `<dir>/latency_histogram.csv` (+ .png and .png.gp) and `<dir>/latency_outliers.csv`.
+/// `<dir>/latency_histogram.csv` (counts and tail fractions per side), its plots
+/// `latency_histogram.png` and `latency_tail.png` (+ `.gp` scripts), `latency_outliers.csv`.
 void write_latency_histograms(const std::string& dir, const std::vector<LatencySide>& sides,
                               const std::string& title);
 

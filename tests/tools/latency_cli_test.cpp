@@ -71,8 +71,10 @@ TEST(ToolsLatencyCli, ShortRunWritesCsvPlotAndJson) {
   EXPECT_NE(r.output.find("p99.9_us"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("0 heap allocations in the loop"), std::string::npos) << r.output;
   const std::string csv = read_file(dir + "/latency_histogram.csv");
-  EXPECT_EQ(csv.rfind("latency_us,capstep_count\n", 0), 0U) << csv.substr(0, 80);
+  EXPECT_EQ(csv.rfind("latency_us,capstep_count,capstep_fraction_at_or_above\n0,", 0), 0U)
+      << csv.substr(0, 80);
   EXPECT_NE(read_file(dir + "/latency_histogram.png.gp").find("pngcairo"), std::string::npos);
+  EXPECT_NE(read_file(dir + "/latency_tail.png.gp").find("logscale y"), std::string::npos);
   const std::string json = read_file(dir + "/summary.json");
   for (const char* key : {"\"capstep\"", "\"samples\": 600", "\"min_us\"", "\"mean_us\"",
                           "\"p50_us\"", "\"p99_us\"", "\"p99_9_us\"", "\"max_us\"",
@@ -96,7 +98,11 @@ TEST(ToolsLatencyCli, VsCyclictestReportsBothRowsAndRatios) {
                           "\"max\"", "\"samples\": 200"}) {
     EXPECT_NE(json.find(key), std::string::npos) << key << "\n" << json;
   }
-  EXPECT_EQ(read_file(dir + "/latency_histogram.csv").rfind("latency_us,capstep_count,cyclictest_count\n", 0), 0U);
+  EXPECT_EQ(read_file(dir + "/latency_histogram.csv")
+                .rfind("latency_us,capstep_count,cyclictest_count,capstep_fraction_at_or_above,"
+                       "cyclictest_fraction_at_or_above\n",
+                       0),
+            0U);
 }
 
 }  // namespace
