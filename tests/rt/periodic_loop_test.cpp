@@ -49,7 +49,7 @@ TEST(RtPeriodicLoop, RejectsBadOptionsWithClearMessages) {
   EXPECT_NE(error_of(o).find("invalid"), std::string::npos) << error_of(o);
   o = quick(1);
   o.realtime.priority = 99;
-  o.realtime.cpu = 0;
+  o.realtime.cpu = first_allowed_cpu();  // CPU 0 may be outside a CI runner's cpuset
   EXPECT_EQ(error_of(o), "");
   o = quick(1);
   o.realtime.prefault_stack_bytes = 4U * 1024U * 1024U;  // larger than the 2 MiB thread stack
