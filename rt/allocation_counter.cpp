@@ -46,15 +46,13 @@ std::uint64_t thread_deallocation_count() noexcept { return t_counts.deallocatio
 
 }  // namespace capstep::rt
 
-extern "C" int __sanitizer_install_malloc_and_free_hooks(
-    void (*malloc_hook)(const volatile void*, std::size_t),
-    void (*free_hook)(const volatile void*));
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*,
+                                                                             std::size_t),
+                                                         void (*free_hook)(const volatile void*));
 
 namespace {
 void on_sanitizer_malloc(const volatile void*, std::size_t) { count_allocation(); }
-void on_sanitizer_free(const volatile void* p) {
-  count_deallocation(const_cast<const void*>(p));
-}
+void on_sanitizer_free(const volatile void* p) { count_deallocation(const_cast<const void*>(p)); }
 const bool g_hooks_installed =
     __sanitizer_install_malloc_and_free_hooks(on_sanitizer_malloc, on_sanitizer_free) != 0;
 }  // namespace
@@ -67,9 +65,7 @@ const char* allocation_counting_method() noexcept { return "sanitizer allocator 
 #elif defined(CAPSTEP_INTERPOSE_MALLOC)
 
 bool allocation_counting_active() noexcept { return true; }
-const char* allocation_counting_method() noexcept {
-  return "operator new + malloc interposition";
-}
+const char* allocation_counting_method() noexcept { return "operator new + malloc interposition"; }
 
 }  // namespace capstep::rt
 

@@ -1,8 +1,8 @@
 #pragma once
-/// CLOCK_MONOTONIC in integer nanoseconds: the one time base of the loop, the drivers' I/O deadlines
-/// and the logs. Safe in the loop (vDSO call, no allocation).
-#include <cstdint>
+/// CLOCK_MONOTONIC in integer nanoseconds: the one time base of the loop, the drivers' I/O
+/// deadlines and the logs. Safe in the loop (vDSO call, no allocation).
 #include <cerrno>
+#include <cstdint>
 #include <ctime>
 
 namespace capstep::rt {

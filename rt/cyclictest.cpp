@@ -112,7 +112,8 @@ std::string run_cyclictest(const CyclictestOptions& options) {
   argv.push_back(nullptr);
 
   int pipe_fds[2];
-  if (pipe2(pipe_fds, O_CLOEXEC) != 0) throw std::runtime_error("pipe: " + std::string(std::strerror(errno)));
+  if (pipe2(pipe_fds, O_CLOEXEC) != 0)
+    throw std::runtime_error("pipe: " + std::string(std::strerror(errno)));
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_adddup2(&actions, pipe_fds[1], STDOUT_FILENO);
@@ -148,10 +149,10 @@ std::string run_cyclictest(const CyclictestOptions& options) {
     std::string command;
     for (const std::string& a : args) command += (command.empty() ? "" : " ") + a;
     const std::string tail = output.size() > 600 ? output.substr(output.size() - 600) : output;
-    throw std::runtime_error("'" + command + "' failed (" +
-                             (WIFEXITED(status) ? "exit " + std::to_string(WEXITSTATUS(status))
-                                                : "killed by signal") +
-                             "): " + tail);
+    throw std::runtime_error(
+        "'" + command + "' failed (" +
+        (WIFEXITED(status) ? "exit " + std::to_string(WEXITSTATUS(status)) : "killed by signal") +
+        "): " + tail);
   }
   return output;
 }

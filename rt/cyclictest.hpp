@@ -31,7 +31,7 @@ std::vector<std::string> cyclictest_arguments(const CyclictestOptions& options);
 
 /// What one cyclictest run printed.
 struct CyclictestRun {
-  std::uint64_t samples = 0;   ///< histogram total + overflows
+  std::uint64_t samples = 0;  ///< histogram total + overflows
   std::uint64_t overflows = 0;
   std::int64_t min_us = 0;
   std::int64_t avg_us = 0;

@@ -67,7 +67,8 @@ class DeadlineSchedule {
   constexpr std::uint64_t on_cycle_end(std::int64_t end_ns) noexcept {
     deadline_ns_ += period_ns_;
     if (end_ns <= deadline_ns_) return 0;
-    const auto skipped = static_cast<std::uint64_t>((end_ns - deadline_ns_ + period_ns_ - 1) / period_ns_);
+    const auto skipped =
+        static_cast<std::uint64_t>((end_ns - deadline_ns_ + period_ns_ - 1) / period_ns_);
     deadline_ns_ += static_cast<std::int64_t>(skipped) * period_ns_;
     counters_.skipped_periods += skipped;
     ++counters_.overrun_cycles;

@@ -13,10 +13,7 @@ constexpr std::int64_t kNoMax = std::numeric_limits<std::int64_t>::min();
 }  // namespace
 
 LatencyHistogram::LatencyHistogram(std::int64_t range_us, std::size_t outlier_capacity)
-    : range_us_(range_us),
-      outlier_capacity_(outlier_capacity),
-      min_ns_(kNoMin),
-      max_ns_(kNoMax) {
+    : range_us_(range_us), outlier_capacity_(outlier_capacity), min_ns_(kNoMin), max_ns_(kNoMax) {
   if (range_us < 1 || range_us > 100'000'000) {
     throw std::invalid_argument("latency histogram range must be 1..100000000 us");
   }
@@ -69,8 +66,9 @@ void LatencyHistogram::add_bin_count(std::int64_t bin_us, std::uint64_t n) noexc
     bump(outliers_lost_, n);
   }
   note_extremes(bin_us * 1000);
-  sum_ns_.store(sum_ns_.load(std::memory_order_relaxed) + bin_us * 1000 * static_cast<std::int64_t>(n),
-                std::memory_order_relaxed);
+  sum_ns_.store(
+      sum_ns_.load(std::memory_order_relaxed) + bin_us * 1000 * static_cast<std::int64_t>(n),
+      std::memory_order_relaxed);
   bump(count_, n);
 }
 
@@ -83,19 +81,22 @@ void LatencyHistogram::set_exact_stats(std::int64_t min_ns, std::int64_t max_ns,
 
 void LatencyHistogram::merge(const LatencyHistogram& other, std::uint64_t cycle_offset) noexcept {
   const std::int64_t common = std::min(range_us_, other.range_us_);
-  for (std::int64_t us = 0; us < common; ++us) bump(bins_[static_cast<std::size_t>(us)], other.bin(us));
+  for (std::int64_t us = 0; us < common; ++us)
+    bump(bins_[static_cast<std::size_t>(us)], other.bin(us));
   // Bins of a wider histogram beyond our range become overflows of unknown exact value.
   std::uint64_t folded = 0;
   for (std::int64_t us = common; us < other.range_us_; ++us) folded += other.bin(us);
   bump(overflows_, folded + other.overflows());
   bump(outliers_lost_, folded + other.outliers_lost());
   const std::size_t n = other.outlier_count_.load(std::memory_order_acquire);
-  for (std::size_t i = 0; i < n; ++i) push_outlier(other.outlier_buffer_[i].value_ns, other.outlier_buffer_[i].cycle + cycle_offset);
+  for (std::size_t i = 0; i < n; ++i)
+    push_outlier(other.outlier_buffer_[i].value_ns, other.outlier_buffer_[i].cycle + cycle_offset);
   if (other.count() > 0) {
     note_extremes(other.min_ns());
     note_extremes(other.max_ns());
   }
-  sum_ns_.store(sum_ns_.load(std::memory_order_relaxed) + other.sum_ns(), std::memory_order_relaxed);
+  sum_ns_.store(sum_ns_.load(std::memory_order_relaxed) + other.sum_ns(),
+                std::memory_order_relaxed);
   bump(count_, other.count());
 }
 
@@ -123,7 +124,8 @@ std::vector<LatencyOutlier> LatencyHistogram::outliers() const {
 
 std::uint64_t LatencyHistogram::count_at_or_above_us(std::int64_t threshold_us) const noexcept {
   std::uint64_t n = overflows();
-  for (std::int64_t us = std::max<std::int64_t>(threshold_us, 0); us < range_us_; ++us) n += bin(us);
+  for (std::int64_t us = std::max<std::int64_t>(threshold_us, 0); us < range_us_; ++us)
+    n += bin(us);
   if (threshold_us > range_us_) {
     // Only exact outliers can be split at a threshold beyond the range.
     n = 0;
@@ -153,8 +155,9 @@ double LatencyHistogram::percentile_us(double p, bool* saturated) const {
   std::vector<LatencyOutlier> kept = outliers();
   const std::uint64_t index = rank - in_range - 1;
   if (outliers_lost() == 0 && index < kept.size()) {
-    std::nth_element(kept.begin(), kept.begin() + static_cast<std::ptrdiff_t>(index), kept.end(),
-                     [](const LatencyOutlier& a, const LatencyOutlier& b) { return a.value_ns < b.value_ns; });
+    std::nth_element(
+        kept.begin(), kept.begin() + static_cast<std::ptrdiff_t>(index), kept.end(),
+        [](const LatencyOutlier& a, const LatencyOutlier& b) { return a.value_ns < b.value_ns; });
     return static_cast<double>(kept[index].value_ns) / 1000.0;
   }
   if (saturated != nullptr) *saturated = true;

@@ -37,8 +37,8 @@ struct LatencySummary {
   double p99_us = 0.0;
   double p99_9_us = 0.0;
   double max_us = 0.0;
-  std::uint64_t overflows = 0;       ///< samples >= range
-  std::uint64_t outliers_lost = 0;   ///< overflows whose exact value was not kept
+  std::uint64_t overflows = 0;         ///< samples >= range
+  std::uint64_t outliers_lost = 0;     ///< overflows whose exact value was not kept
   bool percentiles_saturated = false;  ///< a percentile fell on an overflow not kept exactly
 };
 

@@ -26,12 +26,12 @@ struct LatencyProbeOptions {
 /// Sums over every slice run so far.
 struct LatencyProbeTotals {
   std::uint64_t cycles = 0;
-  std::uint64_t late_wakeups = 0;     ///< latency > period / 10
-  std::uint64_t overrun_cycles = 0;   ///< cycles that ended after the next deadline
-  std::uint64_t skipped_periods = 0;  ///< deadlines dropped after overruns
-  std::uint64_t loop_allocations = 0; ///< heap allocations on the loop thread while measuring
+  std::uint64_t late_wakeups = 0;      ///< latency > period / 10
+  std::uint64_t overrun_cycles = 0;    ///< cycles that ended after the next deadline
+  std::uint64_t skipped_periods = 0;   ///< deadlines dropped after overruns
+  std::uint64_t loop_allocations = 0;  ///< heap allocations on the loop thread while measuring
   std::uint64_t slices = 0;
-  RealtimeReport realtime{};          ///< of the last slice
+  RealtimeReport realtime{};  ///< of the last slice
 };
 
 class LatencyProbe {

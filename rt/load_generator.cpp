@@ -53,9 +53,12 @@ void memory_load(const std::atomic<bool>& stop, std::atomic<std::uint64_t>& work
 
 const char* to_string(LoadKind kind) noexcept {
   switch (kind) {
-    case LoadKind::busy: return "busy";
-    case LoadKind::alloc: return "alloc";
-    case LoadKind::memory: return "memory";
+    case LoadKind::busy:
+      return "busy";
+    case LoadKind::alloc:
+      return "alloc";
+    case LoadKind::memory:
+      return "memory";
   }
   return "?";
 }
@@ -86,9 +89,15 @@ LoadGenerator::LoadGenerator(const std::vector<LoadKind>& kinds, int threads_per
     for (int i = 0; i < threads_per_kind; ++i) {
       threads_.emplace_back([this, kind] {
         switch (kind) {
-          case LoadKind::busy: busy_load(stop_, work_); break;
-          case LoadKind::alloc: alloc_load(stop_, work_); break;
-          case LoadKind::memory: memory_load(stop_, work_); break;
+          case LoadKind::busy:
+            busy_load(stop_, work_);
+            break;
+          case LoadKind::alloc:
+            alloc_load(stop_, work_);
+            break;
+          case LoadKind::memory:
+            memory_load(stop_, work_);
+            break;
         }
       });
     }

@@ -69,7 +69,8 @@ class Mailbox {
         cpu_relax();
         continue;
       }
-      for (std::size_t i = 0; i < kWords; ++i) buffer[i] = words_[i].load(std::memory_order_relaxed);
+      for (std::size_t i = 0; i < kWords; ++i)
+        buffer[i] = words_[i].load(std::memory_order_relaxed);
       std::atomic_thread_fence(std::memory_order_acquire);
       if (seq_.load(std::memory_order_relaxed) == seq0) {
         std::memcpy(&out, buffer, sizeof(T));

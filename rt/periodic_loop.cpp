@@ -38,8 +38,8 @@ const LoopOptions& validated(const LoopOptions& options) {
 
 PeriodicLoop::PeriodicLoop(const LoopOptions& options)
     : options_(validated(options)),
-      schedule_(options.period_ns,
-                options.late_threshold_ns >= 0 ? options.late_threshold_ns : options.period_ns / 10),
+      schedule_(options.period_ns, options.late_threshold_ns >= 0 ? options.late_threshold_ns
+                                                                  : options.period_ns / 10),
       histogram_(options.histogram_range_us, options.outlier_capacity) {}
 
 PeriodicLoop::~PeriodicLoop() {
@@ -51,6 +51,7 @@ PeriodicLoop::~PeriodicLoop() {
 
 void PeriodicLoop::begin_run() {
   stop_.store(false, std::memory_order_relaxed);
+  histogram_.reset();  // a restarted loop reports its own run, like the schedule's counters
   report_ = RealtimeReport{};
   apply_process_settings(options_.realtime, dma_, report_);
   apply_thread_settings(options_.realtime, report_);

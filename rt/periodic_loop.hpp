@@ -9,7 +9,8 @@
 ///   auto body = [&](const CycleInfo& c) noexcept { ... };  // the cycle: no allocation, no lock
 ///   loop.start(body);                      // on a dedicated thread with the RT attributes
 ///   ... loop.stats(), loop.latency() from any thread ...
-///   loop.request_stop(); loop.join();      // or SIGINT/SIGTERM with install_stop_signal_handlers()
+///   loop.request_stop(); loop.join();      // or SIGINT/SIGTERM with
+///   install_stop_signal_handlers()
 /// or `loop.run(body)` to run on the calling thread until stopped or `max_cycles`.
 ///
 /// Per cycle the loop does, in order: sleep to the deadline, read the clock, record the latency,
@@ -32,17 +33,17 @@ namespace capstep::rt {
 struct LoopOptions {
   std::int64_t period_ns = 1'000'000;
   RealtimeOptions realtime{};
-  std::int64_t late_threshold_ns = -1;  ///< wake-up later than this is late; < 0: period / 10
-  std::uint64_t max_cycles = 0;         ///< stop after this many cycles; 0 = until stopped
-  std::uint64_t warmup_cycles = 1;      ///< allocations are counted from this cycle's wake-up on
+  std::int64_t late_threshold_ns = -1;     ///< wake-up later than this is late; < 0: period / 10
+  std::uint64_t max_cycles = 0;            ///< stop after this many cycles; 0 = until stopped
+  std::uint64_t warmup_cycles = 1;         ///< allocations are counted from this cycle's wake-up on
   std::int64_t histogram_range_us = 1000;  ///< 1 us bins up to this; beyond: exact outliers
   std::size_t outlier_capacity = 1024;
   /// Stack of the thread start() creates; must exceed realtime.prefault_stack_bytes by 64 KiB.
   /// Kept small because with mlockall(MCL_FUTURE) the whole stack is locked and counts against
   /// RLIMIT_MEMLOCK.
   std::size_t thread_stack_bytes = 2U * 1024U * 1024U;
-  bool stop_on_signal = true;   ///< also stop when rt::stop_signal_received()
-  bool print_warnings = true;   ///< print the missing-rights warning (once per process)
+  bool stop_on_signal = true;  ///< also stop when rt::stop_signal_received()
+  bool print_warnings = true;  ///< print the missing-rights warning (once per process)
 };
 
 /// Throws std::invalid_argument naming the bad field (period <= 0, the realtime options, ...).

@@ -74,10 +74,9 @@ void validate_realtime_options(const RealtimeOptions& options) {
     if (sched_getaffinity(0, sizeof(allowed), &allowed) != 0) CPU_ZERO(&allowed);
     const long configured = sysconf(_SC_NPROCESSORS_CONF);
     if (options.cpu >= CPU_SETSIZE || options.cpu >= configured) {
-      throw std::invalid_argument("cpu " + std::to_string(options.cpu) +
-                                  " does not exist: this machine has CPUs 0-" +
-                                  std::to_string(configured - 1) + " (usable here: " +
-                                  cpu_list(allowed) + ")");
+      throw std::invalid_argument(
+          "cpu " + std::to_string(options.cpu) + " does not exist: this machine has CPUs 0-" +
+          std::to_string(configured - 1) + " (usable here: " + cpu_list(allowed) + ")");
     }
     if (!CPU_ISSET(options.cpu, &allowed)) {
       throw std::invalid_argument("cpu " + std::to_string(options.cpu) +
@@ -160,13 +159,16 @@ void apply_thread_settings(const RealtimeOptions& options, RealtimeReport& repor
 
 std::string missing_rights_warning(const RealtimeReport& report) {
   if (report.missing == 0) return {};
-  std::string w = "capstep: warning: running without full real-time rights, latency will be worse:\n";
+  std::string w =
+      "capstep: warning: running without full real-time rights, latency will be worse:\n";
   if (report.missing & kMissingRtPrio) {
     w += "  - SCHED_FIFO was refused: needs CAP_SYS_NICE or an RLIMIT_RTPRIO at least the priority "
-         "(now ulimit -r = " + limit_text(RLIMIT_RTPRIO, "") + ")\n";
+         "(now ulimit -r = " +
+         limit_text(RLIMIT_RTPRIO, "") + ")\n";
   }
   if (report.missing & kMissingMemlock) {
-    w += "  - mlockall was refused: needs CAP_IPC_LOCK or RLIMIT_MEMLOCK unlimited (now ulimit -l = " +
+    w += "  - mlockall was refused: needs CAP_IPC_LOCK or RLIMIT_MEMLOCK unlimited (now ulimit -l "
+         "= " +
          limit_text(RLIMIT_MEMLOCK, " bytes") + ")\n";
   }
   if (report.missing & kMissingDmaLatency) {

@@ -17,12 +17,12 @@
 namespace capstep::rt {
 
 struct RealtimeOptions {
-  int priority = 0;    ///< SCHED_FIFO priority 1..99; 0 keeps the default (SCHED_OTHER) policy
-  int cpu = -1;        ///< pin the loop thread to this CPU; -1 = no pinning
-  bool lock_memory = false;             ///< mlockall(MCL_CURRENT | MCL_FUTURE)
-  std::size_t prefault_stack_bytes = 0; ///< stack bytes touched before the loop starts
-  bool tune_malloc = false;             ///< mallopt(M_TRIM_THRESHOLD, -1), mallopt(M_MMAP_MAX, 0)
-  bool hold_cpu_dma_latency = false;    ///< write 0 to /dev/cpu_dma_latency while running
+  int priority = 0;  ///< SCHED_FIFO priority 1..99; 0 keeps the default (SCHED_OTHER) policy
+  int cpu = -1;      ///< pin the loop thread to this CPU; -1 = no pinning
+  bool lock_memory = false;              ///< mlockall(MCL_CURRENT | MCL_FUTURE)
+  std::size_t prefault_stack_bytes = 0;  ///< stack bytes touched before the loop starts
+  bool tune_malloc = false;              ///< mallopt(M_TRIM_THRESHOLD, -1), mallopt(M_MMAP_MAX, 0)
+  bool hold_cpu_dma_latency = false;     ///< write 0 to /dev/cpu_dma_latency while running
 
   /// Everything on, as a robot loop wants it.
   static RealtimeOptions full(int priority, int cpu = -1) {
@@ -56,7 +56,7 @@ struct RealtimeReport {
   bool malloc_tuned = false;
   bool dma_latency_held = false;
   std::size_t stack_prefaulted_bytes = 0;
-  unsigned missing = 0;  ///< MissingRight bits
+  unsigned missing = 0;    ///< MissingRight bits
   int affinity_error = 0;  ///< errno of a failed pthread_setaffinity_np (0 = ok or not asked)
 };
 

@@ -29,7 +29,9 @@ class StageTimings {
   std::size_t size() const noexcept { return names_.size(); }
   const std::string& name(std::size_t stage) const noexcept { return names_[stage]; }
   LatencyHistogram& histogram(std::size_t stage) noexcept { return *histograms_[stage]; }
-  const LatencyHistogram& histogram(std::size_t stage) const noexcept { return *histograms_[stage]; }
+  const LatencyHistogram& histogram(std::size_t stage) const noexcept {
+    return *histograms_[stage];
+  }
   /// Loop: records one stage's duration.
   void record(std::size_t stage, std::int64_t duration_ns, std::uint64_t cycle) noexcept {
     histograms_[stage]->record(duration_ns, cycle);

@@ -53,9 +53,9 @@ void make_directory(const std::string& dir) {
 std::string realtime_json(const rt::RealtimeReport& r) {
   auto b = [](bool v) { return v ? "true" : "false"; };
   return std::string("\"realtime\": {\"sched_fifo\": ") + b(r.sched_fifo) +
-         ", \"memory_locked\": " + b(r.memory_locked) + ", \"cpu_dma_latency_held\": " +
-         b(r.dma_latency_held) + ", \"pinned\": " + b(r.pinned) + ", \"malloc_tuned\": " +
-         b(r.malloc_tuned) + "}";
+         ", \"memory_locked\": " + b(r.memory_locked) +
+         ", \"cpu_dma_latency_held\": " + b(r.dma_latency_held) + ", \"pinned\": " + b(r.pinned) +
+         ", \"malloc_tuned\": " + b(r.malloc_tuned) + "}";
 }
 
 void run_latency(const LatencyArgs& a) {
@@ -108,17 +108,19 @@ void run_latency(const LatencyArgs& a) {
   // shared host) hit both alike; each slice still holds hundreds of cycles.
   int slices = 1;
   if (a.vs_cyclictest) {
-    const auto by_time = static_cast<int>(std::min<std::int64_t>(duration_ns / (500 * rt::kNsPerMs), 120));
+    const auto by_time =
+        static_cast<int>(std::min<std::int64_t>(duration_ns / (500 * rt::kNsPerMs), 120));
     slices = a.slices > 0 ? a.slices : std::max(10, by_time);
-    slices = static_cast<int>(std::min<std::uint64_t>(static_cast<std::uint64_t>(slices), total_cycles));
+    slices =
+        static_cast<int>(std::min<std::uint64_t>(static_cast<std::uint64_t>(slices), total_cycles));
   }
-  std::printf("capstep latency: period %s, %s per side%s, priority %d (%s), cpu %s%s, %d slice%s%s\n",
-              rt::format_duration(period_ns).c_str(), rt::format_duration(duration_ns).c_str(),
-              a.vs_cyclictest ? " (capstep and cyclictest alternating)" : "", a.priority,
-              a.priority > 0 ? "SCHED_FIFO" : "SCHED_OTHER",
-              cpu >= 0 ? std::to_string(cpu).c_str() : "any", cpu_note.c_str(), slices,
-              slices > 1 ? "s each" : "",
-              load.empty() ? "" : (", load " + a.load).c_str());
+  std::printf(
+      "capstep latency: period %s, %s per side%s, priority %d (%s), cpu %s%s, %d slice%s%s\n",
+      rt::format_duration(period_ns).c_str(), rt::format_duration(duration_ns).c_str(),
+      a.vs_cyclictest ? " (capstep and cyclictest alternating)" : "", a.priority,
+      a.priority > 0 ? "SCHED_FIFO" : "SCHED_OTHER", cpu >= 0 ? std::to_string(cpu).c_str() : "any",
+      cpu_note.c_str(), slices, slices > 1 ? "s each" : "",
+      load.empty() ? "" : (", load " + a.load).c_str());
   std::fflush(stdout);
 
   std::optional<rt::LoadGenerator> load_threads;
@@ -174,20 +176,21 @@ void run_latency(const LatencyArgs& a) {
                             ", priority " + std::to_string(a.priority) +
                             (a.vs_cyclictest ? ", capstep vs cyclictest" : "");
   write_latency_histograms(a.out, sides, title);
-  std::printf("wrote %s/latency_histogram.csv with latency_histogram.png, latency_tail.png and "
-              "latency_outliers.csv\n",
-              a.out.c_str());
+  std::printf(
+      "wrote %s/latency_histogram.csv with latency_histogram.png, latency_tail.png and "
+      "latency_outliers.csv\n",
+      a.out.c_str());
   if (!a.json.empty()) {
-    std::string header = "\"period_us\": " + std::to_string(static_cast<double>(period_ns) / 1e3) +
-                         ", \"duration_s\": " + std::to_string(static_cast<double>(duration_ns) / 1e9) +
-                         ", \"priority\": " + std::to_string(a.priority) +
-                         ", \"cpu\": " + std::to_string(cpu) +
-                         ", \"slices\": " + std::to_string(slices) +
-                         ", \"histogram_range_us\": " + std::to_string(a.histogram_range_us) +
-                         ", \"load\": \"" + a.load + "\",\n  " + realtime_json(r) +
-                         // Per-stage compute-time histograms of the full control cycle
-                         // (rt::StageTimings) go here once the cycle runs in this tool.
-                         ",\n  \"stages\": {}";
+    std::string header =
+        "\"period_us\": " + std::to_string(static_cast<double>(period_ns) / 1e3) +
+        ", \"duration_s\": " + std::to_string(static_cast<double>(duration_ns) / 1e9) +
+        ", \"priority\": " + std::to_string(a.priority) + ", \"cpu\": " + std::to_string(cpu) +
+        ", \"slices\": " + std::to_string(slices) +
+        ", \"histogram_range_us\": " + std::to_string(a.histogram_range_us) + ", \"load\": \"" +
+        a.load + "\",\n  " + realtime_json(r) +
+        // Per-stage compute-time histograms of the full control cycle
+        // (rt::StageTimings) go here once the cycle runs in this tool.
+        ",\n  \"stages\": {}";
     write_latency_json(a.json, header, sides, ratios ? &*ratios : nullptr);
     std::printf("wrote %s\n", a.json.c_str());
   }
@@ -201,7 +204,8 @@ void run_latency(const LatencyArgs& a) {
 const CommandRegistration kLatency{[](CLI::App& app) {
   auto args = std::make_shared<LatencyArgs>();
   auto* cmd = app.add_subcommand(
-      "latency", "Measure the loop's wake-up latency as cyclictest does (latency = wake - deadline)");
+      "latency",
+      "Measure the loop's wake-up latency as cyclictest does (latency = wake - deadline)");
   cmd->add_option("--period", args->period,
                   "Loop period: 1ms, 500us, 250000ns; a plain number is in us (like cyclictest -i)")
       ->capture_default_str();

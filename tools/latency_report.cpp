@@ -66,16 +66,17 @@ void print_latency_table(const std::vector<LatencySide>& sides, const LatencyRat
   }
   if (ratios != nullptr) {
     const auto r = [](const std::optional<double>& v) { return v ? *v : std::nan(""); };
-    std::printf("%-12s %9s %8s %8s %8s %8.2f %9.2f %9.2f\n", "ratio", "", "", "", "", r(ratios->p99),
-                r(ratios->p99_9), r(ratios->max));
+    std::printf("%-12s %9s %8s %8s %8s %8.2f %9.2f %9.2f\n", "ratio", "", "", "", "",
+                r(ratios->p99), r(ratios->p99_9), r(ratios->max));
   }
   for (const LatencySide& side : sides) {
     if (side.loop_allocations) {
-      std::printf("%s: %llu late wake-ups (> period/10), %llu skipped periods, %llu heap "
-                  "allocations in the loop\n",
-                  side.name.c_str(), static_cast<unsigned long long>(side.late_wakeups),
-                  static_cast<unsigned long long>(side.skipped_periods),
-                  static_cast<unsigned long long>(*side.loop_allocations));
+      std::printf(
+          "%s: %llu late wake-ups (> period/10), %llu skipped periods, %llu heap "
+          "allocations in the loop\n",
+          side.name.c_str(), static_cast<unsigned long long>(side.late_wakeups),
+          static_cast<unsigned long long>(side.skipped_periods),
+          static_cast<unsigned long long>(*side.loop_allocations));
     }
   }
 }
@@ -119,8 +120,8 @@ void write_latency_histograms(const std::string& dir, const std::vector<LatencyS
     for (std::int64_t us = 0; us <= last; ++us)
       table.columns.back().push_back(
           us < side.histogram->range_us() ? static_cast<double>(side.histogram->bin(us)) : 0.0);
-    plot.series.push_back(PlotSeries{csv, 1, static_cast<int>(table.columns.size()), side.name,
-                                     "steps lw 2"});
+    plot.series.push_back(
+        PlotSeries{csv, 1, static_cast<int>(table.columns.size()), side.name, "steps lw 2"});
   }
   // Tail view: fraction of samples at or above each latency (log y), where p99/p99.9 read off
   // directly as the 1e-2 / 1e-3 crossings.
@@ -141,8 +142,8 @@ void write_latency_histograms(const std::string& dir, const std::vector<LatencyS
     const double total = running;
     for (double& v : at_or_above) v = total > 0 ? v / total : 0.0;
     table.columns.push_back(std::move(at_or_above));
-    tail.series.push_back(PlotSeries{csv, 1, static_cast<int>(table.columns.size()), side.name,
-                                     "steps lw 2"});
+    tail.series.push_back(
+        PlotSeries{csv, 1, static_cast<int>(table.columns.size()), side.name, "steps lw 2"});
   }
   write_csv(csv, table);
 

@@ -13,9 +13,9 @@ namespace capstep::tools {
 struct LatencySide {
   std::string name;
   const rt::LatencyHistogram* histogram = nullptr;
-  std::uint64_t overruns = 0;         ///< cycles that ran into the next period
-  std::uint64_t skipped_periods = 0;  ///< capstep only (cyclictest skips silently)
-  std::uint64_t late_wakeups = 0;     ///< capstep only
+  std::uint64_t overruns = 0;                     ///< cycles that ran into the next period
+  std::uint64_t skipped_periods = 0;              ///< capstep only (cyclictest skips silently)
+  std::uint64_t late_wakeups = 0;                 ///< capstep only
   std::optional<std::uint64_t> loop_allocations;  ///< capstep only
 };
 

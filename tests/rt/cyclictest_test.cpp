@@ -3,10 +3,10 @@
 #include "rt/cyclictest.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <stdexcept>
 #include <string>
-#include <unistd.h>
 
 namespace capstep::rt {
 namespace {
@@ -35,8 +35,8 @@ TEST(RtCyclictest, ArgumentsMatchTheDocumentedMethod) {
   o.cpu = 1;
   o.histogram_range_us = 2000;
   o.loops = 3000;
-  const std::vector<std::string> expected = {"-m", "-q", "-p", "80", "-i", "500", "-h",
-                                             "2000", "-l", "3000", "-a", "1"};
+  const std::vector<std::string> expected = {"-m", "-q",   "-p", "80",   "-i", "500",
+                                             "-h", "2000", "-l", "3000", "-a", "1"};
   EXPECT_EQ(cyclictest_arguments(o), expected);
   o.priority = 0;
   o.cpu = -1;

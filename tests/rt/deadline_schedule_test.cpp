@@ -44,7 +44,7 @@ TEST(RtDeadlineSchedule, LateWakeupIsCountedAboveThresholdOnly) {
 
 TEST(RtDeadlineSchedule, OverrunSkipsEveryPassedDeadlineAndCountsThem) {
   DeadlineSchedule s(1000, 100);
-  s.start(0);           // d0 = 1000
+  s.start(0);  // d0 = 1000
   s.on_wake(1000);
   // Cycle ends at 4500: deadlines 2000, 3000, 4000 have passed -> 3 skipped, next = 5000.
   EXPECT_EQ(s.on_cycle_end(4500), 3U);
@@ -95,7 +95,8 @@ TEST(RtDeadlineSchedule, RunScheduleWithFakeClockCountsOverrunsAndNeverBursts) {
   DeadlineSchedule s(1000, 500);
   std::vector<std::int64_t> latencies;
   run_schedule(
-      s, clock, [&](const CycleInfo& info, const WakeResult&) { latencies.push_back(info.latency_ns); },
+      s, clock,
+      [&](const CycleInfo& info, const WakeResult&) { latencies.push_back(info.latency_ns); },
       [&](const CycleInfo& info) { clock.t += compute[info.cycle]; }, [] { return true; }, 6);
   EXPECT_EQ(latencies, (std::vector<std::int64_t>{5, 5, 700, 5, 5, 5}));
   // Deadlines: 11000, 12000, 13000, 14000, then cycle 3 ends at 14000+5+2600 = 16605:

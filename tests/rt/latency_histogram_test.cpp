@@ -21,17 +21,18 @@ namespace {
 // whole us when below the range.
 double reference_percentile_us(std::vector<std::int64_t> v, double p, std::int64_t range_us) {
   std::sort(v.begin(), v.end());
-  const auto rank = static_cast<std::size_t>(std::max(1.0, std::ceil(p * static_cast<double>(v.size()) - 1e-9)));
+  const auto rank =
+      static_cast<std::size_t>(std::max(1.0, std::ceil(p * static_cast<double>(v.size()) - 1e-9)));
   const std::int64_t x = v[rank - 1];
   return x / 1000 < range_us ? static_cast<double>(x / 1000) : static_cast<double>(x) / 1000.0;
 }
 
 TEST(RtLatencyHistogram, BinsMinMeanMax) {
   LatencyHistogram h(100, 8);
-  h.record(1500, 0);   // bin 1
-  h.record(1999, 1);   // bin 1
-  h.record(42'000, 2); // bin 42
-  h.record(-300, 3);   // bin 0, min stays exact
+  h.record(1500, 0);    // bin 1
+  h.record(1999, 1);    // bin 1
+  h.record(42'000, 2);  // bin 42
+  h.record(-300, 3);    // bin 0, min stays exact
   EXPECT_EQ(h.count(), 4U);
   EXPECT_EQ(h.bin(0), 1U);
   EXPECT_EQ(h.bin(1), 2U);
@@ -45,9 +46,9 @@ TEST(RtLatencyHistogram, BinsMinMeanMax) {
 TEST(RtLatencyHistogram, OverflowsKeptExactlyUpToCapacityThenCounted) {
   LatencyHistogram h(10, 2);
   h.record(5'000, 0);
-  h.record(10'000, 7);    // first value at the range: overflow
+  h.record(10'000, 7);  // first value at the range: overflow
   h.record(250'123, 9);
-  h.record(99'999, 11);   // buffer full: counted as lost
+  h.record(99'999, 11);  // buffer full: counted as lost
   EXPECT_EQ(h.overflows(), 3U);
   EXPECT_EQ(h.outliers_lost(), 1U);
   const auto o = h.outliers();
@@ -77,7 +78,8 @@ TEST(RtLatencyHistogram, PercentilesMatchSortedReference) {
   }
   const LatencySummary s = h.summary();
   EXPECT_EQ(s.count, 50'000U);
-  EXPECT_DOUBLE_EQ(s.max_us, static_cast<double>(*std::max_element(values.begin(), values.end())) / 1000.0);
+  EXPECT_DOUBLE_EQ(s.max_us,
+                   static_cast<double>(*std::max_element(values.begin(), values.end())) / 1000.0);
   EXPECT_DOUBLE_EQ(s.p99_9_us, reference_percentile_us(values, 0.999, 200));
 }
 
@@ -130,16 +132,19 @@ TEST(RtLatencyHistogram, ImportedBinsCountAndOverflow) {
 TEST(RtLatencyHistogram, RecordingAllocatesNothing) {
   LatencyHistogram h(1000, 16);
   AllocationScope scope;
-  for (std::uint64_t i = 0; i < 100'000; ++i) h.record(static_cast<std::int64_t>(i * 37 % 2'000'000), i);
+  for (std::uint64_t i = 0; i < 100'000; ++i)
+    h.record(static_cast<std::int64_t>(i * 37 % 2'000'000), i);
   EXPECT_EQ(scope.allocations(), 0U);
-  EXPECT_GT(h.overflows(), 16U);  // the outlier buffer filled up and overflowed, still no allocation
+  EXPECT_GT(h.overflows(),
+            16U);  // the outlier buffer filled up and overflowed, still no allocation
 }
 
 TEST(RtLatencyHistogram, ConcurrentReaderSeesConsistentSnapshots) {
   LatencyHistogram h(100, 256);
   std::atomic<bool> done{false};
   std::thread writer([&] {
-    for (std::uint64_t i = 0; i < 200'000; ++i) h.record(static_cast<std::int64_t>((i % 150) * 1000), i);
+    for (std::uint64_t i = 0; i < 200'000; ++i)
+      h.record(static_cast<std::int64_t>((i % 150) * 1000), i);
     done.store(true, std::memory_order_release);
   });
   std::uint64_t last = 0;

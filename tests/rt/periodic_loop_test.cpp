@@ -98,7 +98,9 @@ TEST(RtPeriodicLoop, DedicatedThreadStatsReadableWhileRunning) {
   o.realtime.prefault_stack_bytes = 128 * 1024;
   PeriodicLoop loop(o);
   std::atomic<std::uint64_t> body_cycles{0};
-  auto body = [&](const CycleInfo&) noexcept { body_cycles.fetch_add(1, std::memory_order_relaxed); };
+  auto body = [&](const CycleInfo&) noexcept {
+    body_cycles.fetch_add(1, std::memory_order_relaxed);
+  };
   loop.start(body);
   std::uint64_t last = 0;
   while (loop.stats().cycles < 30) {
@@ -168,9 +170,9 @@ TEST(RtRealtimeSetup, MissingRightsWarningNamesRightsAndRemedies) {
   EXPECT_EQ(missing_rights_warning(r), "");
   r.missing = kMissingRtPrio | kMissingMemlock;
   const std::string w = missing_rights_warning(r);
-  for (const char* needle : {"SCHED_FIFO", "CAP_SYS_NICE", "RLIMIT_RTPRIO", "ulimit -r", "mlockall",
-                             "RLIMIT_MEMLOCK", "LimitRTPRIO", "LimitMEMLOCK", "CPUSchedulingPolicy",
-                             "setcap"}) {
+  for (const char* needle :
+       {"SCHED_FIFO", "CAP_SYS_NICE", "RLIMIT_RTPRIO", "ulimit -r", "mlockall", "RLIMIT_MEMLOCK",
+        "LimitRTPRIO", "LimitMEMLOCK", "CPUSchedulingPolicy", "setcap"}) {
     EXPECT_NE(w.find(needle), std::string::npos) << needle;
   }
   EXPECT_EQ(w.find("cpu_dma_latency"), std::string::npos);

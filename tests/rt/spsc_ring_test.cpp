@@ -122,7 +122,8 @@ TEST(RtSpscRing, TwoThreadStressDropsAreCountedNeverSilent) {
   std::atomic<bool> done{false};
   std::uint64_t accepted = 0;
   std::thread producer([&] {
-    for (std::uint64_t seq = 0; seq < n; ++seq) accepted += ring.try_push(make_message(seq)) ? 1 : 0;
+    for (std::uint64_t seq = 0; seq < n; ++seq)
+      accepted += ring.try_push(make_message(seq)) ? 1 : 0;
     done.store(true, std::memory_order_release);
   });
   std::uint64_t received = 0;

@@ -47,7 +47,9 @@ void expect_error(const std::string& args, const std::string& needle) {
   EXPECT_EQ(r.output.find("samples"), std::string::npos) << "measured despite bad input: " << args;
 }
 
-TEST(ToolsLatencyCli, ZeroPeriodIsRejected) { expect_error("--period 0", "--period must be positive"); }
+TEST(ToolsLatencyCli, ZeroPeriodIsRejected) {
+  expect_error("--period 0", "--period must be positive");
+}
 
 TEST(ToolsLatencyCli, MalformedPeriodIsRejected) { expect_error("--period 1xs", "e.g. 1ms"); }
 
@@ -76,9 +78,9 @@ TEST(ToolsLatencyCli, ShortRunWritesCsvPlotAndJson) {
   EXPECT_NE(read_file(dir + "/latency_histogram.png.gp").find("pngcairo"), std::string::npos);
   EXPECT_NE(read_file(dir + "/latency_tail.png.gp").find("logscale y"), std::string::npos);
   const std::string json = read_file(dir + "/summary.json");
-  for (const char* key : {"\"capstep\"", "\"samples\": 600", "\"min_us\"", "\"mean_us\"",
-                          "\"p50_us\"", "\"p99_us\"", "\"p99_9_us\"", "\"max_us\"",
-                          "\"overruns\"", "\"loop_allocations\": 0"}) {
+  for (const char* key :
+       {"\"capstep\"", "\"samples\": 600", "\"min_us\"", "\"mean_us\"", "\"p50_us\"", "\"p99_us\"",
+        "\"p99_9_us\"", "\"max_us\"", "\"overruns\"", "\"loop_allocations\": 0"}) {
     EXPECT_NE(json.find(key), std::string::npos) << key << "\n" << json;
   }
   EXPECT_EQ(json.find("\"cyclictest\""), std::string::npos);
@@ -88,8 +90,10 @@ TEST(ToolsLatencyCli, VsCyclictestReportsBothRowsAndRatios) {
   if (access("/usr/bin/cyclictest", X_OK) != 0) GTEST_SKIP() << "cyclictest not installed";
   const std::string dir = temp_dir("latency-vs");
   ASSERT_EQ(std::system(("mkdir -p " + dir).c_str()), 0);
-  const Result r = run_capstep("latency --period 1ms --duration 0.2s --slices 2 --no-mlock "
-                               "--vs-cyclictest --out " + dir + " --json " + dir + "/vs.json");
+  const Result r = run_capstep(
+      "latency --period 1ms --duration 0.2s --slices 2 --no-mlock "
+      "--vs-cyclictest --out " +
+      dir + " --json " + dir + "/vs.json");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("cyclictest"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("ratio"), std::string::npos) << r.output;
