@@ -9,8 +9,7 @@
 ///   auto body = [&](const CycleInfo& c) noexcept { ... };  // the cycle: no allocation, no lock
 ///   loop.start(body);                      // on a dedicated thread with the RT attributes
 ///   ... loop.stats(), loop.latency() from any thread ...
-///   loop.request_stop(); loop.join();      // or SIGINT/SIGTERM with
-///   install_stop_signal_handlers()
+///   loop.request_stop(); loop.join();      // or SIGINT/SIGTERM (install_stop_signal_handlers)
 /// or `loop.run(body)` to run on the calling thread until stopped or `max_cycles`.
 ///
 /// Per cycle the loop does, in order: sleep to the deadline, read the clock, record the latency,
