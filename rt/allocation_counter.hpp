@@ -13,6 +13,8 @@
 /// The replacements live in the same translation unit as the accessors below, so any binary that
 /// calls them links the replacements out of the static library too.
 ///
+/// Because the archive member also defines operator new, every binary that links capstep_rt and
+/// allocates gets these replacements, process-wide.
 /// Cost: one thread-local increment per allocation; no locks, no allocation, safe in signal
 /// handlers and in the loop.
 #include <cstdint>

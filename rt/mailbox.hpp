@@ -8,6 +8,9 @@
 /// - Any thread may call try_read()/read()/version(). A reader never sees a torn value: it
 ///   retries while a write overlaps its copy. try_read() bounds the retries (use it on the loop
 ///   thread); read() retries until it succeeds (use it off the loop).
+/// - Suited to a writer that publishes once per cycle: against a writer that rewrites back to
+///   back (no gap between writes), a reader may fail every bounded attempt (measured in
+///   tests/bench/rt_channels_bench.cpp); use SpscRing when every value must arrive.
 /// - No allocation, no lock, no syscall. Storage is inline (sizeof(T) rounded up to 8 bytes).
 /// - Memory ordering follows Boehm, "Can seqlocks get along with programming language memory
 ///   models?" (MSPC 2012): every payload word is a relaxed std::atomic, the writer's odd sequence
