@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
+#include <utility>
 
 #include "tools/plot.hpp"
 
@@ -65,16 +66,17 @@ void print_latency_table(const std::vector<LatencySide>& sides, const LatencyRat
   }
   if (ratios != nullptr) {
     const auto r = [](const std::optional<double>& v) { return v ? *v : std::nan(""); };
-    std::printf("%-12s %9s %8s %8s %8s %8.2f %9.2f %9.2f\n", "ratio", "", "", "", "", r(ratios->p99),
-                r(ratios->p99_9), r(ratios->max));
+    std::printf("%-12s %9s %8s %8s %8s %8.2f %9.2f %9.2f\n", "ratio", "", "", "", "",
+                r(ratios->p99), r(ratios->p99_9), r(ratios->max));
   }
   for (const LatencySide& side : sides) {
     if (side.loop_allocations) {
-      std::printf("%s: %llu late wake-ups (> period/10), %llu skipped periods, %llu heap "
-                  "allocations in the loop\n",
-                  side.name.c_str(), static_cast<unsigned long long>(side.late_wakeups),
-                  static_cast<unsigned long long>(side.skipped_periods),
-                  static_cast<unsigned long long>(*side.loop_allocations));
+      std::printf(
+          "%s: %llu late wake-ups (> period/10), %llu skipped periods, %llu heap "
+          "allocations in the loop\n",
+          side.name.c_str(), static_cast<unsigned long long>(side.late_wakeups),
+          static_cast<unsigned long long>(side.skipped_periods),
+          static_cast<unsigned long long>(*side.loop_allocations));
     }
   }
 }
@@ -118,8 +120,30 @@ void write_latency_histograms(const std::string& dir, const std::vector<LatencyS
     for (std::int64_t us = 0; us <= last; ++us)
       table.columns.back().push_back(
           us < side.histogram->range_us() ? static_cast<double>(side.histogram->bin(us)) : 0.0);
-    plot.series.push_back(PlotSeries{csv, 1, static_cast<int>(table.columns.size()), side.name,
-                                     "steps lw 2"});
+    plot.series.push_back(
+        PlotSeries{csv, 1, static_cast<int>(table.columns.size()), side.name, "steps lw 2"});
+  }
+  // Tail view: fraction of samples at or above each latency (log y), where p99/p99.9 read off
+  // directly as the 1e-2 / 1e-3 crossings.
+  PlotSpec tail = plot;
+  tail.ylabel = "fraction of samples >= latency";
+  tail.yrange = "[1e-5:1]";
+  tail.series.clear();
+  for (const LatencySide& side : sides) {
+    table.header.push_back(side.name + "_fraction_at_or_above");
+    // One pass from the top: samples >= us = overflows + bins [us, range).
+    const rt::LatencyHistogram& h = *side.histogram;
+    std::vector<double> at_or_above(static_cast<std::size_t>(last) + 1, 0.0);
+    auto running = static_cast<double>(h.overflows());
+    for (std::int64_t us = h.range_us() - 1; us >= 0; --us) {
+      running += static_cast<double>(h.bin(us));
+      if (us <= last) at_or_above[static_cast<std::size_t>(us)] = running;
+    }
+    const double total = running;
+    for (double& v : at_or_above) v = total > 0 ? v / total : 0.0;
+    table.columns.push_back(std::move(at_or_above));
+    tail.series.push_back(
+        PlotSeries{csv, 1, static_cast<int>(table.columns.size()), side.name, "steps lw 2"});
   }
   write_csv(csv, table);
 
@@ -135,6 +159,7 @@ void write_latency_histograms(const std::string& dir, const std::vector<LatencyS
   }
   write_csv(dir + "/latency_outliers.csv", outliers);
   render_png(plot, dir + "/latency_histogram.png");
+  render_png(tail, dir + "/latency_tail.png");
 }
 
 }  // namespace capstep::tools
