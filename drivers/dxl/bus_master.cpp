@@ -125,10 +125,12 @@ bool BusMaster::transact(std::size_t tx_size, std::uint8_t id, std::int64_t dead
     ++counters_.write_failures;
     return false;
   }
+  counters_.tx_bytes += tx_size;
   const std::int64_t until = std::min(deadline_ns, t0 + timeout_ns);
   for (;;) {
     const long r = port_.read_some(rx_.data(), rx_.size(), until);
     if (r <= 0) return false;
+    counters_.rx_bytes += static_cast<std::uint64_t>(r);
     parser_.feed(rx_.data(), static_cast<std::size_t>(r));
     while (parser_.next(reply))
       if (reply.id == id) return true;
@@ -178,11 +180,13 @@ bool BusMaster::sync_read_present(std::int64_t deadline_ns) noexcept {
     for (auto& s : states_) ++s.counters.timeouts;
     return false;
   }
+  counters_.tx_bytes += tx;
   const std::int64_t until = std::min(deadline_ns, t0 + transaction_timeout_ns(tx, sync_read_size_, n));
   std::size_t pending = n;
   while (pending > 0) {
     const long r = port_.read_some(rx_.data(), rx_.size(), until);
     if (r <= 0) break;
+    counters_.rx_bytes += static_cast<std::uint64_t>(r);
     parser_.feed(rx_.data(), static_cast<std::size_t>(r));
     Packet pkt;
     while (parser_.next(pkt)) {
@@ -225,12 +229,14 @@ bool BusMaster::fast_read_present(std::int64_t deadline_ns) noexcept {
   if (tx == 0 || !port_.write_all(tx_.data(), tx, deadline_ns)) {
     ++counters_.write_failures;
   } else {
+    counters_.tx_bytes += tx;
     const std::int64_t until =
         std::min(deadline_ns, t0 + transaction_timeout_ns(tx, fast_read_size_, n));
     bool done = false;
     while (!done) {
       const long r = port_.read_some(rx_.data(), rx_.size(), until);
       if (r <= 0) break;
+      counters_.rx_bytes += static_cast<std::uint64_t>(r);
       parser_.feed(rx_.data(), static_cast<std::size_t>(r));
       Packet pkt;
       while (!done && parser_.next(pkt)) {
@@ -401,6 +407,7 @@ bool BusMaster::write(const ActuatorCommand& command, std::int64_t deadline_ns) 
     std::fill(sent_goal_current_.begin(), sent_goal_current_.end(), std::int16_t{INT16_MIN});
     return false;
   }
+  counters_.tx_bytes += off;
   torque_state_ = want_torque;
   return true;
 }

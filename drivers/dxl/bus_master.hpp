@@ -83,6 +83,8 @@ struct BusCounters {
   std::uint64_t fast_read_failures = 0;
   std::uint64_t fast_read_fallbacks = 0;
   std::uint64_t deadline_hits = 0;  ///< reads cut short by the cycle deadline
+  std::uint64_t tx_bytes = 0;  ///< bytes written to the bus
+  std::uint64_t rx_bytes = 0;  ///< bytes read from the bus
 };
 
 class BusMaster {

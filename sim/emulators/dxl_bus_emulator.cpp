@@ -1,6 +1,8 @@
 #include "sim/emulators/dxl_bus_emulator.hpp"
 
 #include <poll.h>
+#include <pthread.h>
+#include <sched.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -42,7 +44,14 @@ DxlBusEmulator::~DxlBusEmulator() {
 
 void DxlBusEmulator::start() {
   if (running_.exchange(true)) return;
-  thread_ = std::thread([this] { run(); });
+  thread_ = std::thread([this] {
+    if (options_.rt_priority > 0) {
+      sched_param sp{};
+      sp.sched_priority = options_.rt_priority;
+      pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
+    }
+    run();
+  });
 }
 
 void DxlBusEmulator::stop() {

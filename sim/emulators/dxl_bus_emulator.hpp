@@ -49,6 +49,9 @@ struct DxlBusEmulatorOptions {
   bool model_wire_time = false;
   std::uint32_t baud = 1'000'000;
   DxlFaults faults{};
+  /// SCHED_FIFO priority for the serving thread (0 = normal); for wire-time measurements on a
+  /// busy machine. Ignored when not permitted.
+  int rt_priority = 0;
 };
 
 class DxlBusEmulator {

@@ -1,6 +1,7 @@
 # The CAN driver against a real kernel CAN stack: Debian's stock kernel booted under qemu with a
-# real vcan0 (scripts/vcan-qemu-run.sh). The test binary and the guest's init are static, so the
-# initramfs needs no shared libraries. Skips (77) only where qemu is not installed.
+# real vcan0 (scripts/vcan-qemu-run.sh). The guest's init is static; the test binary is dynamic
+# (rt's allocation counter interposes malloc, which a static libc forbids) and the script copies
+# the libraries `ldd` lists into the initramfs. Skips (77) only where qemu is not installed.
 if(NOT CAPSTEP_BUILD_TESTS)
   return()
 endif()
@@ -11,7 +12,6 @@ target_link_options(vcan_init PRIVATE -static -s)
 add_executable(can_vcan_tests vcan_test.cpp)
 target_link_libraries(can_vcan_tests PRIVATE capstep_drivers capstep_options GTest::gtest
                       GTest::gtest_main)
-target_link_options(can_vcan_tests PRIVATE -static)
 
 add_test(NAME vcan.socketcan_under_qemu
          COMMAND ${PROJECT_SOURCE_DIR}/scripts/vcan-qemu-run.sh $<TARGET_FILE:can_vcan_tests>

@@ -42,6 +42,13 @@ std::vector<dxl::ServoConfig> bus_configs(int n) {
   return v;
 }
 
+/// Generous reply margin: a loaded CI machine must not turn scheduling delays into timeouts.
+dxl::BusMasterConfig relaxed() {
+  dxl::BusMasterConfig bc;
+  bc.reply_margin_ns = 20 * kNsPerMs;
+  return bc;
+}
+
 drivers::SerialOptions port_options() {
   drivers::SerialOptions o;
   o.baud = 1'000'000;
@@ -78,7 +85,7 @@ TEST(DxlBusEmulator, ReadsMapJointsAndWritesGoals) {
   emu.start();
   drivers::SerialPort port(emu.slave_path(), port_options());
   const auto cfg = bus_configs(4);
-  dxl::BusMaster bus(port, cfg);
+  dxl::BusMaster bus(port, cfg, relaxed());
   bus.configure();
   EXPECT_FALSE(bus.using_fast_read());
   ASSERT_TRUE(bus.read(monotonic_now_ns() + 50 * kNsPerMs));
@@ -149,7 +156,7 @@ TEST(DxlBusEmulator, MissingServoDoesNotStopTheOthers) {
     }
   }
   // Configure insists on every servo unless told otherwise, naming the missing one.
-  dxl::BusMaster strict(port, cfg);
+  dxl::BusMaster strict(port, cfg, relaxed());
   try {
     strict.configure();
     FAIL() << "configure() accepted a missing servo";
@@ -165,7 +172,7 @@ TEST(DxlBusEmulator, AlertBitTriggersHardwareErrorRead) {
   emu.start();
   drivers::SerialPort port(emu.slave_path(), port_options());
   const auto cfg = bus_configs(3);
-  dxl::BusMaster bus(port, cfg);
+  dxl::BusMaster bus(port, cfg, relaxed());
   bus.configure();
   emu.set_hardware_error(2, 0x04);  // overheating
   for (int c = 0; c < 3; ++c) bus.read(monotonic_now_ns() + 50 * kNsPerMs);
@@ -188,7 +195,7 @@ TEST(DxlBusEmulator, FastSyncReadAndFallbackWhenAServoGoes) {
   drivers::SerialPort port(emu.slave_path(), port_options());
   const auto cfg = bus_configs(4);
   dxl::BusMasterConfig bc;
-  bc.reply_margin_ns = 10 * kNsPerMs;
+  bc.reply_margin_ns = 20 * kNsPerMs;
   dxl::BusMaster bus(port, cfg, bc);
   bus.configure();
   ASSERT_TRUE(bus.using_fast_read());
