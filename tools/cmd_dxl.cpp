@@ -13,7 +13,16 @@
 #include <thread>
 #include <vector>
 
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include "drivers/can/imu_can.hpp"
+#include "drivers/dxl/bus_master.hpp"
 #include "drivers/dxl/client.hpp"
+#include "drivers/robot_hardware.hpp"
+#include "rt/periodic_loop.hpp"
+#include "rt/stop_signal.hpp"
+#include "sim/emulators/can_imu_emulator.hpp"
 #include "drivers/dxl/control_table.hpp"
 #include "drivers/dxl/packet.hpp"
 #include "drivers/serial_port.hpp"
@@ -251,6 +260,135 @@ void cmd_emulate(int servos, int first_id, int model, std::uint32_t baud, double
   emu.stop();
 }
 
+
+struct SoakOptions {
+  int servos = 20;
+  int model = 321;
+  double seconds = 60.0;
+  double rate_hz = 250.0;
+  double drop = 0.01;
+  double corrupt = 0.001;
+  int remove_id = 0;
+  int priority = 0;
+  bool wire = false;
+};
+
+/// Hardware in the loop without hardware: the real drivers (RobotHardware = bus master + serial
+/// port + CAN IMU) in a periodic loop against the emulators, with faults injected; prints the
+/// counts. The I/O of each cycle is given 80 % of the period.
+void cmd_soak(const SoakOptions& o, std::uint32_t baud) {
+  namespace sim = capstep::sim;
+  namespace rt = capstep::rt;
+  if (o.servos < 1 || o.servos > static_cast<int>(capstep::kMaxJoints)) fail(2, "--servos must be 1..32");
+  std::vector<sim::EmulatedServoConfig> ecfg;
+  std::vector<dxl::ServoConfig> cfg;
+  for (int i = 0; i < o.servos; ++i) {
+    sim::EmulatedServoConfig e;
+    e.id = static_cast<std::uint8_t>(i + 1);
+    e.model_number = static_cast<std::uint16_t>(o.model);
+    e.baud_code = static_cast<std::uint8_t>(std::max(0, dxl::baud_code(baud)));
+    ecfg.push_back(e);
+    dxl::ServoConfig c;
+    c.id = e.id;
+    c.joint_index = static_cast<std::uint32_t>(i);
+    cfg.push_back(c);
+  }
+  sim::SimpleServoBackend backend(static_cast<std::size_t>(o.servos));
+  sim::DxlBusEmulatorOptions eo;
+  eo.model_wire_time = o.wire;
+  eo.baud = baud;
+  eo.rt_priority = o.priority > 0 ? std::min(o.priority + 1, 99) : 0;  // the "servos" answer first
+  sim::DxlBusEmulator emu(ecfg, backend, eo);
+  emu.start();
+  drivers::SerialOptions so;
+  so.baud = baud;
+  drivers::SerialPort port(emu.slave_path(), so);
+  dxl::BusMasterConfig bc;
+  const auto period_ns = static_cast<std::int64_t>(1e9 / o.rate_hz);
+  const std::int64_t budget_ns = period_ns * 8 / 10;
+  bc.reply_margin_ns = std::min<std::int64_t>(2'000'000, budget_ns / 2);
+  bc.require_all_servos = false;
+  dxl::BusMaster bus(port, cfg, bc);
+  int fds[2];
+  if (socketpair(AF_UNIX, SOCK_SEQPACKET | SOCK_NONBLOCK, 0, fds) != 0) fail(1, "socketpair failed");
+  sim::ConstantImuBackend imu_backend;
+  sim::CanImuEmulatorOptions io;
+  io.rate_hz = o.rate_hz;
+  sim::CanImuEmulator imu_emu(imu_backend, fds[1], io);
+  capstep::can::ImuCan imu(capstep::can::CanSocket::adopt(fds[0]));
+  drivers::RobotHardware hw(bus, &imu);
+  hw.configure();
+  hw.activate();
+  imu_emu.start();
+  sim::DxlFaults f;
+  f.drop_status = o.drop;
+  f.corrupt_byte = o.corrupt;
+  emu.set_faults(f);
+  if (o.remove_id > 0) emu.remove_servo(static_cast<std::uint8_t>(o.remove_id));
+  rt::LoopOptions lo;
+  lo.period_ns = period_ns;
+  lo.max_cycles = static_cast<std::uint64_t>(o.seconds * o.rate_hz);
+  lo.realtime.priority = o.priority;
+  rt::install_stop_signal_handlers();
+  rt::PeriodicLoop loop(lo);
+  capstep::SensorFrame frame;
+  capstep::ActuatorCommand cmd;
+  cmd.joint_count = static_cast<std::uint32_t>(o.servos);
+  cmd.torque_enable = true;
+  cmd.stiffness.fill(1.0);
+  std::uint64_t io_late = 0, imu_stale = 0;
+  std::int64_t worst_io_ns = 0;
+  auto body = [&](const rt::CycleInfo& c) noexcept {
+    const std::int64_t io_deadline = c.deadline_ns + budget_ns;
+    hw.write(cmd, io_deadline);
+    hw.read(frame, io_deadline);
+    const std::int64_t end = rt::monotonic_now_ns();
+    worst_io_ns = std::max(worst_io_ns, end - c.wake_ns);
+    if (end > io_deadline) ++io_late;
+    if (frame.imu.stale) ++imu_stale;
+  };
+  std::fprintf(stderr, "capstep: HIL soak: %d servos, %.0f Hz, %.0f s, %.2f %% status lost, %.3f %% bytes corrupted%s\n",
+               o.servos, o.rate_hz, o.seconds, 100 * o.drop, 100 * o.corrupt,
+               o.remove_id > 0 ? (", servo " + std::to_string(o.remove_id) + " removed").c_str() : "");
+  loop.run(body);
+  imu_emu.stop();
+  emu.set_faults({});
+  const auto st = loop.stats();
+  const auto ec = emu.counters();
+  std::uint64_t timeouts = 0, crc = 0, reads_ok = 0, removed_misses = 0;
+  for (std::size_t k = 0; k < bus.states().size(); ++k) {
+    const auto& c = bus.states()[k].counters;
+    if (static_cast<int>(cfg[k].id) == o.remove_id) {
+      removed_misses += c.timeouts + c.crc_errors;
+      continue;
+    }
+    timeouts += c.timeouts;
+    crc += c.crc_errors;
+    reads_ok += c.reads_ok;
+  }
+  std::printf("cycles                 %llu (late wake-ups %llu, overruns %llu, allocations after warm-up %llu)\n",
+              static_cast<unsigned long long>(st.cycles), static_cast<unsigned long long>(st.late_wakeups),
+              static_cast<unsigned long long>(st.overrun_cycles),
+              static_cast<unsigned long long>(st.allocations_after_warmup));
+  std::printf("I/O past its deadline  %llu cycles (budget %.2f ms, worst I/O %.3f ms)\n",
+              static_cast<unsigned long long>(io_late), budget_ns / 1e6, worst_io_ns / 1e6);
+  std::printf("injected               %llu status packets dropped, %llu corrupted (%llu bytes)\n",
+              static_cast<unsigned long long>(ec.status_dropped), static_cast<unsigned long long>(ec.status_corrupted),
+              static_cast<unsigned long long>(ec.bytes_corrupted));
+  std::printf("counted                %llu timeouts + %llu CRC errors = %llu (reads ok %llu)\n",
+              static_cast<unsigned long long>(timeouts), static_cast<unsigned long long>(crc),
+              static_cast<unsigned long long>(timeouts + crc), static_cast<unsigned long long>(reads_ok));
+  if (o.remove_id > 0)
+    std::printf("removed servo %-3d      %llu misses\n", o.remove_id, static_cast<unsigned long long>(removed_misses));
+  std::printf("IMU                    %llu samples, %llu stale cycles, %llu incomplete\n",
+              static_cast<unsigned long long>(imu.decoder().counters().samples),
+              static_cast<unsigned long long>(imu_stale),
+              static_cast<unsigned long long>(imu.decoder().counters().incomplete_samples));
+  hw.deactivate();
+  emu.stop();
+  ::close(fds[1]);
+}
+
 const capstep::tools::CommandRegistration kDxl{[](CLI::App& app) {
   auto opts = std::make_shared<Options>();
   auto* dxl_cmd = app.add_subcommand("dxl", "Dynamixel servo tool (Protocol 2.0)");
@@ -368,6 +506,20 @@ const capstep::tools::CommandRegistration kDxl{[](CLI::App& app) {
   emu->callback([opts, servos, first, model, seconds, wire] {
     cmd_emulate(*servos, *first, *model, opts->baud, *seconds, *wire);
   });
+
+  auto so = std::make_shared<SoakOptions>();
+  auto* soak = dxl_cmd->add_subcommand(
+      "hil-soak", "Run the real drivers in a periodic loop against emulated servos + IMU with faults");
+  soak->add_option("--servos", so->servos, "Number of servos")->capture_default_str();
+  soak->add_option("--model", so->model, "Servo model number")->capture_default_str();
+  soak->add_option("--seconds", so->seconds, "Duration")->capture_default_str();
+  soak->add_option("--rate", so->rate_hz, "Loop rate in Hz")->capture_default_str();
+  soak->add_option("--drop", so->drop, "Fraction of status packets lost")->capture_default_str();
+  soak->add_option("--corrupt", so->corrupt, "Fraction of bytes corrupted")->capture_default_str();
+  soak->add_option("--remove", so->remove_id, "Remove this servo ID (0 = none)");
+  soak->add_option("--priority", so->priority, "SCHED_FIFO priority of the loop (0 = normal)");
+  soak->add_flag("--wire-time", so->wire, "Model wire time at --baud");
+  soak->callback([opts, so] { cmd_soak(*so, opts->baud); });
 }};
 
 }  // namespace

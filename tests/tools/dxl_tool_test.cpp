@@ -112,3 +112,11 @@ TEST(DxlTool, ChangeIdAndBaud) {
   EXPECT_NE(r.out.find("ID   2  XM430-W210    firmware  48    57600 baud"), std::string::npos) << r.out;
   EXPECT_EQ(run(emu.port() + "reboot 3").code, 0);
 }
+
+TEST(DxlTool, HilSoakSmoke) {
+  const Result r = run("dxl hil-soak --seconds 1 --rate 100 --servos 4 --remove 2");
+  EXPECT_EQ(r.code, 0) << r.out;
+  EXPECT_NE(r.out.find("counted"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("removed servo 2        100 misses"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("allocations after warm-up 0"), std::string::npos) << r.out;
+}
