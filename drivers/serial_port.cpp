@@ -181,6 +181,20 @@ void SerialPort::flush_input() noexcept {
   if (fd_ >= 0) ioctl(fd_, TCFLSH, TCIFLUSH);
 }
 
+std::size_t SerialPort::discard_pending(std::uint8_t* scratch, std::size_t capacity) noexcept {
+  std::size_t dropped = 0;
+  for (int i = 0; i < 64; ++i) {  // bounded: a babbling device cannot hold the loop here
+    const ssize_t r = ::read(fd_, scratch, capacity);
+    if (r > 0) {
+      dropped += static_cast<std::size_t>(r);
+      continue;
+    }
+    if (r < 0 && errno == EINTR) continue;
+    break;
+  }
+  return dropped;
+}
+
 std::int64_t SerialPort::wire_time_ns(std::size_t bytes) const noexcept {
   if (baud_ == 0) return 0;
   return static_cast<std::int64_t>(bytes) * 10 * rt::kNsPerSec / baud_;

@@ -52,8 +52,13 @@ class SerialPort {
   /// Reads what is available, waiting until at least one byte arrives or `deadline_ns` passes.
   /// Returns the byte count, 0 on timeout, -1 on error.
   long read_some(std::uint8_t* buffer, std::size_t capacity, std::int64_t deadline_ns) noexcept;
-  /// Discards unread input (stale replies of a previous cycle).
+  /// Discards unread input with TCFLSH (tools, configure). Not for the loop: the kernel's flush
+  /// takes the tty buffer lock that the (non-real-time) flip-buffer worker holds while it pushes
+  /// data, so a loop thread can wait on a preempted kworker (priority inversion).
   void flush_input() noexcept;
+  /// Reads and drops whatever input is pending, without waiting (the loop's way to clear stale
+  /// replies). Returns the number of bytes dropped. Loop function.
+  std::size_t discard_pending(std::uint8_t* scratch, std::size_t capacity) noexcept;
   /// Time on the wire for `bytes` bytes at the current baud (10 bits per byte, 8N1), in ns.
   std::int64_t wire_time_ns(std::size_t bytes) const noexcept;
   void close() noexcept;

@@ -119,7 +119,7 @@ bool BusMaster::transact(std::size_t tx_size, std::uint8_t id, std::int64_t dead
                          std::int64_t timeout_ns, Packet& reply) noexcept {
   parser_.reset();
   parser_.set_max_length(kMaxLength);
-  port_.flush_input();
+  clear_input();
   const std::int64_t t0 = rt::monotonic_now_ns();
   if (tx_size == 0 || !port_.write_all(tx_.data(), tx_size, deadline_ns)) {
     ++counters_.write_failures;
@@ -135,6 +135,10 @@ bool BusMaster::transact(std::size_t tx_size, std::uint8_t id, std::int64_t dead
     while (parser_.next(reply))
       if (reply.id == id) return true;
   }
+}
+
+void BusMaster::clear_input() noexcept {
+  counters_.late_bytes += port_.discard_pending(rx_.data(), rx_.size());
 }
 
 void BusMaster::note_status_error(std::size_t servo, std::uint8_t error) noexcept {
@@ -171,7 +175,7 @@ bool BusMaster::sync_read_present(std::int64_t deadline_ns) noexcept {
   parser_.clear_crc_error_ids();
   // Stuffing can lengthen a reply by a few bytes; anything longer is a corrupted length.
   parser_.set_max_length(4 + kPresentLength + 4);
-  port_.flush_input();
+  clear_input();
   const std::size_t tx = encode_sync_read(tx_, kPresentAddress, kPresentLength, ids_);
   const std::int64_t t0 = rt::monotonic_now_ns();
   std::fill(received_.begin(), received_.end(), std::uint8_t{0});
@@ -220,7 +224,7 @@ bool BusMaster::fast_read_present(std::int64_t deadline_ns) noexcept {
   parser_.reset();
   parser_.clear_crc_error_ids();
   parser_.set_max_length(fast_read_size_ - kHeaderSize);
-  port_.flush_input();
+  clear_input();
   const std::size_t tx = encode_fast_sync_read(tx_, kPresentAddress, kPresentLength, ids_);
   const std::int64_t t0 = rt::monotonic_now_ns();
   std::fill(received_.begin(), received_.end(), std::uint8_t{0});

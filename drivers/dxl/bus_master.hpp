@@ -85,6 +85,7 @@ struct BusCounters {
   std::uint64_t deadline_hits = 0;  ///< reads cut short by the cycle deadline
   std::uint64_t tx_bytes = 0;  ///< bytes written to the bus
   std::uint64_t rx_bytes = 0;  ///< bytes read from the bus
+  std::uint64_t late_bytes = 0;  ///< stale bytes found before a transaction (late replies)
 };
 
 class BusMaster {
@@ -122,6 +123,8 @@ class BusMaster {
   /// One single-servo transaction; the reply lands in `reply`. Loop function.
   bool transact(std::size_t tx_size, std::uint8_t id, std::int64_t deadline_ns,
                 std::int64_t timeout_ns, Packet& reply) noexcept;
+  /// Drops stale input before a transaction, counting it (no TCFLSH in the loop).
+  void clear_input() noexcept;
   void apply_present(std::size_t servo, std::uint8_t error, const std::uint8_t* data) noexcept;
   void note_status_error(std::size_t servo, std::uint8_t error) noexcept;
   std::int64_t transaction_timeout_ns(std::size_t tx_bytes, std::size_t rx_bytes,
