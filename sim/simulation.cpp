@@ -29,6 +29,19 @@ Simulation::Simulation(const RobotDescription& robot, const SimConfig& config)
                                 std::to_string(kMaxJoints) + " are supported");
   }
   std::vector<PidGainsTicks> gains(n, config_.servo.gains);
+  for (const auto& [model, g] : config_.servo.model_gains) {
+    bool used = false;
+    for (std::size_t j = 0; j < n; ++j) {
+      if (robot.joints[j].servo.model == model) {
+        gains[j] = g;
+        used = true;
+      }
+    }
+    if (!used) {
+      throw std::invalid_argument("sim config: servo.model_gains." + model +
+                                  ": no joint of the robot uses that servo model");
+    }
+  }
   for (const auto& [name, g] : config_.servo.joint_gains) {
     const int j = robot.find_joint(name);
     if (j < 0) {
@@ -100,7 +113,7 @@ void Simulation::step() noexcept {
     const double goal = j < commanded ? active_.q_goal_rad[j] : q_meas;
     const double stiffness = j < commanded ? active_.stiffness[j] : 0.0;
     drives_[j] = servo_drive(servo_params_[j], servo_states_[j], goal, q_meas, stiffness, on,
-                             supply_v_, h);
+                             supply_v_, h, implicit);
     if (implicit) {
       world_.set_motor(j, drives_[j].v_star_rad_s, drives_[j].torque_max_nm,
                        world_.motor_cfm_for_damping(drives_[j].damping_nm_s_rad));
