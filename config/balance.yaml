@@ -50,3 +50,4 @@ gait:
   min_step_time: 0.15      # s, fastest step
   touchdown_hysteresis: 0.005   # m
   early_touchdown_phase: 0.6
+  lift_start_phase: 0.0    # double support [0, lift_start_phase) of each step before the lift

@@ -157,6 +157,7 @@ BalanceConfig parse_balance_config(const std::string& yaml_text, const std::stri
   g.min_step_time = gait.number("min_step_time");
   g.touchdown_hysteresis = gait.number("touchdown_hysteresis");
   g.early_touchdown_phase = gait.number("early_touchdown_phase");
+  g.lift_start_phase = gait.number("lift_start_phase");
   gait.finish();
   check(name, root["gait"], "gait", validate(g));
 

@@ -96,34 +96,9 @@ void StepLearner::apply(Visited& v, double error) noexcept {
 
 void StepLearner::record(double ym, double ydm) noexcept {
   if (!std::isfinite(ym) || !std::isfinite(ydm)) return;
-  Visited& previous = visited_[current_ ^ 1];
-
-  // Apex of this step: settles the previous step's states.
-  if (!apex_seen_) {
-    if (ym <= 0.0) {
-      apex_seen_ = true;  // the CoM reached or crossed the support foot: no apex this step
-      if (awaiting_) {
-        drop(previous);
-        awaiting_ = false;
-        ++stats_.skipped_no_apex;
-      }
-    } else if (ydm >= 0.0) {
-      apex_seen_ = true;
-      double apex = ym;  // step began moving outward: the closest point was its first sample
-      if (have_prev_ && prev_ydot_ < 0.0) {
-        apex = prev_y_ + (ym - prev_y_) * (-prev_ydot_) / (ydm - prev_ydot_);
-      }
-      stats_.last_apex = apex;
-      stats_.last_error = apex - alpha_;
-      if (awaiting_) {
-        apply(previous, apex - alpha_);
-        awaiting_ = false;
-      }
-    }
-  }
-  prev_y_ = ym;
-  prev_ydot_ = ydm;
-  have_prev_ = true;
+  if (!have_sample_ || ym < min_y_) min_y_ = ym;
+  have_sample_ = true;
+  if (ym <= 0.0) crossed_ = true;
 
   // Remember the visited cell of this step.
   const double ty = (ym - params_.y_min) / dy_;
@@ -145,23 +120,29 @@ void StepLearner::record(double ym, double ydm) noexcept {
 
 void StepLearner::support_exchanged() noexcept {
   Visited& previous = visited_[current_ ^ 1];
-  if (awaiting_) {  // the step just ended never showed an apex
-    drop(previous);
-    ++stats_.skipped_no_apex;
+  if (awaiting_) {
+    if (have_sample_ && !crossed_) {
+      stats_.last_apex = min_y_;
+      stats_.last_error = min_y_ - alpha_;
+      apply(previous, min_y_ - alpha_);
+    } else {  // the step that settles it had no apex
+      drop(previous);
+      ++stats_.skipped_no_apex;
+    }
   }
   current_ ^= 1;
   awaiting_ = visited_[current_ ^ 1].count > 0;
   drop(visited_[current_]);
-  apex_seen_ = false;
-  have_prev_ = false;
+  have_sample_ = false;
+  crossed_ = false;
 }
 
 void StepLearner::reset_step() noexcept {
   drop(visited_[0]);
   drop(visited_[1]);
   awaiting_ = false;
-  apex_seen_ = false;
-  have_prev_ = false;
+  have_sample_ = false;
+  crossed_ = false;
 }
 
 void StepLearner::clear() noexcept {

@@ -8,9 +8,11 @@
 ///   f_i += eta (y_apex - alpha),
 /// where y_apex is the measured apex distance. Choices made here (docs/capture_steps.md):
 ///  - Which apex: the foot placed at the end of step k sets the apex of step k+1, so the states of
-///    step k are updated with the apex measured during step k+1 (first ydm sign change - to + with
-///    the CoM on the support side, linearly interpolated; the minimum ym if the step starts moving
-///    outward). A step without an apex (the CoM crossed the foot) or a reset skips the update.
+///    step k are updated with the apex of step k+1, applied when step k+1 ends. The apex distance
+///    is the minimum of ym over step k+1 (the paper's "minimal distance between the pivot and the
+///    CoM"); a minimum of sampled positions is robust to the velocity noise a sign-change test
+///    suffers from. A step in which the CoM reached ym <= 0 (crossed the support foot) has no apex:
+///    the waiting update is dropped; so is everything pending at reset_step().
 ///  - update_mode per_cell (default): every grid vertex of every cell visited during the step gets
 ///    eta e once. Bilinear weights sum to 1 in a cell, so f rises by exactly eta e at every visited
 ///    state, as the paper's rule says, however many cycles the CoM spent in the cell.
@@ -62,12 +64,12 @@ class StepLearner {
   /// f(ym, ydm) [m], bilinear, the state clamped to the grid. Mirrored state.
   double correction(double ym, double ydm) const noexcept;
 
-  /// Per cycle: remember the visited state of the current step and watch for the apex that
-  /// settles the previous step's update (applied here, when the apex is seen). Mirrored state.
+  /// Per cycle: remember the visited state of the current step and track its apex (min ym).
+  /// Mirrored state.
   void record(double ym, double ydm) noexcept;
 
-  /// End of the current step (support exchange): its states await the next step's apex; a previous
-  /// step still waiting (no apex seen) is dropped.
+  /// End of the current step (support exchange): the previous step's states are updated with
+  /// this step's apex (or dropped if it had none); this step's states then await the next apex.
   void support_exchanged() noexcept;
 
   /// Discard everything pending (fall, reset to standing): never learn across a reset. f is kept.
@@ -110,9 +112,9 @@ class StepLearner {
   Visited visited_[2];
   int current_ = 0;  // visited_[current_]: this step; the other: the previous step awaiting apex
   bool awaiting_ = false;
-  bool apex_seen_ = false;
-  bool have_prev_ = false;
-  double prev_y_ = 0.0, prev_ydot_ = 0.0, min_y_ = 0.0;
+  bool have_sample_ = false;  // this step recorded a finite state
+  bool crossed_ = false;      // this step reached ym <= 0
+  double min_y_ = 0.0;        // this step's apex so far
   StepLearnerStats stats_;
 };
 

@@ -19,6 +19,9 @@ std::string validate(const SteppingGaitParams& p) {
   }
   if (!(p.min_step_time > 0.0)) err << "min_step_time must be > 0; ";
   if (!(p.touchdown_hysteresis >= 0.0)) err << "touchdown_hysteresis must be >= 0; ";
+  if (!(p.lift_start_phase >= 0.0 && p.lift_start_phase < 0.9)) {
+    err << "lift_start_phase must be in [0, 0.9); ";
+  }
   if (!(p.early_touchdown_phase > 0.0 && p.early_touchdown_phase <= 1.0)) {
     err << "early_touchdown_phase must be in (0, 1]; ";
   }
@@ -87,7 +90,9 @@ void SteppingGait::write_feet() noexcept {
   y_support_ = y_support0_ + (-l * 0.5 * params_.hip_width - y_support0_) * b +
                l * params_.sway_amplitude * bump;
   y_swing_ = y_support_ + offset0_ + (step_size_ - offset0_) * b;
-  z_swing_ = -params_.leg_height + params_.step_height * bump;
+  const double a = params_.lift_start_phase;
+  const double u = s > a ? (s - a) / (1.0 - a) : 0.0;
+  z_swing_ = -params_.leg_height + params_.step_height * std::sin(M_PI * u);
 
   const double half = 0.5 * params_.hip_width;  // hip frames at y = +half (left), -half (right)
   FootTarget& support = feet_[static_cast<std::size_t>(support_leg())];

@@ -10,7 +10,8 @@
 /// cycle; a long T, e.g. while the CoM crosses the support foot, slows the swing down).
 /// Within a step, with b(s) = (1 - cos(pi s)) / 2 and lateral positions in the trunk frame:
 ///   support foot   y_s(s) = y_s0 + (-l w/2 - y_s0) b(s) + l A sin(pi s)    (trunk sways over it)
-///   swing foot     y_w(s) = y_s(s) + S0 + (S - S0) b(s),   z_w = -h + H sin(pi s)
+///   swing foot     y_w(s) = y_s(s) + S0 + (S - S0) b(s),   z_w = -h + H sin(pi u(s))
+///   u(s) = max(0, s - a) / (1 - a), a = lift_start_phase (double support before the lift)
 ///   support foot   z_s    = -h                              (the support leg is never shortened)
 /// w hip width, A sway amplitude, H step height, h leg height, S0 the swing foot's offset from the
 /// support foot at lift-off, S the commanded step size. Both feet stay flat and straight ahead.
@@ -33,6 +34,9 @@ struct SteppingGaitParams {
   double min_step_time = 0.15;    ///< [s] fastest step the legs can swing (phase-rate limit)
   double touchdown_hysteresis = 0.005;  ///< [m] early touchdown: swing sole this far below support
   double early_touchdown_phase = 0.6;   ///< phase after which a measured touchdown ends the step
+  /// Phase at which the swing foot leaves the ground: [0, lift_start_phase) is double support,
+  /// during which the sway moves the weight onto the stance foot before the other foot lifts.
+  double lift_start_phase = 0.0;
 };
 
 /// Empty if usable, else a message naming the field.

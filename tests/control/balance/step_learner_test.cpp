@@ -26,13 +26,15 @@ StepLearnerParams grid() {
   return p;
 }
 
-// One step visiting `states`, then a step whose apex is at `apex` (ydot goes - to + there).
+// One step visiting `states`, then a step whose apex (closest approach) is `apex`.
 void learn_step(StepLearner& l, std::initializer_list<std::pair<double, double>> states,
                 double apex) {
   for (const auto& [y, yd] : states) l.record(y, yd);
   l.support_exchanged();
   l.record(apex + 0.01, -0.1);
-  l.record(apex, 0.1);  // interpolated apex: apex + 0.01 - 0.01 * 0.5 = apex + 0.005
+  l.record(apex, 0.0);
+  l.record(apex + 0.01, 0.1);
+  l.support_exchanged();
 }
 
 TEST(StepLearner, StartsAtZero) {
@@ -51,20 +53,21 @@ TEST(StepLearner, RejectsBadParameters) {
 }
 
 // The paper's rule, per cell: every state visited in the step rises by exactly eta * e, however
-// many cycles were spent there; the update uses the NEXT step's apex.
+// many cycles were spent there; the update uses the NEXT step's apex, applied when it ends.
 TEST(StepLearner, PerCellUpdateRaisesVisitedStatesByEtaTimesError) {
   StepLearner l(grid(), kAlpha);
   for (int i = 0; i < 50; ++i) l.record(0.053, 0.12);  // one cell, 50 cycles
   l.record(0.047, 0.27);                               // a second cell
   EXPECT_EQ(l.correction(0.053, 0.12), 0.0);
   l.support_exchanged();
-  EXPECT_EQ(l.stats().updates, 0u);
   l.record(0.07, -0.2);
-  EXPECT_EQ(l.stats().updates, 0u);  // no apex yet
-  l.record(0.06, 0.2);               // apex interpolated at 0.065
+  l.record(0.06, 0.0);
+  l.record(0.065, 0.2);
+  EXPECT_EQ(l.stats().updates, 0u);  // the apex is known when the step ends
+  l.support_exchanged();
   ASSERT_EQ(l.stats().updates, 1u);
-  EXPECT_NEAR(l.stats().last_apex, 0.065, 1e-12);
-  const double expected = 0.2 * (0.065 - kAlpha);
+  EXPECT_NEAR(l.stats().last_apex, 0.06, 1e-15);
+  const double expected = 0.2 * (0.06 - kAlpha);
   EXPECT_NEAR(l.correction(0.053, 0.12), expected, 1e-12);
   EXPECT_NEAR(l.correction(0.051, 0.101), expected, 1e-12);  // same cell
   EXPECT_NEAR(l.correction(0.047, 0.27), expected, 1e-12);
@@ -81,7 +84,9 @@ TEST(StepLearner, PerSampleUpdateCountsEverySample) {
   for (int i = 0; i < 3; ++i) l.record(0.05, 0.1);
   l.support_exchanged();
   l.record(0.07, -0.1);
-  l.record(0.05, 0.1);  // apex 0.06
+  l.record(0.06, 0.0);
+  l.record(0.065, 0.1);
+  l.support_exchanged();  // apex 0.06
   EXPECT_NEAR(l.correction(0.05, 0.1), 3 * 0.2 * (0.06 - kAlpha), 1e-12);
 }
 
@@ -89,8 +94,8 @@ TEST(StepLearner, BilinearInterpolationBetweenUpdatedAndUntouchedNodes) {
   StepLearnerParams p = grid();
   p.update_mode = LearnerUpdateMode::per_sample;
   StepLearner l(p, kAlpha);
-  learn_step(l, {{0.05, 0.1}}, 0.05);  // node (0.05, 0.1) gets 0.2 * 0.015 = 0.003
-  const double v = 0.2 * (0.055 - kAlpha);
+  learn_step(l, {{0.05, 0.1}}, 0.05);  // node (0.05, 0.1) gets 0.2 * 0.01
+  const double v = 0.2 * (0.05 - kAlpha);
   EXPECT_NEAR(l.correction(0.05, 0.1), v, 1e-12);
   EXPECT_NEAR(l.correction(0.055, 0.1), 0.5 * v, 1e-12);
   EXPECT_NEAR(l.correction(0.045, 0.15), 0.25 * v, 1e-12);
@@ -104,23 +109,22 @@ TEST(StepLearner, NoApexSkipsTheUpdate) {
   l.record(0.02, -0.3);
   l.record(-0.01, -0.3);  // crossed the support foot: no apex
   l.record(-0.02, 0.1);
+  l.support_exchanged();
   EXPECT_EQ(l.stats().updates, 0u);
   EXPECT_EQ(l.stats().skipped_no_apex, 1u);
-  // A step that ends before its apex also drops the one waiting.
-  l.support_exchanged();
-  l.record(0.05, 0.1);
-  l.support_exchanged();
-  l.record(0.07, -0.1);
+  // A step without any sample has no apex either.
   l.support_exchanged();
   EXPECT_EQ(l.stats().skipped_no_apex, 2u);
   for (double y = 0; y < 0.1; y += 0.01) EXPECT_EQ(l.correction(y, 0.1), 0.0);
 }
 
-TEST(StepLearner, StepStartingOutwardUsesItsFirstSampleAsApex) {
+TEST(StepLearner, ApexIsTheClosestApproachOfTheStep) {
   StepLearner l(grid(), kAlpha);
   l.record(0.05, 0.1);
   l.support_exchanged();
-  l.record(0.045, 0.02);
+  l.record(0.045, 0.02);  // the step starts moving outward: closest at its first sample
+  l.record(0.05, 0.05);
+  l.support_exchanged();
   EXPECT_EQ(l.stats().updates, 1u);
   EXPECT_NEAR(l.stats().last_apex, 0.045, 1e-15);
 }
@@ -132,6 +136,7 @@ TEST(StepLearner, ResetDiscardsPendingStates) {
   l.reset_step();
   l.record(0.07, -0.1);
   l.record(0.05, 0.1);
+  l.support_exchanged();
   EXPECT_EQ(l.stats().updates, 0u);
   EXPECT_EQ(l.correction(0.05, 0.1), 0.0);
 }
@@ -154,6 +159,7 @@ TEST(StepLearner, OutOfRangeStatesAreCountedNotRecorded) {
   l.support_exchanged();
   l.record(0.07, -0.1);
   l.record(0.05, 0.1);
+  l.support_exchanged();
   EXPECT_EQ(l.stats().updates, 0u);  // nothing was waiting
   EXPECT_EQ(l.correction(0.5, 0.1), 0.0);
 }

@@ -1,0 +1,192 @@
+// `capstep identify`: the paper's identification of the lateral gait parameters. The simulated
+// robot steps on the spot with the open-loop gait (fixed step time and step size); alpha and delta
+// are the averages of the measured CoM at the step apex and at the support exchange
+// (control/balance/alpha_delta_identifier.hpp). Prints them and writes them into the balance
+// config (comments and all other lines kept).
+//
+// The CoM is measured the way the controller measures it: joint angles and velocities from the
+// simulated sensors through the model's kinematics, rotated about the support foot to the trunk
+// attitude. The attitude is taken from the simulator's ground truth until the IMU estimator
+// joins this loop.
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "control/balance/alpha_delta_identifier.hpp"
+#include "control/balance/balance_config.hpp"
+#include "control/balance/balance_stage.hpp"
+#include "control/gait/model_leg_ik.hpp"
+#include "control/kinematics/forward_kinematics.hpp"
+#include "control/kinematics/support_frame.hpp"
+#include "control/model/robot_model.hpp"
+#include "control/model/robot_state.hpp"
+#include "sim/model_adapter.hpp"
+#include "sim/sim_config.hpp"
+#include "sim/simulation.hpp"
+#include "tools/command_registry.hpp"
+
+namespace {
+
+std::string data_file(const std::string& relative) {
+  const std::filesystem::path src = std::filesystem::path(CAPSTEP_DATA_DIR) / relative;
+  if (std::filesystem::exists(src)) return src.string();
+  return (std::filesystem::path(CAPSTEP_INSTALL_DATA_DIR) / relative).string();
+}
+
+struct IdentifyArgs {
+  double duration_s = 20.0;
+  double settle_s = 0.5;
+  int skip_steps = 8;
+  std::string urdf = data_file("models/teensize.urdf");
+  std::string robot_config = data_file("config/robot.yaml");
+  std::string sim_config = data_file("config/sim.yaml");
+  std::string balance_config = data_file("config/balance.yaml");
+  long long seed = -1;
+  bool dry_run = false;
+  std::string trace;  // per-cycle CSV
+};
+
+void run_identify(const IdentifyArgs& a) {
+  using namespace capstep;
+  using namespace capstep::control;
+  sim::SimConfig sim_cfg = sim::load_sim_config(a.sim_config);
+  if (a.seed >= 0) sim_cfg.seed = static_cast<std::uint64_t>(a.seed);
+  sim_cfg.validate();
+  const RobotModel model = RobotModel::load(a.urdf, a.robot_config);
+  const sim::RobotDescription robot = sim::describe_robot(model);
+  sim::Simulation sim(robot, sim_cfg);
+  sim.reset(sim_cfg.seed);
+
+  BalanceConfig bc = load_balance_config(a.balance_config);
+  bc.mode = BalanceMode::open_loop;
+  const ModelLegIk ik(model);
+  BalanceStage stage(bc, ik, ik.leg_joints());
+  AlphaDeltaIdentifier id(a.skip_steps);
+
+  const std::size_t dof = model.dof();
+  const double dt = 1.0 / model.config().servo_rate_hz;
+  const KinematicsParams& kp = model.config().kinematics;
+  RobotState state(model);
+  KinematicsData kin(model);
+  SupportFrameData support;
+  SensorFrame frame;
+  ActuatorCommand cmd;
+  cmd.joint_count = static_cast<std::uint32_t>(dof);
+  cmd.torque_enable = true;
+  for (std::size_t j = 0; j < dof; ++j) {
+    cmd.q_goal_rad[j] = model.standing_pose()[j];
+    cmd.stiffness[j] = 1.0;
+  }
+
+  std::FILE* trace = nullptr;
+  if (!a.trace.empty()) {
+    trace = std::fopen(a.trace.c_str(), "w");
+    if (!trace) throw std::runtime_error(a.trace + ": cannot create the trace file");
+    std::fprintf(trace, "t,support_sign,phase,y,ydot,T,step_size,case,com_world_y,tilt,fall\n");
+  }
+  sim.set_command(cmd);
+  sim.advance(a.settle_s);
+  stage.reset(sim.time_s(), +1);
+  const double t_end = sim.time_s() + a.duration_s;
+  while (sim.time_s() < t_end) {
+    sim.read_sensors(frame);
+    for (std::size_t j = 0; j < dof; ++j) {
+      state.q[static_cast<Eigen::Index>(j)] = frame.q_rad[j];
+      state.dq[static_cast<Eigen::Index>(j)] = frame.dq_rad_s[j];
+    }
+    const sim::GroundTruth gt = sim.ground_truth();
+    const Eigen::Matrix3d R_world_trunk = gt.X_world_trunk.rotation();
+    const Eigen::Vector3d omega_trunk = R_world_trunk.transpose() * gt.trunk_omega_in_world;
+    forward_kinematics(model, kin, state.q, state.dq);
+    center_of_mass_velocity(model, kin);
+    const Foot foot = stage.support_sign() > 0 ? Foot::right : Foot::left;
+    support.switched = support.initialised && support.support != foot;
+    support.support = foot;
+    support.initialised = true;
+    com_in_support_frame(model, kin, R_world_trunk, omega_trunk, dt, kp.com_vel_filter_tau_s,
+                         support);
+    const double y = support.com_in_support.y(), ydot = support.com_vel_in_support.y();
+    const int l = stage.support_sign();
+    id.observe(l * y, l * ydot, sim.time_s());
+    const BalanceOutput& out = stage.update(
+        {sim.time_s(), y, ydot, support.swing_sole_in_support.z()}, cmd.q_goal_rad.data(), dof);
+    if (out.exchanged) id.support_exchanged();
+    if (trace) {
+      std::fprintf(trace, "%.4f,%d,%.4f,%.5f,%.5f,%.4f,%.4f,%s,%.5f,%.4f,%d\n", sim.time_s(), l,
+                   out.phase, y, ydot, out.command.T, out.command.step_size,
+                   to_string(out.command.status), gt.com_in_world.y(), gt.trunk_tilt_rad,
+                   static_cast<int>(sim.fall()));
+    }
+    sim.set_command(cmd);
+    sim.advance(dt);
+    if (sim.fall() != sim::FallReason::none) {
+      if (trace) std::fclose(trace);
+      std::fprintf(stderr,
+                   "capstep identify: the robot fell after %.2f s of open-loop stepping (%llu "
+                   "steps); nothing written. Check the gait section of %s (sway_amplitude, "
+                   "step_height, open_loop_step_time).\n",
+                   sim.time_s(), static_cast<unsigned long long>(id.steps()),
+                   a.balance_config.c_str());
+      throw tools::ExitCode{3};
+    }
+  }
+
+  if (trace) std::fclose(trace);
+  const AlphaDeltaEstimate e = id.estimate();
+  std::printf(
+      "open-loop stepping: %.1f s simulated, %llu steps (first %d skipped), step time "
+      "%.3f +- %.3f s\n",
+      a.duration_s, static_cast<unsigned long long>(id.steps()), a.skip_steps, e.step_time.mean,
+      e.step_time.stddev());
+  std::printf("apex:     %llu samples, alpha = %.4f m (std %.4f)\n",
+              static_cast<unsigned long long>(e.apex.n), e.alpha, e.apex.stddev());
+  std::printf(
+      "exchange: %llu samples, delta = %.4f m (leaving foot %.4f std %.4f, new foot %.4f "
+      "std %.4f)\n",
+      static_cast<unsigned long long>(e.delta_out.n), e.delta, e.delta_out.mean,
+      e.delta_out.stddev(), e.delta_in.mean, e.delta_in.stddev());
+  if (e.apex.n < 4 || e.delta_out.n < 4 || !(e.delta > e.alpha) || !(e.alpha > 0.0)) {
+    std::fprintf(stderr,
+                 "capstep identify: no usable periodic lateral oscillation (need apex and "
+                 "exchange samples with delta > alpha > 0); nothing written. Run longer "
+                 "(--duration) or increase gait.sway_amplitude in %s.\n",
+                 a.balance_config.c_str());
+    throw tools::ExitCode{4};
+  }
+  const double tau = std::acosh(e.delta / e.alpha) / bc.controller.omega;
+  std::printf("LIP nominal step 2 tau = %.3f s with omega = %.3f 1/s (measured %.3f s)\n", 2 * tau,
+              bc.controller.omega, e.step_time.mean);
+  if (a.dry_run) {
+    std::printf("--dry-run: %s not changed\n", a.balance_config.c_str());
+    return;
+  }
+  write_alpha_delta(a.balance_config, e.alpha, e.delta);
+  std::printf("wrote alpha = %.4f, delta = %.4f to %s\n", e.alpha, e.delta,
+              a.balance_config.c_str());
+}
+
+const capstep::tools::CommandRegistration kIdentify{[](CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "identify",
+      "Find alpha and delta from open-loop stepping in the simulation (paper's method)");
+  auto args = std::make_shared<IdentifyArgs>();
+  cmd->add_option("--duration", args->duration_s, "Simulated seconds of stepping")
+      ->check(CLI::Range(1.0, 3600.0))
+      ->capture_default_str();
+  cmd->add_option("--skip-steps", args->skip_steps, "Steps ignored while the sway builds up")
+      ->check(CLI::Range(0, 1000))
+      ->capture_default_str();
+  cmd->add_option("--urdf", args->urdf, "Robot URDF")->capture_default_str();
+  cmd->add_option("--robot-config", args->robot_config, "Robot config")->capture_default_str();
+  cmd->add_option("--sim-config", args->sim_config, "Simulator config")->capture_default_str();
+  cmd->add_option("--config", args->balance_config, "Balance config to read and update")
+      ->capture_default_str();
+  cmd->add_option("--seed", args->seed, "Simulation seed (default: sim config)");
+  cmd->add_option("--trace", args->trace, "Write a per-cycle CSV of the run to this file");
+  cmd->add_flag("--dry-run", args->dry_run, "Print the result without writing the config");
+  cmd->callback([args] { run_identify(*args); });
+}};
+
+}  // namespace
