@@ -45,8 +45,8 @@ learner:
 gait:
   hip_width: 0.16          # m, distance between the hip frames (models/teensize.urdf: 2 x 0.08)
   leg_height: 0.57         # m, hip centre to sole with the knees at 40 deg
-  step_height: 0.04        # m, swing foot lift
-  sway_amplitude: 0.02     # m, lateral trunk shift over the stance foot at mid-step
+  step_height: 0.03        # m, swing foot lift
+  sway_amplitude: 0.06     # m, lateral trunk shift over the stance foot at mid-step
   min_step_time: 0.15      # s, fastest step
   touchdown_hysteresis: 0.005   # m
   early_touchdown_phase: 0.6

@@ -45,6 +45,7 @@ struct IdentifyArgs {
   std::string balance_config = data_file("config/balance.yaml");
   long long seed = -1;
   bool dry_run = false;
+  bool force = false;
   std::string trace;  // per-cycle CSV
 };
 
@@ -84,7 +85,9 @@ void run_identify(const IdentifyArgs& a) {
   if (!a.trace.empty()) {
     trace = std::fopen(a.trace.c_str(), "w");
     if (!trace) throw std::runtime_error(a.trace + ": cannot create the trace file");
-    std::fprintf(trace, "t,support_sign,phase,y,ydot,T,step_size,case,com_world_y,tilt,fall\n");
+    std::fprintf(trace,
+                 "t,support_sign,phase,y,ydot,T,step_size,case,com_world_y,tilt,fall,swing_sole_y,"
+                 "swing_sole_z\n");
   }
   sim.set_command(cmd);
   sim.advance(a.settle_s);
@@ -114,10 +117,11 @@ void run_identify(const IdentifyArgs& a) {
         {sim.time_s(), y, ydot, support.swing_sole_in_support.z()}, cmd.q_goal_rad.data(), dof);
     if (out.exchanged) id.support_exchanged();
     if (trace) {
-      std::fprintf(trace, "%.4f,%d,%.4f,%.5f,%.5f,%.4f,%.4f,%s,%.5f,%.4f,%d\n", sim.time_s(), l,
-                   out.phase, y, ydot, out.command.T, out.command.step_size,
+      std::fprintf(trace, "%.4f,%d,%.4f,%.5f,%.5f,%.4f,%.4f,%s,%.5f,%.4f,%d,%.5f,%.5f\n",
+                   sim.time_s(), l, out.phase, y, ydot, out.command.T, out.command.step_size,
                    to_string(out.command.status), gt.com_in_world.y(), gt.trunk_tilt_rad,
-                   static_cast<int>(sim.fall()));
+                   static_cast<int>(sim.fall()), support.swing_sole_in_support.y(),
+                   support.swing_sole_in_support.z());
     }
     sim.set_command(cmd);
     sim.advance(dt);
@@ -158,6 +162,20 @@ void run_identify(const IdentifyArgs& a) {
   const double tau = std::acosh(e.delta / e.alpha) / bc.controller.omega;
   std::printf("LIP nominal step 2 tau = %.3f s with omega = %.3f 1/s (measured %.3f s)\n", 2 * tau,
               bc.controller.omega, e.step_time.mean);
+  // The LIP's nominal foot-to-foot step is 2 delta; outside the controller's step limits the
+  // identified orbit cannot be walked by the capture-step controller.
+  const CaptureStepParams& cp = bc.controller;
+  const bool consistent = 2 * e.delta >= cp.min_step_size && 2 * e.delta <= cp.max_step_size;
+  if (!consistent) {
+    std::fprintf(
+        stderr,
+        "capstep identify: the identified nominal step 2 delta = %.3f m lies outside "
+        "[min_step_size, max_step_size] = [%.3f, %.3f] m of %s: the feet do not land "
+        "where the gait puts them (compare --trace swing_sole_y with step_size).%s\n",
+        2 * e.delta, cp.min_step_size, cp.max_step_size, a.balance_config.c_str(),
+        a.force ? " Writing anyway (--force)." : " Nothing written (--force writes anyway).");
+    if (!a.force && !a.dry_run) throw tools::ExitCode{5};
+  }
   if (a.dry_run) {
     std::printf("--dry-run: %s not changed\n", a.balance_config.c_str());
     return;
@@ -185,6 +203,7 @@ const capstep::tools::CommandRegistration kIdentify{[](CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--seed", args->seed, "Simulation seed (default: sim config)");
   cmd->add_option("--trace", args->trace, "Write a per-cycle CSV of the run to this file");
+  cmd->add_flag("--force", args->force, "Write even if 2 delta lies outside the step limits");
   cmd->add_flag("--dry-run", args->dry_run, "Print the result without writing the config");
   cmd->callback([args] { run_identify(*args); });
 }};

@@ -55,7 +55,12 @@ TEST(BalanceConfig, ErrorsNameLineKeyAndFix) {
   expect_error(replaced("  eta: 0.2", "  eta: 0.2\n  etaa: 1"), "learner.etaa: unknown key");
   expect_error(replaced("  omega: 3.69", "  omega: fast"), "controller.omega: expected a number");
   expect_error(replaced("  hip_width: 0.16", ""), "gait.hip_width: missing");
-  expect_error(replaced("  delta: 0.08 ", "  delta: 0.05 "), "delta = 0.05 must exceed alpha");
+  {
+    std::string text = repo_text();
+    const auto at = text.find("\n  delta:") + 1;
+    text.replace(at, text.find('\n', at) - at, "  delta: 0.001");
+    expect_error(text, "delta = 0.001 must exceed alpha");
+  }
   expect_error(replaced("  update_mode: per_cell", "  update_mode: often"), "not per_cell");
   expect_error("mode: [", "YAML syntax error");
   // Line numbers are 1-based and point at the offending key.

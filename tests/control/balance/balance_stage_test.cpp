@@ -20,6 +20,13 @@ BalanceConfig config(BalanceMode mode) {
   BalanceConfig c = load_balance_config(std::string(CAPSTEP_SOURCE_DIR) + "/config/balance.yaml");
   c.mode = mode;
   c.startup_open_loop_steps = 0;  // the LIP plant has no sway dynamics: start on the orbit
+  // Fixed LIP parameters, so `capstep identify` rewriting the config cannot change these tests.
+  c.controller.omega = 3.69;
+  c.controller.alpha = 0.06;
+  c.controller.delta = 0.08;
+  c.controller.nominal_step_size = 0.16;
+  c.controller.min_step_size = 0.13;
+  c.controller.max_step_size = 0.35;
   return c;
 }
 
