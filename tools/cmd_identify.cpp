@@ -8,6 +8,7 @@
 // simulated sensors through the model's kinematics, rotated about the support foot to the trunk
 // attitude. The attitude is taken from the simulator's ground truth until the IMU estimator
 // joins this loop.
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -113,15 +114,29 @@ void run_identify(const IdentifyArgs& a) {
     const double y = support.com_in_support.y(), ydot = support.com_vel_in_support.y();
     const int l = stage.support_sign();
     id.observe(l * y, l * ydot, sim.time_s());
+    const std::array<FootTarget, 2> target{stage.gait().foot(GaitLeg::left),
+                                           stage.gait().foot(GaitLeg::right)};
     const BalanceOutput& out = stage.update(
         {sim.time_s(), y, ydot, support.swing_sole_in_support.z()}, cmd.q_goal_rad.data(), dof);
     if (out.exchanged) id.support_exchanged();
     if (trace) {
-      std::fprintf(trace, "%.4f,%d,%.4f,%.5f,%.5f,%.4f,%.4f,%s,%.5f,%.4f,%d,%.5f,%.5f\n",
-                   sim.time_s(), l, out.phase, y, ydot, out.command.T, out.command.step_size,
-                   to_string(out.command.status), gt.com_in_world.y(), gt.trunk_tilt_rad,
-                   static_cast<int>(sim.fall()), support.swing_sole_in_support.y(),
-                   support.swing_sole_in_support.z());
+      // Sole tracking error (measured minus the gait's target of the previous cycle, trunk frame):
+      // [0] swing, [1] support.
+      Eigen::Vector3d err[2];
+      for (int k = 0; k < 2; ++k) {
+        const bool swing = k == 0;
+        const Foot f = swing ? other(foot) : foot;
+        const GaitLeg g = f == Foot::left ? GaitLeg::left : GaitLeg::right;
+        const auto& p = target[static_cast<std::size_t>(g)].p_hip_sole;
+        const Eigen::Vector3d want = ik.leg(g).hip_in_trunk + Eigen::Vector3d(p[0], p[1], p[2]);
+        err[k] = kin.X_trunk_link[static_cast<std::size_t>(model.sole_link(f))].p - want;
+      }
+      std::fprintf(
+          trace, "%.4f,%d,%.4f,%.5f,%.5f,%.4f,%.4f,%s,%.5f,%.4f,%d,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f\n",
+          sim.time_s(), l, out.phase, y, ydot, out.command.T, out.command.step_size,
+          to_string(out.command.status), gt.com_in_world.y(), gt.trunk_tilt_rad,
+          static_cast<int>(sim.fall()), support.swing_sole_in_support.y(),
+          support.swing_sole_in_support.z(), err[0].y(), err[0].z(), err[1].y(), err[1].z());
     }
     sim.set_command(cmd);
     sim.advance(dt);
