@@ -10,12 +10,14 @@ mode: timing_step_learning
 startup_open_loop_steps: 2
 
 controller:
-  # LIP parameters of models/teensize.urdf. omega = sqrt(g/h) with h the CoM height above the sole
-  # in the stepping pose (~0.72 m with the knees at 40 deg). alpha (apex distance) and delta (support
-  # exchange location) are PROVISIONAL geometric estimates (delta = half the 0.16 m hip width, alpha
-  # from a 2 cm sway); `capstep identify` measures them on the simulated robot and rewrites them.
-  omega: 3.69              # 1/s
-  alpha: 0.06              # m
+  # LIP parameters of models/teensize.urdf. omega = sqrt(g/h) with h = 0.626 m, the CoM height
+  # above the sole in the standing pose (knees at 40 deg; checked against the model's kinematics by
+  # tests/control/balance/balance_model_consistency_test.cpp). alpha (apex distance) and delta
+  # (support exchange location) are PROVISIONAL: delta = half the 0.16 m hip width, alpha such that
+  # the LIP's nominal step 2 tau matches the open-loop step time. `capstep identify` measures them
+  # on the simulated robot (see docs/capture_steps.md for what it finds today).
+  omega: 3.96              # 1/s
+  alpha: 0.058             # m
   delta: 0.08              # m; nominal step = 2 tau = 2 acosh(delta/alpha)/omega = 0.43 s
   open_loop_step_time: 0.43  # s, step duration of the open-loop gait (2.3 steps/s)
   nominal_step_size: 0.16  # m, foot-to-foot lateral distance without step-size feedback (hip width)
@@ -28,8 +30,8 @@ learner:
   # Grid over the mirrored lateral CoM state (support foot at y = 0, swing side y > 0).
   # y: from 5 cm over the outer edge (crossing states) to beyond a maximal step; 1 cm spacing gives
   # 2 cells across the nominal orbit (alpha..delta) and keeps the generalisation wide enough to learn
-  # from a few hundred pushes. ydot: the nominal exchange speed omega*sqrt(delta^2-alpha^2) = 0.20 m/s
-  # plus a 9 N*s push on 13.5 kg (0.67 m/s) is 0.87 m/s; +-1 m/s with 0.05 m/s spacing.
+  # from a few hundred pushes. ydot: the nominal exchange speed omega*sqrt(delta^2-alpha^2) = 0.22 m/s
+  # plus a 9 N*s push on 13.5 kg (0.67 m/s) is 0.89 m/s; +-1 m/s with 0.05 m/s spacing.
   y_min: -0.05
   y_max: 0.35
   y_nodes: 41

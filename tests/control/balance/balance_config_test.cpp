@@ -25,6 +25,14 @@ std::string replaced(const std::string& from, const std::string& to) {
   return s.replace(pos, from.size(), to);
 }
 
+// The repository config with the line starting with `prefix` replaced by `line`.
+std::string with_line(const std::string& prefix, const std::string& line) {
+  std::string text = repo_text();
+  const auto at = text.find("\n" + prefix) + 1;
+  EXPECT_GT(at, 0u) << prefix;
+  return text.replace(at, text.find('\n', at) - at, line);
+}
+
 void expect_error(const std::string& text, const std::string& needle) {
   try {
     parse_balance_config(text, "test.yaml");
@@ -53,7 +61,7 @@ TEST(BalanceConfig, RepositoryConfigLoadsAndIsConsistent) {
 TEST(BalanceConfig, ErrorsNameLineKeyAndFix) {
   expect_error(replaced("mode: timing_step_learning", "mode: fast"), "mode: 'fast' is not one of");
   expect_error(replaced("  eta: 0.2", "  eta: 0.2\n  etaa: 1"), "learner.etaa: unknown key");
-  expect_error(replaced("  omega: 3.69", "  omega: fast"), "controller.omega: expected a number");
+  expect_error(with_line("  omega:", "  omega: fast"), "controller.omega: expected a number");
   expect_error(replaced("  hip_width: 0.16", ""), "gait.hip_width: missing");
   {
     std::string text = repo_text();
@@ -65,7 +73,7 @@ TEST(BalanceConfig, ErrorsNameLineKeyAndFix) {
   expect_error("mode: [", "YAML syntax error");
   // Line numbers are 1-based and point at the offending key.
   try {
-    parse_balance_config(replaced("  omega: 3.69", "  omega: fast"), "test.yaml");
+    parse_balance_config(with_line("  omega:", "  omega: fast"), "test.yaml");
   } catch (const std::runtime_error& e) {
     std::istringstream lines(repo_text());
     std::string line;
