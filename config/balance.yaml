@@ -50,6 +50,7 @@ gait:
   step_height: 0.03        # m, swing foot lift
   sway_amplitude: 0.06     # m, lateral trunk shift over the stance foot at mid-step
   min_step_time: 0.15      # s, fastest step
+  max_step_time: 0.8       # s, slowest step: the phase always completes (see stepping_gait.hpp)
   touchdown_hysteresis: 0.005   # m
   early_touchdown_phase: 0.6
   lift_start_phase: 0.0    # double support [0, lift_start_phase) of each step before the lift

@@ -155,6 +155,7 @@ BalanceConfig parse_balance_config(const std::string& yaml_text, const std::stri
   g.step_height = gait.number("step_height");
   g.sway_amplitude = gait.number("sway_amplitude");
   g.min_step_time = gait.number("min_step_time");
+  g.max_step_time = gait.number("max_step_time");
   g.touchdown_hysteresis = gait.number("touchdown_hysteresis");
   g.early_touchdown_phase = gait.number("early_touchdown_phase");
   g.lift_start_phase = gait.number("lift_start_phase");

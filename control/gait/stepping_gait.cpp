@@ -18,6 +18,7 @@ std::string validate(const SteppingGaitParams& p) {
     err << "sway_amplitude must be in [0, hip_width); ";
   }
   if (!(p.min_step_time > 0.0)) err << "min_step_time must be > 0; ";
+  if (!(p.max_step_time > p.min_step_time)) err << "max_step_time must exceed min_step_time; ";
   if (!(p.touchdown_hysteresis >= 0.0)) err << "touchdown_hysteresis must be >= 0; ";
   if (!(p.lift_start_phase >= 0.0 && p.lift_start_phase < 0.9)) {
     err << "lift_start_phase must be in [0, 0.9); ";
@@ -62,7 +63,7 @@ bool SteppingGait::update(double dt, const GaitCommand& cmd, double swing_sole_h
   const double t = std::isfinite(cmd.T) ? std::max(cmd.T, 0.0) : 1.0;
   const double max_rate = 1.0 / params_.min_step_time;
   double rate = t > dt ? (1.0 - phase_) / t : (dt > 0.0 ? (1.0 - phase_) / dt : 0.0);
-  rate = std::min(rate, max_rate);
+  rate = std::clamp(rate, 1.0 / params_.max_step_time, max_rate);
   phase_ = std::min(phase_ + rate * dt, 1.0);
   time_in_step_ += dt;
 

@@ -5,9 +5,11 @@
 ///
 /// One step is one unit of phase s in [0, 1); at s = 1 the swing foot touches down and the support
 /// exchanges (the gait's support sign l flips, s restarts at 0). The phase rate is
-///   ds/dt = (1 - s) / T,  limited to 1 / min_step_time,
+///   ds/dt = (1 - s) / T,  limited to [1 / max_step_time, 1 / min_step_time],
 /// so the touchdown lands T seconds from now (a T shorter than one cycle finishes the step this
-/// cycle; a long T, e.g. while the CoM crosses the support foot, slows the swing down).
+/// cycle; a long T, e.g. while the CoM crosses the support foot, slows the swing down, but no step
+/// lasts longer than max_step_time: with both feet nearly down the CoM no longer moves like a
+/// point-foot LIP and may never reach delta, so a T that never shrinks must not freeze the gait).
 /// Within a step, with b(s) = (1 - cos(pi s)) / 2 and lateral positions in the trunk frame:
 ///   support foot   y_s(s) = y_s0 + (-l w/2 - y_s0) b(s) + l A sin(pi s)    (trunk sways over it)
 ///   swing foot     y_w(s) = y_s(s) + S0 + (S - S0) b(s),   z_w = -h + H sin(pi u(s))
@@ -32,6 +34,7 @@ struct SteppingGaitParams {
   double step_height = 0.035;     ///< [m] swing foot lift at mid-step
   double sway_amplitude = 0.015;  ///< [m] lateral trunk shift toward the stance foot at mid-step
   double min_step_time = 0.15;    ///< [s] fastest step the legs can swing (phase-rate limit)
+  double max_step_time = 0.8;     ///< [s] slowest step (lower phase-rate limit)
   double touchdown_hysteresis = 0.005;  ///< [m] early touchdown: swing sole this far below support
   double early_touchdown_phase = 0.6;   ///< phase after which a measured touchdown ends the step
   /// Phase at which the swing foot leaves the ground: [0, lift_start_phase) is double support,

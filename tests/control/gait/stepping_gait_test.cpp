@@ -62,10 +62,22 @@ TEST(SteppingGait, PhaseRateIsLimitedByTheFastestStep) {
   int cycles = 1;
   while (!g.update(dt, {0.0, 0.11}, kNaN)) ++cycles;  // "step now" from the start of the step
   EXPECT_NEAR(cycles * dt, g.params().min_step_time, 1.5 * dt);
-  // Late in a step, T shorter than a cycle finishes the step this cycle.
-  // A constant T only approaches the touchdown (the controller's T shrinks as the CoM nears delta).
-  while (g.phase() < 0.996) ASSERT_FALSE(g.update(dt, {0.3, -0.11}, kNaN));
+  // Late in a step (within one cycle at the fastest rate), a T shorter than a cycle finishes it.
+  while (g.phase() < 0.995) ASSERT_FALSE(g.update(dt, {0.3, -0.11}, kNaN));
   EXPECT_TRUE(g.update(dt, {0.0005, -0.11}, kNaN));
+}
+
+// A T that never shrinks (the CoM in double support does not reach delta) cannot freeze the gait.
+TEST(SteppingGait, EveryStepEndsWithinTheSlowestStepTime) {
+  SteppingGait g(params());
+  const double dt = 0.001;
+  int cycles = 1;
+  while (!g.update(dt, {0.3, 0.11}, kNaN)) ++cycles;
+  EXPECT_LE(cycles * dt, g.params().max_step_time + dt);
+  EXPECT_GT(cycles * dt, 0.5 * g.params().max_step_time);
+  cycles = 1;
+  while (!g.update(dt, {5.0, -0.11}, kNaN)) ++cycles;  // "wait": as slow as allowed
+  EXPECT_NEAR(cycles * dt, g.params().max_step_time, 1.5 * dt);
 }
 
 TEST(SteppingGait, TouchdownPutsTheFootAtTheCommandedStepAndFeetStayContinuous) {
