@@ -8,7 +8,6 @@
 #include <cstring>
 #include <fstream>
 #include <map>
-#include <regex>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -181,21 +180,24 @@ void write_alpha_delta(const std::string& path, double alpha, double delta) {
   std::string line;
   bool in_controller = false;
   int replaced = 0;
-  const std::regex key_re(R"(^(\s+)(alpha|delta):\s*[^#\s]+(\s*#.*)?$)");
   while (std::getline(in, line)) {
-    if (!line.empty() && line[0] != ' ' && line[0] != '#')
+    if (!line.empty() && line[0] != ' ' && line[0] != '#') {
       in_controller = line.rfind("controller:", 0) == 0;
-    std::smatch m;
-    if (in_controller && std::regex_match(line, m, key_re)) {
+    }
+    // An indented "alpha: <value>  # comment" or "delta: ..." line of the controller section.
+    const std::size_t indent = line.find_first_not_of(' ');
+    const bool is_alpha =
+        indent != std::string::npos && indent > 0 && line.compare(indent, 6, "alpha:") == 0;
+    const bool is_delta =
+        indent != std::string::npos && indent > 0 && line.compare(indent, 6, "delta:") == 0;
+    if (in_controller && (is_alpha || is_delta)) {
       char value[32];
-      std::snprintf(value, sizeof value, "%.4f", m[2] == "alpha" ? alpha : delta);
-      std::string comment = m[3].matched ? m[3].str() : "";
-      std::string head = m[1].str() + m[2].str() + ": " + value;
-      // Keep a comment aligned where it was, at least one space after the value.
-      if (!comment.empty()) {
-        const std::size_t first = comment.find('#');
-        const std::size_t col = line.size() - (comment.size() - first);
-        head += std::string(col > head.size() ? col - head.size() : 1, ' ') + comment.substr(first);
+      std::snprintf(value, sizeof value, "%.4f", is_alpha ? alpha : delta);
+      std::string head = line.substr(0, indent + 6) + " " + value;
+      // Keep a comment where it was, at least one space after the value.
+      const std::size_t hash = line.find('#', indent);
+      if (hash != std::string::npos) {
+        head += std::string(hash > head.size() ? hash - head.size() : 1, ' ') + line.substr(hash);
       }
       line = head;
       ++replaced;
