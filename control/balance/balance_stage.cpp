@@ -49,7 +49,9 @@ const BalanceOutput& BalanceStage::update(const BalanceInput& in, double* q_targ
       steps_since_reset_ < static_cast<std::uint64_t>(config_.startup_open_loop_steps)
           ? BalanceMode::open_loop
           : config_.mode;
-  const bool learning = config_.mode == BalanceMode::timing_step_learning;
+  // Learn only from steps the learning controller placed: the apex after an open-loop start-up
+  // step says nothing about the model's foot placement.
+  const bool learning = mode == BalanceMode::timing_step_learning;
   double f = 0.0;
   if (learning) {
     learner_.record(ym, ydm);

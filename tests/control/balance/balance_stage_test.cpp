@@ -157,7 +157,7 @@ TEST(BalanceStage, WritesLegTargetsAtTheModelIndices) {
 }
 
 TEST(BalanceStage, StartupStepsRunOpenLoop) {
-  BalanceConfig c = config(BalanceMode::timing_step);
+  BalanceConfig c = config(BalanceMode::timing_step_learning);
   c.startup_open_loop_steps = 2;
   const SimpleLegIk ik(0.28, 0.28, 0.045);
   BalanceStage stage(c, ik, kLegJoints);
@@ -176,7 +176,10 @@ TEST(BalanceStage, StartupStepsRunOpenLoop) {
     sign = o.support_sign;
   }
   EXPECT_EQ(first, BalanceMode::open_loop);
-  EXPECT_EQ(last, BalanceMode::timing_step);
+  EXPECT_EQ(last, BalanceMode::timing_step_learning);
+  // Start-up steps are not learned from: had they been recorded, the apexes of steps 2 and 3
+  // would have updated them.
+  EXPECT_EQ(stage.learner().stats().updates, 0u);
   EXPECT_NEAR(t, 2 * c.controller.open_loop_step_time, 0.3);
 }
 
