@@ -18,7 +18,11 @@ std::string validate(const SteppingGaitParams& p) {
     err << "sway_amplitude must be in [0, hip_width); ";
   }
   if (!(p.min_step_time > 0.0)) err << "min_step_time must be > 0; ";
+  if (!(p.max_step_time > p.min_step_time)) err << "max_step_time must exceed min_step_time; ";
   if (!(p.touchdown_hysteresis >= 0.0)) err << "touchdown_hysteresis must be >= 0; ";
+  if (!(p.lift_start_phase >= 0.0 && p.lift_start_phase < 0.9)) {
+    err << "lift_start_phase must be in [0, 0.9); ";
+  }
   if (!(p.early_touchdown_phase > 0.0 && p.early_touchdown_phase <= 1.0)) {
     err << "early_touchdown_phase must be in (0, 1]; ";
   }
@@ -59,7 +63,7 @@ bool SteppingGait::update(double dt, const GaitCommand& cmd, double swing_sole_h
   const double t = std::isfinite(cmd.T) ? std::max(cmd.T, 0.0) : 1.0;
   const double max_rate = 1.0 / params_.min_step_time;
   double rate = t > dt ? (1.0 - phase_) / t : (dt > 0.0 ? (1.0 - phase_) / dt : 0.0);
-  rate = std::min(rate, max_rate);
+  rate = std::clamp(rate, 1.0 / params_.max_step_time, max_rate);
   phase_ = std::min(phase_ + rate * dt, 1.0);
   time_in_step_ += dt;
 
@@ -87,7 +91,9 @@ void SteppingGait::write_feet() noexcept {
   y_support_ = y_support0_ + (-l * 0.5 * params_.hip_width - y_support0_) * b +
                l * params_.sway_amplitude * bump;
   y_swing_ = y_support_ + offset0_ + (step_size_ - offset0_) * b;
-  z_swing_ = -params_.leg_height + params_.step_height * bump;
+  const double a = params_.lift_start_phase;
+  const double u = s > a ? (s - a) / (1.0 - a) : 0.0;
+  z_swing_ = -params_.leg_height + params_.step_height * std::sin(M_PI * u);
 
   const double half = 0.5 * params_.hip_width;  // hip frames at y = +half (left), -half (right)
   FootTarget& support = feet_[static_cast<std::size_t>(support_leg())];

@@ -20,6 +20,13 @@ BalanceConfig config(BalanceMode mode) {
   BalanceConfig c = load_balance_config(std::string(CAPSTEP_SOURCE_DIR) + "/config/balance.yaml");
   c.mode = mode;
   c.startup_open_loop_steps = 0;  // the LIP plant has no sway dynamics: start on the orbit
+  // Fixed LIP parameters, so `capstep identify` rewriting the config cannot change these tests.
+  c.controller.omega = 3.69;
+  c.controller.alpha = 0.06;
+  c.controller.delta = 0.08;
+  c.controller.nominal_step_size = 0.16;
+  c.controller.min_step_size = 0.13;
+  c.controller.max_step_size = 0.35;
   return c;
 }
 
@@ -150,7 +157,7 @@ TEST(BalanceStage, WritesLegTargetsAtTheModelIndices) {
 }
 
 TEST(BalanceStage, StartupStepsRunOpenLoop) {
-  BalanceConfig c = config(BalanceMode::timing_step);
+  BalanceConfig c = config(BalanceMode::timing_step_learning);
   c.startup_open_loop_steps = 2;
   const SimpleLegIk ik(0.28, 0.28, 0.045);
   BalanceStage stage(c, ik, kLegJoints);
@@ -169,7 +176,10 @@ TEST(BalanceStage, StartupStepsRunOpenLoop) {
     sign = o.support_sign;
   }
   EXPECT_EQ(first, BalanceMode::open_loop);
-  EXPECT_EQ(last, BalanceMode::timing_step);
+  EXPECT_EQ(last, BalanceMode::timing_step_learning);
+  // Start-up steps are not learned from: had they been recorded, the apexes of steps 2 and 3
+  // would have updated them.
+  EXPECT_EQ(stage.learner().stats().updates, 0u);
   EXPECT_NEAR(t, 2 * c.controller.open_loop_step_time, 0.3);
 }
 
