@@ -34,6 +34,7 @@ struct StandArgs {
   std::string actuation;
   bool no_noise = false;
   bool step_in_place = false;
+  capstep::sim::SteppingParams stepping;
 };
 
 void run_stand_command(const StandArgs& a) {
@@ -76,6 +77,7 @@ void run_stand_command(const StandArgs& a) {
   opt.settle_s = std::min(1.0, 0.5 * a.duration_s);
   opt.control_period_s = 1.0 / model.config().servo_rate_hz;
   opt.step_in_place = a.step_in_place;
+  opt.stepping = a.stepping;
   const sim::StandSummary s = sim::run_stand(sim, opt);
 
   constexpr double kDeg = 180.0 / std::numbers::pi;
@@ -122,6 +124,12 @@ const capstep::tools::CommandRegistration kSim{[](CLI::App& app) {
   stand->add_flag("--no-noise", args->no_noise, "Turn sensor noise off");
   stand->add_flag("--step-in-place", args->step_in_place,
                   "Run the open-loop stepping-in-place pattern (hip-roll sway + leg lift)");
+  stand->add_option("--step-frequency", args->stepping.frequency_hz, "Stepping cycles per second")
+      ->capture_default_str();
+  stand->add_option("--step-roll", args->stepping.roll_amplitude_rad, "Sway amplitude (rad)")
+      ->capture_default_str();
+  stand->add_option("--step-lift", args->stepping.knee_lift_rad, "Knee lift (rad)")
+      ->capture_default_str();
   stand->add_option("--urdf", args->urdf, "Robot URDF")->capture_default_str();
   stand->add_option("--robot-config", args->robot_config, "Robot config")->capture_default_str();
   stand->add_option("--sim-config", args->sim_config, "Simulator config")->capture_default_str();
