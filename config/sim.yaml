@@ -6,7 +6,7 @@ physics:
   step_s: 0.001            # physics step; the control period must be a whole number of steps
   solver: quickstep        # quickstep | dworldstep (exact, ~4-8x slower, no reordering noise)
   iterations: 20           # QuickStep iterations
-  sor: 1.3                 # QuickStep over-relaxation
+  sor: 1.0                 # QuickStep over-relaxation (1.3 lets yaw creep more, docs)
   gravity_m_s2: 9.81
   erp: 0.2
   cfm: 1.0e-10

@@ -53,6 +53,11 @@ TEST(Simulation, RobotStandsThirtySecondsUnderPositionControl) {
   EXPECT_LT(s.tilt_drift_rad, 0.3 * std::numbers::pi / 180.0);  // 0.1 deg per 10 s
   EXPECT_GE(s.foot_points_end, 6);
   EXPECT_EQ(s.other_points_end, 0);
+  // Standing still, the feet carry the robot's weight (ground truth from dJointFeedback; one
+  // QuickStep solve at 20 iterations gets the contact forces within a few per cent).
+  const GroundTruth g = sim.ground_truth();
+  const double fz = g.contacts.force_on_foot[0].z() + g.contacts.force_on_foot[1].z();
+  EXPECT_NEAR(fz, sim.world().total_mass() * 9.81, 0.05 * sim.world().total_mass() * 9.81);
 }
 
 /// Every body's pose and velocity, bit for bit.
