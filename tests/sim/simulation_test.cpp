@@ -3,6 +3,7 @@
 // are detected and reset.
 #include "sim/simulation.hpp"
 
+#include "control/kinematics/forward_kinematics.hpp"
 #include "sim/stand_run.hpp"
 #include "tests/sim/robot_fixture.hpp"
 
@@ -41,6 +42,11 @@ TEST(Simulation, WorldIsBuiltFromTheRobotModel) {
     com += robot.bodies[b].mass_kg * (X[b] * robot.bodies[b].com_in_link);
   }
   EXPECT_LT((com / robot.total_mass_kg() - sim.world().com()).norm(), 1e-12);
+  // ... and the CoM control's own kinematics computes for the standing pose, moved to the world.
+  control::KinematicsData kin(model);
+  forward_kinematics(model, kin, control::standing_pose(model));
+  const Eigen::Vector3d com_in_trunk = center_of_mass(model, kin);
+  EXPECT_LT((sim.world().link_pose(0) * com_in_trunk - sim.world().com()).norm(), 1e-9);
 }
 
 TEST(Simulation, RobotStandsThirtySecondsUnderPositionControl) {
