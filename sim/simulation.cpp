@@ -110,7 +110,11 @@ void Simulation::step() noexcept {
   for (std::size_t j = 0; j < n; ++j) {
     const double q_meas = ticks_to_angle(angle_to_ticks(world_.joint_angle(j)));
     const bool on = enabled && j < commanded;
-    const double goal = j < commanded ? active_.q_goal_rad[j] : q_meas;
+    // Max/Min Position Limit (addr 48/52): the firmware clamps the goal into the joint's range.
+    const HingeSpec& hinge = world_.robot().joints[j];
+    const double goal = j < commanded
+                            ? std::clamp(active_.q_goal_rad[j], hinge.lower_rad, hinge.upper_rad)
+                            : q_meas;
     const double stiffness = j < commanded ? active_.stiffness[j] : 0.0;
     drives_[j] = servo_drive(servo_params_[j], servo_states_[j], goal, q_meas, stiffness, on,
                              supply_v_, h, implicit);

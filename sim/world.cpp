@@ -146,9 +146,9 @@ World::World(const RobotDescription& robot, const PhysicsConfig& physics,
                  bodies_[static_cast<std::size_t>(h.parent_body)]);
     dJointSetHingeAnchor(jt, p.x(), p.y(), p.z());
     dJointSetHingeAxis(jt, a.x(), a.y(), a.z());
-    dJointSetHingeParam(jt, dParamLoStop, h.lower_rad);
-    dJointSetHingeParam(jt, dParamHiStop, h.upper_rad);
-    dJointSetHingeParam(jt, dParamBounce, 0.0);
+    // No hinge stops: a servo joint has no hard stop inside its range, the URDF limits are the
+    // servos' position limits (addr 48/52), enforced on the goal (Simulation). Stops would also
+    // make ODE compute every hinge angle twice per step.
     joints_[j] = jt;
     const double angle = dJointGetHingeAngle(jt);
     if (std::abs(angle) > 1e-9) {
