@@ -6,10 +6,10 @@
 namespace capstep::sim {
 namespace {
 
-constexpr double kGyroLsb = 1.0 / 512.0;   // rad/s, Xsens CAN RateOfTurn 2^-9
-constexpr double kAccLsb = 1.0 / 256.0;    // m/s^2, Acceleration 2^-8
-constexpr double kMagLsb = 1.0 / 1024.0;   // a.u., MagneticField 2^-10
-constexpr double kMagRange = 32.0;         // a.u.
+constexpr double kGyroLsb = 1.0 / 512.0;  // rad/s, Xsens CAN RateOfTurn 2^-9
+constexpr double kAccLsb = 1.0 / 256.0;   // m/s^2, Acceleration 2^-8
+constexpr double kMagLsb = 1.0 / 1024.0;  // a.u., MagneticField 2^-10
+constexpr double kMagRange = 32.0;        // a.u.
 
 Eigen::Vector3d finish(Eigen::Vector3d v, double range, double lsb, bool quantize) {
   for (int i = 0; i < 3; ++i) {
@@ -23,7 +23,10 @@ Eigen::Vector3d finish(Eigen::Vector3d v, double range, double lsb, bool quantiz
 
 ImuModel::ImuModel(const ImuConfig& imu, const MagnetometerConfig& mag, double gravity_m_s2,
                    bool noise)
-    : imu_(imu), mag_(mag), gravity_in_world_(0.0, 0.0, -gravity_m_s2), noise_(noise),
+    : imu_(imu),
+      mag_(mag),
+      gravity_in_world_(0.0, 0.0, -gravity_m_s2),
+      noise_(noise),
       period_s_(1.0 / imu.rate_hz) {
   const double ci = std::cos(mag.inclination_rad);
   field_in_world_ = mag.strength_au * Eigen::Vector3d(ci * std::cos(mag.north_heading_rad),
@@ -78,8 +81,8 @@ bool ImuModel::update(double t_s, const ImuTruth& truth) noexcept {
                                      imu_.gyro_range_rad_s, kGyroLsb, imu_.quantize);
   latest_.acc_in_imu_m_s2 = finish(ideal_acc(truth) + ab + noise3(acc_sample_std()),
                                    imu_.acc_range_m_s2, kAccLsb, imu_.quantize);
-  latest_.mag_in_imu_au = finish(ideal_mag(truth) + noise3(mag_.noise_std_au), kMagRange, kMagLsb,
-                                 imu_.quantize);
+  latest_.mag_in_imu_au =
+      finish(ideal_mag(truth) + noise3(mag_.noise_std_au), kMagRange, kMagLsb, imu_.quantize);
   latest_.sample_time_s = t_s;
   ++latest_.sample_count;
   return true;

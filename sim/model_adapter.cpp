@@ -19,10 +19,11 @@ void lump(BodySpec& b, double m, const Eigen::Vector3d& c, const Eigen::Matrix3d
   const double M = b.mass_kg + m;
   const Eigen::Vector3d com = (b.mass_kg * b.com_in_link + m * c) / M;
   auto shift = [](double mass, const Eigen::Vector3d& d) {
-    return Eigen::Matrix3d(mass * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose()));
+    return Eigen::Matrix3d(mass *
+                           (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose()));
   };
-  b.inertia_about_com_in_link = b.inertia_about_com_in_link + shift(b.mass_kg, b.com_in_link - com) +
-                                Ic + shift(m, c - com);
+  b.inertia_about_com_in_link =
+      b.inertia_about_com_in_link + shift(b.mass_kg, b.com_in_link - com) + Ic + shift(m, c - com);
   b.com_in_link = com;
   b.mass_kg = M;
 }

@@ -32,7 +32,7 @@ void validate_body(const BodySpec& b, std::size_t i) {
   if (i == 0 && b.parent != -1) fail(where + ": body 0 must be the root (parent -1)");
   if (i != 0 && b.parent < 0) fail(where + ": only body 0 may be a root");
   for (const auto& s : b.shapes) {
-    const bool ok = s.type == CollisionShape::Type::box ? (s.size.array() > 0.0).all()
+    const bool ok = s.type == CollisionShape::Type::box      ? (s.size.array() > 0.0).all()
                     : s.type == CollisionShape::Type::sphere ? s.size(0) > 0.0
                                                              : s.size(0) > 0.0 && s.size(1) >= 0.0;
     if (!ok) fail(where + ": collision shape with non-positive size");

@@ -1,8 +1,8 @@
 #pragma once
-/// The simulator's view of the robot: rigid bodies (link CoM, full inertia, collision shapes) joined
-/// by actuated hinges, in the robot model's joint order. It is built from control's robot model
-/// (sim/model_adapter.hpp) so the simulator and the controller always describe the same robot;
-/// tests also build small ones by hand (a pendulum, a falling box).
+/// The simulator's view of the robot: rigid bodies (link CoM, full inertia, collision shapes)
+/// joined by actuated hinges, in the robot model's joint order. It is built from control's robot
+/// model (sim/model_adapter.hpp) so the simulator and the controller always describe the same
+/// robot; tests also build small ones by hand (a pendulum, a falling box).
 ///
 /// Frames follow URDF: a child link's frame is its joint frame, X_parent_child(q) =
 /// X_parent_joint * Rot(axis_in_joint, q). Everything is SI. Built and validated before any

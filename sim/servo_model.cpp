@@ -59,7 +59,8 @@ ServoDrive servo_drive(const ServoParams& p, ServoState& s, double q_goal_rad,
     return d;  // limp: no torque, no damping (the motor windings are open)
   }
   // The goal is quantised like Goal Position (addr 116); the measurement arrives in ticks.
-  double e = static_cast<double>(angle_to_ticks(q_goal_rad)) - q_measured_rad / kRadPerTick - 2048.0;
+  double e =
+      static_cast<double>(angle_to_ticks(q_goal_rad)) - q_measured_rad / kRadPerTick - 2048.0;
   const double play_ticks = 0.5 * p.backlash_rad / kRadPerTick;
   if (play_ticks > 0.0) e = std::copysign(std::max(0.0, std::abs(e) - play_ticks), e);
   const double dt_ms = dt_s * 1000.0;
@@ -73,7 +74,8 @@ ServoDrive servo_drive(const ServoParams& p, ServoState& s, double q_goal_rad,
     const double i_max = p.pwm_limit / p.ki_pwm_per_tick_ms;
     s.integral_ticks_ms = std::clamp(s.integral_ticks_ms, -i_max, i_max);
   }
-  const double u = kp * e + p.ki_pwm_per_tick_ms * s.integral_ticks_ms + p.kd_pwm_per_tick * de_per_ms;
+  const double u =
+      kp * e + p.ki_pwm_per_tick_ms * s.integral_ticks_ms + p.kd_pwm_per_tick * de_per_ms;
   s.pwm = std::clamp(u, -p.pwm_limit, p.pwm_limit);
   const bool saturated = s.pwm != u;
   const double duty = s.pwm / kPwmFull;

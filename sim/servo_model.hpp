@@ -62,7 +62,7 @@ struct ServoState {
   double temperature_c = 25.0;
   double torque_nm = 0.0;  ///< last applied output torque
   double current_a = 0.0;
-  double pwm = 0.0;        ///< last duty in PWM units
+  double pwm = 0.0;  ///< last duty in PWM units
   std::uint8_t error_bits = 0;
   bool torque_off = false;  ///< shut down by an error
 };

@@ -50,10 +50,10 @@ struct ServoConfig {
   std::vector<std::pair<std::string, PidGainsTicks>> model_gains;
   /// Per-joint overrides, by joint name (resolved to indices when the simulation is built).
   std::vector<std::pair<std::string, PidGainsTicks>> joint_gains;
-  int pwm_limit = 885;                 ///< addr 36, 885 = 100 %
-  double velocity_limit_rad_s = 0.0;   ///< 0: only the no-load speed limits
-  double backlash_rad = 0.0;           ///< total gear play (0: none)
-  int command_delay_cycles = 0;        ///< 0 or 1 control periods
+  int pwm_limit = 885;                ///< addr 36, 885 = 100 %
+  double velocity_limit_rad_s = 0.0;  ///< 0: only the no-load speed limits
+  double backlash_rad = 0.0;          ///< total gear play (0: none)
+  int command_delay_cycles = 0;       ///< 0 or 1 control periods
   double ambient_temperature_c = 25.0;
   double thermal_resistance_k_w = 4.0;  ///< winding to ambient
   double thermal_time_constant_s = 300.0;

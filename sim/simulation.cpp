@@ -11,8 +11,8 @@ namespace capstep::sim {
 namespace {
 
 constexpr double kVelocityLsb = 0.229 * 2.0 * std::numbers::pi / 60.0;  // rad/s, addr 128
-constexpr double kCurrentLsbMx = 3.36e-3;                                // A, addr 126 (MX 2.0)
-constexpr double kVoltageLsb = 0.1;                                      // V, addr 144
+constexpr double kCurrentLsbMx = 3.36e-3;                               // A, addr 126 (MX 2.0)
+constexpr double kVoltageLsb = 0.1;                                     // V, addr 144
 
 double quantize(double v, double lsb) { return std::round(v / lsb) * lsb; }
 

@@ -35,7 +35,8 @@ StandSummary run_stand(Simulation& sim, const StandOptions& options) {
   if (options.step_in_place) pattern = std::make_unique<SteppingInPlace>(robot, options.stepping);
   SensorFrame frame{};
   StandSummary s;
-  const auto cycles = static_cast<long>(std::llround(options.duration_s / options.control_period_s));
+  const auto cycles =
+      static_cast<long>(std::llround(options.duration_s / options.control_period_s));
   const auto settle = static_cast<long>(std::llround(options.settle_s / options.control_period_s));
   Eigen::Matrix3d R_settled = Eigen::Matrix3d::Identity();
   const std::int64_t t0 = rt::monotonic_now_ns();

@@ -11,7 +11,7 @@ namespace capstep::sim {
 
 struct StandOptions {
   double duration_s = 10.0;
-  double settle_s = 1.0;          ///< drift is measured from here (initial sinking excluded)
+  double settle_s = 1.0;  ///< drift is measured from here (initial sinking excluded)
   double control_period_s = 0.001;
   bool step_in_place = false;  ///< run the open-loop stepping pattern instead of standing still
   SteppingParams stepping;

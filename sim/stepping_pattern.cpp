@@ -12,7 +12,8 @@ SteppingInPlace::SteppingInPlace(const RobotDescription& robot, const SteppingPa
     : p_(params), joint_count_(static_cast<std::uint32_t>(robot.joints.size())) {
   auto find = [&](const std::string& name) {
     const int j = robot.find_joint(name);
-    if (j < 0) throw std::invalid_argument("stepping pattern: the robot has no joint '" + name + "'");
+    if (j < 0)
+      throw std::invalid_argument("stepping pattern: the robot has no joint '" + name + "'");
     return j;
   };
   const char* sides[2] = {"left_", "right_"};

@@ -13,10 +13,10 @@
 namespace capstep::sim {
 
 struct SteppingParams {
-  double frequency_hz = 0.5;   ///< full left-right cycles per second (two steps)
+  double frequency_hz = 0.5;  ///< full left-right cycles per second (two steps)
   double roll_amplitude_rad = 0.08;
   double knee_lift_rad = 0.2;
-  double ramp_s = 1.0;         ///< amplitudes fade in over this time
+  double ramp_s = 1.0;  ///< amplitudes fade in over this time
 };
 
 class SteppingInPlace {

@@ -87,8 +87,8 @@ World::World(const RobotDescription& robot, const PhysicsConfig& physics,
     const Eigen::Matrix3d& I = spec.inertia_about_com_in_link;
     // ODE wants the mass centre at the body origin, so the body frame is the link's axes
     // translated to the CoM; the inertia stays expressed in the link axes.
-    dMassSetParameters(&m, spec.mass_kg, 0.0, 0.0, 0.0, I(0, 0), I(1, 1), I(2, 2), I(0, 1),
-                       I(0, 2), I(1, 2));
+    dMassSetParameters(&m, spec.mass_kg, 0.0, 0.0, 0.0, I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2),
+                       I(1, 2));
     if (dMassCheck(&m) == 0) {
       throw std::invalid_argument("robot description: body '" + spec.name +
                                   "': ODE rejects its mass parameters");
@@ -171,7 +171,8 @@ World::World(const RobotDescription& robot, const PhysicsConfig& physics,
   surface_.mu = contact_cfg_.friction_mu;
   surface_.soft_erp = h * kp / (h * kp + kd);
   surface_.soft_cfm = 1.0 / (h * kp + kd);
-  const std::size_t max_points = geoms_.size() * static_cast<std::size_t>(contact_cfg_.max_per_geom);
+  const std::size_t max_points =
+      geoms_.size() * static_cast<std::size_t>(contact_cfg_.max_per_geom);
   contact_scratch_.resize(static_cast<std::size_t>(contact_cfg_.max_per_geom));
   feedback_.resize(max_points);
   feedback_foot_.resize(max_points);
@@ -255,8 +256,8 @@ void World::collide() noexcept {
   feedback_used_ = 0;
   const int max_per_geom = contact_cfg_.max_per_geom;
   for (std::size_t g = 0; g < geoms_.size(); ++g) {
-    const int n = dCollide(geoms_[g], ground_, max_per_geom, contact_scratch_.data(),
-                           sizeof(dContactGeom));
+    const int n =
+        dCollide(geoms_[g], ground_, max_per_geom, contact_scratch_.data(), sizeof(dContactGeom));
     const auto b = static_cast<std::size_t>(geom_body_[g]);
     const int foot = foot_of_body_[b];
     for (int k = 0; k < n; ++k) {

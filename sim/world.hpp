@@ -34,8 +34,7 @@ struct ContactSummary {
 
 class World {
  public:
-  World(const RobotDescription& robot, const PhysicsConfig& physics,
-        const ContactConfig& contact);
+  World(const RobotDescription& robot, const PhysicsConfig& physics, const ContactConfig& contact);
   ~World();
   World(const World&) = delete;
   World& operator=(const World&) = delete;
@@ -105,9 +104,9 @@ class World {
   dJointID root_weld_ = nullptr;
   std::vector<dBodyID> bodies_;
   std::vector<dJointID> joints_;
-  std::vector<dGeomID> geoms_;          ///< robot geoms, collided against the ground only
-  std::vector<int> geom_body_;          ///< body index of each geom
-  std::vector<int> foot_of_body_;       ///< foot index per body, -1 if not a foot
+  std::vector<dGeomID> geoms_;     ///< robot geoms, collided against the ground only
+  std::vector<int> geom_body_;     ///< body index of each geom
+  std::vector<int> foot_of_body_;  ///< foot index per body, -1 if not a foot
   std::vector<int> feet_;
   std::vector<dContactGeom> contact_scratch_;
   std::vector<dJointFeedback> feedback_;  ///< one per possible contact point

@@ -88,18 +88,18 @@ void run_stand_command(const StandArgs& a) {
   std::printf("simulated: %.3f s (drift measured after %.2f s of settling), seed %llu\n",
               s.sim_time_s, opt.settle_s, static_cast<unsigned long long>(cfg.seed));
   std::printf("CoM: settled (%.4f, %.4f, %.4f) m, end (%.4f, %.4f, %.4f) m, drift %.2f mm\n",
-              s.com_settled.x(), s.com_settled.y(), s.com_settled.z(), s.com_end.x(),
-              s.com_end.y(), s.com_end.z(), s.com_drift_m * 1e3);
-  std::printf("attitude: tilt settled %.3f deg, tilt drift %.4f deg, yaw drift %.4f deg, max tilt "
-              "%.3f deg\n",
-              s.tilt_settled_rad * kDeg, s.tilt_drift_rad * kDeg, s.yaw_drift_rad * kDeg,
-              s.max_tilt_rad * kDeg);
+              s.com_settled.x(), s.com_settled.y(), s.com_settled.z(), s.com_end.x(), s.com_end.y(),
+              s.com_end.z(), s.com_drift_m * 1e3);
+  std::printf(
+      "attitude: tilt settled %.3f deg, tilt drift %.4f deg, yaw drift %.4f deg, max tilt "
+      "%.3f deg\n",
+      s.tilt_settled_rad * kDeg, s.tilt_drift_rad * kDeg, s.yaw_drift_rad * kDeg,
+      s.max_tilt_rad * kDeg);
   std::printf("contacts at end: %d foot points, %d other points\n", s.foot_points_end,
               s.other_points_end);
   if (s.fell) {
     std::printf("fell: yes (%s at %.3f s)\n",
-                s.fall == sim::FallReason::tilt ? "trunk tilt" : "non-foot contact",
-                s.fall_time_s);
+                s.fall == sim::FallReason::tilt ? "trunk tilt" : "non-foot contact", s.fall_time_s);
   } else {
     std::printf("fell: no\n");
   }

@@ -22,9 +22,9 @@ namespace {
 using namespace capstep;
 
 const sim::RobotDescription& robot() {
-  static const sim::RobotDescription r = sim::describe_robot(control::RobotModel::load(
-      std::string(CAPSTEP_SOURCE_DIR) + "/models/teensize.urdf",
-      std::string(CAPSTEP_SOURCE_DIR) + "/config/robot.yaml"));
+  static const sim::RobotDescription r = sim::describe_robot(
+      control::RobotModel::load(std::string(CAPSTEP_SOURCE_DIR) + "/models/teensize.urdf",
+                                std::string(CAPSTEP_SOURCE_DIR) + "/config/robot.yaml"));
   return r;
 }
 
@@ -74,18 +74,20 @@ void run(benchmark::State& state, const sim::SimConfig& cfg, bool stepping) {
 
 void sim_stand(benchmark::State& state) {
   const auto solver = state.range(0) == 0 ? sim::Solver::quickstep : sim::Solver::dworldstep;
-  const auto act = state.range(2) == 0 ? sim::Actuation::explicit_torque
-                                       : sim::Actuation::implicit_motor;
+  const auto act =
+      state.range(2) == 0 ? sim::Actuation::explicit_torque : sim::Actuation::implicit_motor;
   run(state, config(solver, static_cast<int>(state.range(1)), act), false);
 }
 
 void sim_step_in_place(benchmark::State& state) {
-  const sim::SimConfig c = sim::load_sim_config(std::string(CAPSTEP_SOURCE_DIR) + "/config/sim.yaml");
+  const sim::SimConfig c =
+      sim::load_sim_config(std::string(CAPSTEP_SOURCE_DIR) + "/config/sim.yaml");
   run(state, c, true);
 }
 
 void sim_stand_default(benchmark::State& state) {
-  const sim::SimConfig c = sim::load_sim_config(std::string(CAPSTEP_SOURCE_DIR) + "/config/sim.yaml");
+  const sim::SimConfig c =
+      sim::load_sim_config(std::string(CAPSTEP_SOURCE_DIR) + "/config/sim.yaml");
   run(state, c, false);
 }
 

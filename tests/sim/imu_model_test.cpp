@@ -70,8 +70,7 @@ TEST(ImuModel, FreeFallReadsZeroAndSpinReadsTheRateInTheImuFrame) {
   const Eigen::Matrix3d R_world_imu = g.X_world_trunk.linear() * r.X_imu_link_imu.linear();
   EXPECT_LT((v3(f.imu.gyro_in_imu_rad_s) - R_world_imu.transpose() * omega).norm(), 1e-9);
   // The mount is off the spin axis: it reads the centripetal acceleration -w^2 r, nothing else.
-  const Eigen::Vector3d r_in_world =
-      g.X_world_trunk.linear() * r.X_imu_link_imu.translation();
+  const Eigen::Vector3d r_in_world = g.X_world_trunk.linear() * r.X_imu_link_imu.translation();
   Eigen::Vector3d centripetal = -omega.squaredNorm() * r_in_world;
   centripetal.z() = 0.0;
   EXPECT_LT((v3(f.imu.acc_in_imu_m_s2) - R_world_imu.transpose() * centripetal).norm(), 0.02);
@@ -155,7 +154,7 @@ TEST(ImuModel, SamplesAtItsRateAndFlagsStaleFrames) {
     if (!f.imu.stale) ++fresh;
     max_age = std::max(max_age, f.imu.age_cycles);
   }
-  EXPECT_EQ(fresh, 401);  // the first step's sample, then one every 2.5 ms up to t = 1 s
+  EXPECT_EQ(fresh, 401);   // the first step's sample, then one every 2.5 ms up to t = 1 s
   EXPECT_EQ(max_age, 2U);  // 2.5 ms between samples at 1 ms cycles
 }
 

@@ -109,7 +109,7 @@ TEST(ServoModel, TemperatureFollowsTheFirstOrderThermalModel) {
   ServoState s = initial_servo_state(p);
   const double tau = 2.0, dt = 0.01;
   const double i = tau / (8.4 / 5.2);
-  const double rise_inf = i * i * (12.0 / 5.2) * 4.0;  // I^2 R R_th
+  const double rise_inf = i * i * (12.0 / 5.2) * 4.0;                     // I^2 R R_th
   for (int k = 0; k < 30000; ++k) servo_after_step(p, s, tau, 12.0, dt);  // one time constant
   EXPECT_NEAR(s.current_a, i, 1e-12);
   EXPECT_NEAR(s.temperature_c - 25.0, rise_inf * (1.0 - std::exp(-1.0)), 0.01 * rise_inf);
@@ -135,7 +135,8 @@ TEST(ServoModel, EncoderTicksAndGainUnits) {
   EXPECT_EQ(angle_to_ticks(0.49 * kRadPerTick), 2048);
   EXPECT_EQ(angle_to_ticks(0.51 * kRadPerTick), 2049);
   EXPECT_DOUBLE_EQ(ticks_to_angle(2048 + 1024), std::numbers::pi / 2);
-  const ServoParams p = make_servo_params(ServoSpec{}, ServoConfig{}, PidGainsTicks{1280, 6553, 160});
+  const ServoParams p =
+      make_servo_params(ServoSpec{}, ServoConfig{}, PidGainsTicks{1280, 6553, 160});
   EXPECT_DOUBLE_EQ(p.kp_pwm_per_tick, 10.0);
   EXPECT_NEAR(p.ki_pwm_per_tick_ms, 0.1, 1e-4);
   EXPECT_DOUBLE_EQ(p.kd_pwm_per_tick, 10.0);

@@ -30,13 +30,14 @@ TEST(SimConfig, ShippedFileLoads) {
 }
 
 TEST(SimConfig, ErrorsNameFileLineAndKey) {
-  EXPECT_NE(error_of("physics:\n  step_s: 0.001\n  iteratons: 20\n").find(
-                "test.yaml:3: physics.iteratons: unknown key"),
+  EXPECT_NE(error_of("physics:\n  step_s: 0.001\n  iteratons: 20\n")
+                .find("test.yaml:3: physics.iteratons: unknown key"),
             std::string::npos);
   EXPECT_NE(error_of("physics:\n  solver: euler\n").find("test.yaml:2: physics.solver"),
             std::string::npos);
-  EXPECT_NE(error_of("contact:\n  friction_mu: lots\n").find("test.yaml:2: contact.friction_mu: "
-                                                             "expected a number"),
+  EXPECT_NE(error_of("contact:\n  friction_mu: lots\n")
+                .find("test.yaml:2: contact.friction_mu: "
+                      "expected a number"),
             std::string::npos);
   EXPECT_NE(error_of("physics:\n  step_s: 0.5\n").find("physics.step_s: must be in"),
             std::string::npos);

@@ -30,9 +30,7 @@ ActuatorCommand standing_command(const RobotDescription& r) {
   return cmd;
 }
 
-bool multiple_of(double v, double lsb) {
-  return std::abs(v / lsb - std::round(v / lsb)) < 1e-6;
-}
+bool multiple_of(double v, double lsb) { return std::abs(v / lsb - std::round(v / lsb)) < 1e-6; }
 
 TEST(SimulatedHardware, ReadsAreQuantisedLikeTheDevicesInModelJointOrder) {
   Simulation sim(shipped_robot(), shipped_sim_config());

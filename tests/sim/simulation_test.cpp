@@ -24,7 +24,8 @@ TEST(Simulation, WorldIsBuiltFromTheRobotModel) {
   const control::RobotModel& model = shipped_model();
   const RobotDescription& robot = shipped_robot();
   ASSERT_EQ(robot.joints.size(), model.dof());
-  for (std::size_t j = 0; j < model.dof(); ++j) EXPECT_EQ(robot.joints[j].name, model.joint(j).name);
+  for (std::size_t j = 0; j < model.dof(); ++j)
+    EXPECT_EQ(robot.joints[j].name, model.joint(j).name);
   EXPECT_NEAR(robot.total_mass_kg(), model.total_mass(), 1e-9);
   Simulation sim(robot, shipped_sim_config());
   // Standing pose: every hinge reads its standing angle; the lowest point touches the ground.
@@ -74,7 +75,8 @@ std::vector<double> world_state(const World& w) {
     const dReal* q = dBodyGetQuaternion(w.ode_body(b));
     const dReal* v = dBodyGetLinearVel(w.ode_body(b));
     const dReal* a = dBodyGetAngularVel(w.ode_body(b));
-    out.insert(out.end(), {p[0], p[1], p[2], q[0], q[1], q[2], q[3], v[0], v[1], v[2], a[0], a[1], a[2]});
+    out.insert(out.end(),
+               {p[0], p[1], p[2], q[0], q[1], q[2], q[3], v[0], v[1], v[2], a[0], a[1], a[2]});
   }
   return out;
 }

@@ -13,9 +13,9 @@ inline BodySpec box_body(const std::string& name, double m, const Eigen::Vector3
   b.name = name;
   b.mass_kg = m;
   const double x2 = size.x() * size.x(), y2 = size.y() * size.y(), z2 = size.z() * size.z();
-  b.inertia_about_com_in_link = Eigen::Vector3d(m * (y2 + z2) / 12.0, m * (x2 + z2) / 12.0,
-                                                m * (x2 + y2) / 12.0)
-                                    .asDiagonal();
+  b.inertia_about_com_in_link =
+      Eigen::Vector3d(m * (y2 + z2) / 12.0, m * (x2 + z2) / 12.0, m * (x2 + y2) / 12.0)
+          .asDiagonal();
   if (with_shape) {
     CollisionShape s;
     s.type = CollisionShape::Type::box;
