@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <ctime>
 #include <memory>
 
 namespace capstep::sim {
@@ -17,7 +19,7 @@ double yaw_of(const Eigen::Matrix3d& R) { return std::atan2(R(1, 0), R(0, 0)); }
 StandSummary run_stand(Simulation& sim, const StandOptions& options) {
   sim.reset(sim.config().seed);
   SimulatedHardwareOptions hw_options;
-  hw_options.pacing = Pacing::lockstep;
+  hw_options.pacing = options.real_time ? Pacing::real_time : Pacing::lockstep;
   hw_options.control_period_s = options.control_period_s;
   SimulatedHardware hw(sim, hw_options);
   hw.configure();
@@ -40,10 +42,16 @@ StandSummary run_stand(Simulation& sim, const StandOptions& options) {
   const auto settle = static_cast<long>(std::llround(options.settle_s / options.control_period_s));
   Eigen::Matrix3d R_settled = Eigen::Matrix3d::Identity();
   const std::int64_t t0 = rt::monotonic_now_ns();
+  const auto period_ns = static_cast<std::int64_t>(std::llround(options.control_period_s * 1e9));
   for (long k = 0; k < cycles; ++k) {
-    hw.read(frame, INT64_MAX);
+    const std::int64_t deadline = t0 + (k + 1) * period_ns;
+    if (options.real_time) {
+      const timespec wake = rt::to_timespec(t0 + k * period_ns);
+      clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &wake, nullptr);
+    }
+    hw.read(frame, options.real_time ? deadline : INT64_MAX);
     if (pattern) pattern->command(static_cast<double>(k) * options.control_period_s, cmd);
-    hw.write(cmd, INT64_MAX);
+    hw.write(cmd, options.real_time ? deadline : INT64_MAX);
     const GroundTruth g = sim.ground_truth();
     if (k + 1 == std::min(settle, cycles)) {
       s.com_settled = g.com_in_world;
@@ -57,7 +65,13 @@ StandSummary run_stand(Simulation& sim, const StandOptions& options) {
       s.fall_time_s = g.time_s;
     }
   }
+  if (options.real_time) {  // run physics up to the end of the last period
+    const timespec wake = rt::to_timespec(t0 + cycles * period_ns);
+    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &wake, nullptr);
+    hw.read(frame, INT64_MAX);
+  }
   s.wall_time_s = static_cast<double>(rt::monotonic_now_ns() - t0) * 1e-9;
+  s.lag_events = hw.lag_events();
   hw.deactivate();
   const GroundTruth g = sim.ground_truth();
   s.sim_time_s = g.time_s;

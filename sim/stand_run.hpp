@@ -7,6 +7,8 @@
 
 #include <Eigen/Core>
 
+#include <cstdint>
+
 namespace capstep::sim {
 
 struct StandOptions {
@@ -14,6 +16,9 @@ struct StandOptions {
   double settle_s = 1.0;  ///< drift is measured from here (initial sinking excluded)
   double control_period_s = 0.001;
   bool step_in_place = false;  ///< run the open-loop stepping pattern instead of standing still
+  /// Pace the loop in real time (absolute CLOCK_MONOTONIC deadlines, SimulatedHardware in
+  /// real_time mode) instead of lockstep; the real-time factor is then about 1.
+  bool real_time = false;
   SteppingParams stepping;
 };
 
@@ -33,6 +38,7 @@ struct StandSummary {
   bool fell = false;
   FallReason fall = FallReason::none;
   double fall_time_s = -1.0;
+  std::uint64_t lag_events = 0;  ///< real_time mode: reads that hit their deadline mid-catch-up
 };
 
 /// Resets `sim` with its configured seed and runs the standing experiment. Allocation-free loop.

@@ -34,6 +34,7 @@ struct StandArgs {
   std::string actuation;
   bool no_noise = false;
   bool step_in_place = false;
+  bool real_time = false;
   capstep::sim::SteppingParams stepping;
 };
 
@@ -78,6 +79,7 @@ void run_stand_command(const StandArgs& a) {
   opt.control_period_s = 1.0 / model.config().servo_rate_hz;
   opt.step_in_place = a.step_in_place;
   opt.stepping = a.stepping;
+  opt.real_time = a.real_time;
   const sim::StandSummary s = sim::run_stand(sim, opt);
 
   constexpr double kDeg = 180.0 / std::numbers::pi;
@@ -103,6 +105,10 @@ void run_stand_command(const StandArgs& a) {
   } else {
     std::printf("fell: no\n");
   }
+  if (a.real_time) {
+    std::printf("real-time pacing: %llu physics catch-ups cut short by a deadline\n",
+                static_cast<unsigned long long>(s.lag_events));
+  }
   std::printf("real-time factor: %.1f\n", s.real_time_factor);
   if (s.fell) throw tools::ExitCode{3};
 }
@@ -124,6 +130,8 @@ const capstep::tools::CommandRegistration kSim{[](CLI::App& app) {
   stand->add_flag("--no-noise", args->no_noise, "Turn sensor noise off");
   stand->add_flag("--step-in-place", args->step_in_place,
                   "Run the open-loop stepping-in-place pattern (hip-roll sway + leg lift)");
+  stand->add_flag("--real-time", args->real_time,
+                  "Pace the loop in real time (1 kHz absolute deadlines) instead of lockstep");
   stand->add_option("--step-frequency", args->stepping.frequency_hz, "Stepping cycles per second")
       ->capture_default_str();
   stand->add_option("--step-roll", args->stepping.roll_amplitude_rad, "Sway amplitude (rad)")
