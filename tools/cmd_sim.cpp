@@ -34,6 +34,8 @@ struct StandArgs {
   std::string actuation;
   bool no_noise = false;
   bool step_in_place = false;
+  bool real_time = false;
+  capstep::sim::SteppingParams stepping;
 };
 
 void run_stand_command(const StandArgs& a) {
@@ -76,6 +78,8 @@ void run_stand_command(const StandArgs& a) {
   opt.settle_s = std::min(1.0, 0.5 * a.duration_s);
   opt.control_period_s = 1.0 / model.config().servo_rate_hz;
   opt.step_in_place = a.step_in_place;
+  opt.stepping = a.stepping;
+  opt.real_time = a.real_time;
   const sim::StandSummary s = sim::run_stand(sim, opt);
 
   constexpr double kDeg = 180.0 / std::numbers::pi;
@@ -86,20 +90,24 @@ void run_stand_command(const StandArgs& a) {
   std::printf("simulated: %.3f s (drift measured after %.2f s of settling), seed %llu\n",
               s.sim_time_s, opt.settle_s, static_cast<unsigned long long>(cfg.seed));
   std::printf("CoM: settled (%.4f, %.4f, %.4f) m, end (%.4f, %.4f, %.4f) m, drift %.2f mm\n",
-              s.com_settled.x(), s.com_settled.y(), s.com_settled.z(), s.com_end.x(),
-              s.com_end.y(), s.com_end.z(), s.com_drift_m * 1e3);
-  std::printf("attitude: tilt settled %.3f deg, tilt drift %.4f deg, yaw drift %.4f deg, max tilt "
-              "%.3f deg\n",
-              s.tilt_settled_rad * kDeg, s.tilt_drift_rad * kDeg, s.yaw_drift_rad * kDeg,
-              s.max_tilt_rad * kDeg);
+              s.com_settled.x(), s.com_settled.y(), s.com_settled.z(), s.com_end.x(), s.com_end.y(),
+              s.com_end.z(), s.com_drift_m * 1e3);
+  std::printf(
+      "attitude: tilt settled %.3f deg, tilt drift %.4f deg, yaw drift %.4f deg, max tilt "
+      "%.3f deg\n",
+      s.tilt_settled_rad * kDeg, s.tilt_drift_rad * kDeg, s.yaw_drift_rad * kDeg,
+      s.max_tilt_rad * kDeg);
   std::printf("contacts at end: %d foot points, %d other points\n", s.foot_points_end,
               s.other_points_end);
   if (s.fell) {
     std::printf("fell: yes (%s at %.3f s)\n",
-                s.fall == sim::FallReason::tilt ? "trunk tilt" : "non-foot contact",
-                s.fall_time_s);
+                s.fall == sim::FallReason::tilt ? "trunk tilt" : "non-foot contact", s.fall_time_s);
   } else {
     std::printf("fell: no\n");
+  }
+  if (a.real_time) {
+    std::printf("real-time pacing: %llu physics catch-ups cut short by a deadline\n",
+                static_cast<unsigned long long>(s.lag_events));
   }
   std::printf("real-time factor: %.1f\n", s.real_time_factor);
   if (s.fell) throw tools::ExitCode{3};
@@ -122,6 +130,14 @@ const capstep::tools::CommandRegistration kSim{[](CLI::App& app) {
   stand->add_flag("--no-noise", args->no_noise, "Turn sensor noise off");
   stand->add_flag("--step-in-place", args->step_in_place,
                   "Run the open-loop stepping-in-place pattern (hip-roll sway + leg lift)");
+  stand->add_flag("--real-time", args->real_time,
+                  "Pace the loop in real time (1 kHz absolute deadlines) instead of lockstep");
+  stand->add_option("--step-frequency", args->stepping.frequency_hz, "Stepping cycles per second")
+      ->capture_default_str();
+  stand->add_option("--step-roll", args->stepping.roll_amplitude_rad, "Sway amplitude (rad)")
+      ->capture_default_str();
+  stand->add_option("--step-lift", args->stepping.knee_lift_rad, "Knee lift (rad)")
+      ->capture_default_str();
   stand->add_option("--urdf", args->urdf, "Robot URDF")->capture_default_str();
   stand->add_option("--robot-config", args->robot_config, "Robot config")->capture_default_str();
   stand->add_option("--sim-config", args->sim_config, "Simulator config")->capture_default_str();

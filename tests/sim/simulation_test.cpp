@@ -3,6 +3,7 @@
 // are detected and reset.
 #include "sim/simulation.hpp"
 
+#include "control/kinematics/forward_kinematics.hpp"
 #include "sim/stand_run.hpp"
 #include "tests/sim/robot_fixture.hpp"
 
@@ -23,7 +24,8 @@ TEST(Simulation, WorldIsBuiltFromTheRobotModel) {
   const control::RobotModel& model = shipped_model();
   const RobotDescription& robot = shipped_robot();
   ASSERT_EQ(robot.joints.size(), model.dof());
-  for (std::size_t j = 0; j < model.dof(); ++j) EXPECT_EQ(robot.joints[j].name, model.joint(j).name);
+  for (std::size_t j = 0; j < model.dof(); ++j)
+    EXPECT_EQ(robot.joints[j].name, model.joint(j).name);
   EXPECT_NEAR(robot.total_mass_kg(), model.total_mass(), 1e-9);
   Simulation sim(robot, shipped_sim_config());
   // Standing pose: every hinge reads its standing angle; the lowest point touches the ground.
@@ -41,6 +43,11 @@ TEST(Simulation, WorldIsBuiltFromTheRobotModel) {
     com += robot.bodies[b].mass_kg * (X[b] * robot.bodies[b].com_in_link);
   }
   EXPECT_LT((com / robot.total_mass_kg() - sim.world().com()).norm(), 1e-12);
+  // ... and the CoM control's own kinematics computes for the standing pose, moved to the world.
+  control::KinematicsData kin(model);
+  forward_kinematics(model, kin, control::standing_pose(model));
+  const Eigen::Vector3d com_in_trunk = center_of_mass(model, kin);
+  EXPECT_LT((sim.world().link_pose(0) * com_in_trunk - sim.world().com()).norm(), 1e-9);
 }
 
 TEST(Simulation, RobotStandsThirtySecondsUnderPositionControl) {
@@ -53,6 +60,11 @@ TEST(Simulation, RobotStandsThirtySecondsUnderPositionControl) {
   EXPECT_LT(s.tilt_drift_rad, 0.3 * std::numbers::pi / 180.0);  // 0.1 deg per 10 s
   EXPECT_GE(s.foot_points_end, 6);
   EXPECT_EQ(s.other_points_end, 0);
+  // Standing still, the feet carry the robot's weight (ground truth from dJointFeedback; one
+  // QuickStep solve at 20 iterations gets the contact forces within a few per cent).
+  const GroundTruth g = sim.ground_truth();
+  const double fz = g.contacts.force_on_foot[0].z() + g.contacts.force_on_foot[1].z();
+  EXPECT_NEAR(fz, sim.world().total_mass() * 9.81, 0.05 * sim.world().total_mass() * 9.81);
 }
 
 /// Every body's pose and velocity, bit for bit.
@@ -63,7 +75,8 @@ std::vector<double> world_state(const World& w) {
     const dReal* q = dBodyGetQuaternion(w.ode_body(b));
     const dReal* v = dBodyGetLinearVel(w.ode_body(b));
     const dReal* a = dBodyGetAngularVel(w.ode_body(b));
-    out.insert(out.end(), {p[0], p[1], p[2], q[0], q[1], q[2], q[3], v[0], v[1], v[2], a[0], a[1], a[2]});
+    out.insert(out.end(),
+               {p[0], p[1], p[2], q[0], q[1], q[2], q[3], v[0], v[1], v[2], a[0], a[1], a[2]});
   }
   return out;
 }
