@@ -1,0 +1,105 @@
+#pragma once
+/// One control cycle of the robot, the same on the real robot, on the emulated devices and in the
+/// in-process simulation:
+///
+///   SensorFrame -> attitude estimate (IMU) -> kinematics: CoM in the support frame, the chain
+///   rotated about the support foot to the IMU attitude -> capture-step controller + learner ->
+///   stepping gait -> leg IK -> ActuatorCommand
+///
+/// The support frame is the gait's support foot: BalanceStage expects the CoM state in the frame of
+/// the foot it stands on, and switches it at its own support exchange.
+/// update() is a loop function: noexcept, allocation-free, no lock, no text; everything is sized
+/// in the constructor from the model and the balance config.
+#include <cstdint>
+
+#include "control/balance/balance_config.hpp"
+#include "control/balance/balance_stage.hpp"
+#include "control/estimation/attitude_estimator.hpp"
+#include "control/gait/model_leg_ik.hpp"
+#include "control/kinematics/forward_kinematics.hpp"
+#include "control/kinematics/support_frame.hpp"
+#include "control/model/robot_model.hpp"
+#include "control/model/robot_state.hpp"
+#include "drivers/hardware_interface.hpp"
+
+namespace capstep::control {
+
+/// Flags of a CycleRecord.
+enum CycleFlags : std::uint16_t {
+  kCycleWalking = 1U << 0,    ///< the gait is running (else the robot holds the standing pose)
+  kCycleExchanged = 1U << 1,  ///< the support exchanged in this cycle
+  kCycleClamped = 1U << 2,    ///< the step size was clamped to the reachable range
+  kCycleIkClamped = 1U << 3,  ///< a leg target was out of reach
+  kCycleImuStale = 1U << 4,   ///< no fresh IMU sample this cycle
+  kCycleJointStale = 1U << 5, ///< at least one joint reading was stale
+};
+
+/// What one cycle saw and decided: the log record of the robot process and the input of the
+/// experiment's figures. Trivially copyable, 96 bytes, so it travels through an SPSC ring.
+struct CycleRecord {
+  double t_s = 0.0;               ///< time of the sensor frame
+  float y_m = 0.0F;               ///< CoM lateral position in the support frame (+y left)
+  float ydot_m_s = 0.0F;          ///< CoM lateral velocity in the support frame
+  float com_z_m = 0.0F;           ///< CoM height over the support sole
+  float roll_rad = 0.0F, pitch_rad = 0.0F;  ///< estimated trunk attitude
+  float phase = 0.0F;             ///< gait phase in [0, 1)
+  float T_s = 0.0F;               ///< commanded time to the support exchange
+  float F_model_m = 0.0F;         ///< model step offset F before learning (mirrored)
+  float step_size_m = 0.0F;       ///< commanded foot-to-foot lateral step (signed)
+  float correction_m = 0.0F;      ///< learned correction f subtracted from the step
+  float apex_error_m = 0.0F;      ///< learner's last y_apex - alpha
+  float compute_us = 0.0F;        ///< filled by the loop: compute time of this cycle
+  float latency_us = 0.0F;        ///< filled by the loop: wake-up latency of this cycle
+  std::uint64_t cycle = 0;
+  std::int8_t support_sign = 1;   ///< +1 right support, -1 left support
+  std::uint8_t controller_case = 0;  ///< CaptureStepCase
+  std::uint16_t flags = 0;        ///< CycleFlags
+  std::uint32_t steps = 0;        ///< support exchanges since the last reset
+};
+
+class RobotCycle {
+ public:
+  /// Sizes everything; throws std::runtime_error / std::invalid_argument on a model or config that
+  /// does not fit (a leg the analytic IK cannot solve, bad balance parameters).
+  RobotCycle(const RobotModel& model, const BalanceConfig& balance);
+
+  /// Back to standing: estimator restarted, gait stopped, pending learner states dropped (the
+  /// learned table is kept). Call after a reset of the robot.
+  void reset() noexcept;
+  /// Start stepping at the next cycle (first support: the right foot) or stop and stand.
+  void set_walking(bool walking) noexcept;
+  bool walking() const noexcept { return walking_; }
+
+  /// One cycle: `frame` in, `out` (all joints, torque on) out; returns the record of this cycle.
+  const CycleRecord& update(const SensorFrame& frame, ActuatorCommand& out) noexcept;
+
+  /// Seeds the attitude (e.g. from a known standing posture) instead of the first IMU sample.
+  void set_attitude(const Eigen::Matrix3d& R_world_trunk) noexcept;
+
+  const RobotModel& model() const noexcept { return model_; }
+  BalanceStage& balance() noexcept { return stage_; }
+  const BalanceStage& balance() const noexcept { return stage_; }
+  const AttitudeEstimatorData& attitude() const noexcept { return attitude_; }
+  const SupportFrameData& support() const noexcept { return support_; }
+  const KinematicsData& kinematics() const noexcept { return kin_; }
+  const CycleRecord& record() const noexcept { return record_; }
+  double period_s() const noexcept { return period_s_; }
+
+ private:
+  const RobotModel& model_;
+  ModelLegIk ik_;
+  BalanceStage stage_;
+  AttitudeEstimatorModel attitude_model_;
+  AttitudeEstimatorData attitude_;
+  RobotState state_;
+  KinematicsData kin_;
+  SupportFrameData support_;
+  CycleRecord record_;
+  double period_s_ = 0.001;
+  std::int64_t last_stamp_ns_ = 0;
+  std::uint64_t cycles_ = 0;
+  bool walking_ = false;
+  bool start_walking_ = false;
+};
+
+}  // namespace capstep::control
