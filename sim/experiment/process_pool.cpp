@@ -26,6 +26,12 @@ struct Running {
 
 void draw(std::uint64_t done, std::uint64_t total, Clock::time_point start, std::size_t finished,
           std::size_t jobs) {
+  // On a terminal the bar redraws in place; in a log (CI, Slurm) one line every ~10 s.
+  static const bool tty = isatty(STDERR_FILENO) != 0;
+  static Clock::time_point last_line{};
+  const bool complete = done >= total && finished >= jobs;
+  if (!tty && !complete && Clock::now() - last_line < std::chrono::seconds(10)) return;
+  last_line = Clock::now();
   const double frac = total ? static_cast<double>(done) / static_cast<double>(total) : 1.0;
   const double elapsed = std::chrono::duration<double>(Clock::now() - start).count();
   const double eta = frac > 0.0 ? elapsed * (1.0 - frac) / frac : 0.0;
@@ -34,9 +40,10 @@ void draw(std::uint64_t done, std::uint64_t total, Clock::time_point start, std:
   char bar[kWidth + 1];
   for (int i = 0; i < kWidth; ++i) bar[i] = i < filled ? '#' : '.';
   bar[kWidth] = '\0';
-  std::fprintf(stderr, "\r[%s] %5.1f%%  %llu/%llu  jobs %zu/%zu  elapsed %4.0fs  ETA %4.0fs ", bar,
+  std::fprintf(stderr, "%s[%s] %5.1f%%  %llu/%llu  jobs %zu/%zu  elapsed %4.0fs  ETA %4.0fs %s",
+               tty ? "\r" : "", bar,
                100.0 * frac, static_cast<unsigned long long>(done),
-               static_cast<unsigned long long>(total), finished, jobs, elapsed, eta);
+               static_cast<unsigned long long>(total), finished, jobs, elapsed, eta, tty ? "" : "\n");
 }
 
 }  // namespace

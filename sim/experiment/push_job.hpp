@@ -1,0 +1,43 @@
+#pragma once
+/// One job of the push experiment: one controller's sequence of pushes on the simulated robot in
+/// lockstep, following the paper's protocol (docs/push_experiment.md): stand, step on the spot,
+/// push at a random gait phase with J ~ U[-J_max, J_max], let it recover, push again; after a
+/// fall reset to standing and walk again. The robot runs the same RobotCycle as `capstep run`.
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "sim/experiment/push_campaign.hpp"
+#include "sim/experiment/push_record.hpp"
+
+namespace capstep::sim {
+
+struct PushProtocol {
+  double max_impulse_n_s = 9.0;  ///< pushes are uniform in [-max, max]
+  double stand_s = 0.5;          ///< standing after a (re)set before stepping starts
+  double settle_s = 3.0;         ///< undisturbed stepping before the first push after a reset
+  double recovery_s = 3.0;       ///< recovery window after each push (recorded)
+};
+
+/// Files the job reads (the same the robot process reads).
+struct PushJobFiles {
+  std::string urdf, robot_config, sim_config, balance_config;
+};
+
+/// Summary numbers of a finished job (the records carry the rest).
+struct PushJobStats {
+  int pushes = 0, falls = 0;
+  double simulated_s = 0.0;
+  double wall_s = 0.0;
+  double omega_1_s = 0.0, alpha_m = 0.0, delta_m = 0.0;  ///< the controller's LIP parameters
+};
+
+/// Runs the job; `progress(n)` is called after each push with the number done.
+/// Throws std::runtime_error (config and model errors) before the first push.
+std::vector<PushRecord> run_push_job(const PushJobSpec& spec, const PushJobFiles& files,
+                                     const PushProtocol& protocol,
+                                     const std::function<void(std::uint64_t)>& progress,
+                                     PushJobStats* stats = nullptr);
+
+}  // namespace capstep::sim
