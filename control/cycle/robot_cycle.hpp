@@ -32,6 +32,8 @@ enum CycleFlags : std::uint16_t {
   kCycleIkClamped = 1U << 3,  ///< a leg target was out of reach
   kCycleImuStale = 1U << 4,   ///< no fresh IMU sample this cycle
   kCycleJointStale = 1U << 5, ///< at least one joint reading was stale
+  kCyclePushed = 1U << 6,     ///< a disturbance was applied before this cycle (push_n_s)
+  kCycleFell = 1U << 7,       ///< the robot fell in this cycle and was reset
 };
 
 /// What one cycle saw and decided: the log record of the robot process and the input of the
@@ -50,6 +52,7 @@ struct CycleRecord {
   float apex_error_m = 0.0F;      ///< learner's last y_apex - alpha
   float compute_us = 0.0F;        ///< filled by the loop: compute time of this cycle
   float latency_us = 0.0F;        ///< filled by the loop: wake-up latency of this cycle
+  float push_n_s = 0.0F;          ///< filled by the loop: lateral impulse applied (kCyclePushed)
   std::uint64_t cycle = 0;
   std::int8_t support_sign = 1;   ///< +1 right support, -1 left support
   std::uint8_t controller_case = 0;  ///< CaptureStepCase

@@ -1,0 +1,113 @@
+// `capstep run`: the robot process (tools/process/robot_process.hpp) on the embedded simulation
+// (--hw sim, paced in real time), the emulated devices (--hw hil) or the robot (--hw real).
+#include <cstdio>
+#include <memory>
+#include <string>
+
+#include "control/balance/balance_config.hpp"
+#include "control/cycle/robot_cycle.hpp"
+#include "control/model/robot_model.hpp"
+#include "sim/model_adapter.hpp"
+#include "sim/sim_config.hpp"
+#include "sim/simulated_hardware.hpp"
+#include "sim/simulation.hpp"
+#include "tools/command_registry.hpp"
+#include "tools/data_files.hpp"
+#include "tools/process/robot_process.hpp"
+
+namespace {
+
+using namespace capstep;
+
+struct RunArgs {
+  tools::RobotFiles files;
+  std::string hw = "sim";
+  std::string controller;  // empty: the config's mode
+  tools::RobotProcessOptions process;
+  int priority = 80;
+  int cpu = -1;
+  bool no_pushes = false;
+  bool no_learn_persist = false;
+};
+
+void run(RunArgs& a) {
+  const control::RobotModel model = control::RobotModel::load(a.files.urdf, a.files.robot_config);
+  control::BalanceConfig balance = control::load_balance_config(a.files.balance_config);
+  if (!a.controller.empty() && !control::parse_balance_mode(a.controller, balance.mode))
+    throw std::invalid_argument("--controller " + a.controller +
+                                ": use open_loop, timing, timing_step or timing_step_learning");
+  control::RobotCycle cycle(model, balance);
+
+  tools::RobotProcessOptions& o = a.process;
+  o.pushes = !a.no_pushes;
+  o.loop.period_ns = static_cast<std::int64_t>(1e9 / model.config().servo_rate_hz + 0.5);
+  o.loop.realtime = rt::RealtimeOptions::full(a.priority, a.cpu);
+  o.loop.warmup_cycles = static_cast<std::uint64_t>(model.config().servo_rate_hz);  // 1 s
+  o.loop.stop_on_signal = true;
+  if (!a.no_learn_persist && balance.mode == control::BalanceMode::timing_step_learning)
+    o.learner_table = (std::filesystem::path(o.out_dir) / balance.learner_table).string();
+
+  if (a.hw == "sim") {
+    sim::SimConfig sim_config = sim::load_sim_config(a.files.sim_config);
+    if (o.seed != 0) sim_config.seed = o.seed;
+    const sim::RobotDescription description = sim::describe_robot(model);
+    auto simulation = std::make_unique<sim::Simulation>(description, sim_config);
+    simulation->reset(sim_config.seed);
+    sim::SimulatedHardware hw(*simulation,
+                              {sim::Pacing::real_time, 1.0 / model.config().servo_rate_hz});
+    hw.configure();
+    hw.activate();
+    std::printf("capstep run: %s controller on the embedded ODE simulation, %.0f Hz, %.0f s%s\n",
+                control::to_string(balance.mode), model.config().servo_rate_hz, o.duration_s,
+                o.pushes ? ", random pushes" : "");
+    const auto summary = tools::run_robot_process(hw, cycle, simulation.get(), o);
+    tools::print_summary(summary, "sim");
+    std::printf("  outputs             %s (run_log.csv, summary.json, plots)\n", o.out_dir.c_str());
+    return;
+  }
+  std::fprintf(stderr,
+               "capstep run: --hw %s is not wired into the robot process in this build; use "
+               "--hw sim\n",
+               a.hw.c_str());
+  throw tools::ExitCode{2};
+}
+
+const tools::CommandRegistration kRun{[](CLI::App& app) {
+  auto* cmd = app.add_subcommand("run", "Run the robot process (default: on the embedded ODE "
+                                        "simulation with random pushes and learning)");
+  auto a = std::make_shared<RunArgs>();
+  cmd->add_option("--hw", a->hw, "Hardware: sim (embedded ODE), hil (emulated devices), real")
+      ->check(CLI::IsMember({"sim", "hil", "real"}))
+      ->capture_default_str();
+  cmd->add_option("--duration", a->process.duration_s, "Seconds to run (0: until Ctrl-C)")
+      ->check(CLI::Range(0.0, 1e7))
+      ->capture_default_str();
+  cmd->add_option("--controller", a->controller,
+                  "open_loop, timing, timing_step or timing_step_learning (default: the config's)");
+  cmd->add_flag("--no-pushes", a->no_pushes, "No demo pushes (simulation)");
+  cmd->add_option("--max-impulse", a->process.max_impulse_n_s, "Largest demo push |J| (N s)")
+      ->check(CLI::Range(0.0, 50.0))
+      ->capture_default_str();
+  cmd->add_option("--stand", a->process.stand_s, "Standing time before stepping (s)")
+      ->check(CLI::Range(0.0, 60.0))
+      ->capture_default_str();
+  cmd->add_option("--priority", a->priority, "SCHED_FIFO priority of the loop (0: none)")
+      ->check(CLI::Range(0, 99))
+      ->capture_default_str();
+  cmd->add_option("--cpu", a->cpu, "Pin the loop thread to this CPU (-1: no pinning)")
+      ->capture_default_str();
+  cmd->add_option("--seed", a->process.seed, "Seed of the simulation and the push schedule")
+      ->capture_default_str();
+  cmd->add_option("--out,-o", a->process.out_dir, "Output folder")->capture_default_str();
+  cmd->add_flag("!--no-png", a->process.png, "Skip the PNG plots");
+  cmd->add_flag("!--no-status", a->process.status_line, "No status line every second");
+  cmd->add_flag("--no-learner-file", a->no_learn_persist,
+                "Do not load/save the learned step corrections");
+  cmd->add_option("--urdf", a->files.urdf, "Robot URDF")->capture_default_str();
+  cmd->add_option("--robot-config", a->files.robot_config, "Robot config")->capture_default_str();
+  cmd->add_option("--sim-config", a->files.sim_config, "Simulator config")->capture_default_str();
+  cmd->add_option("--config", a->files.balance_config, "Balance config")->capture_default_str();
+  cmd->callback([a] { run(*a); });
+}};
+
+}  // namespace

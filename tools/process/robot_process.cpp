@@ -1,0 +1,333 @@
+#include "tools/process/robot_process.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <random>
+#include <thread>
+
+#include "rt/allocation_counter.hpp"
+#include "rt/clock.hpp"
+#include "rt/latency_histogram.hpp"
+#include "rt/mailbox.hpp"
+#include "rt/spsc_ring.hpp"
+#include "rt/stop_signal.hpp"
+#include "sim/experiment/push_analysis.hpp"
+#include "sim/experiment/push_report.hpp"
+#include "sim/experiment/push_segmenter.hpp"
+#include "sim/simulation.hpp"
+#include "tools/process/run_report.hpp"
+
+namespace capstep::tools {
+namespace {
+
+namespace fs = std::filesystem;
+
+/// Behaviour -> loop: what the robot should do.
+struct OperatorCommand {
+  bool walk = false;
+};
+
+/// Behaviour -> loop: one lateral push of the demo (simulation only).
+struct PushRequest {
+  double impulse_n_s = 0.0;
+};
+
+/// Loop -> status: the latest state.
+struct StateSnapshot {
+  control::CycleRecord record;
+  std::int32_t pushes = 0, falls = 0;
+  std::uint64_t log_dropped = 0;
+};
+
+/// Everything the loop thread touches, allocated before it starts.
+struct LoopContext {
+  HardwareInterface& hw;
+  control::RobotCycle& cycle;
+  sim::Simulation* sim;
+  const RobotProcessOptions& options;
+  std::int64_t period_ns;
+  rt::Mailbox<OperatorCommand> commands;
+  rt::SpscRing<PushRequest> push_requests{64};
+  rt::SpscRing<control::CycleRecord> log;
+  rt::Mailbox<StateSnapshot> state;
+  rt::LatencyHistogram compute{2000, 256};
+  SensorFrame frame;
+  ActuatorCommand command;
+  std::int32_t pushes = 0, falls = 0;
+  double resume_walk_at_s = -1.0;
+  bool operator_walk = false;
+
+  LoopContext(HardwareInterface& h, control::RobotCycle& c, sim::Simulation* s,
+              const RobotProcessOptions& o, std::int64_t period)
+      : hw(h), cycle(c), sim(s), options(o), period_ns(period), log(o.log_capacity) {}
+
+  void operator()(const rt::CycleInfo& info) noexcept {
+    const std::int64_t start_ns = rt::monotonic_now_ns();
+    const std::int64_t deadline_ns = info.deadline_ns + period_ns;
+    hw.read(frame, deadline_ns - period_ns / 4);
+    const double t = static_cast<double>(frame.stamp_ns) * 1e-9;
+
+    OperatorCommand op;
+    if (commands.try_read(op, 4) != 0 && op.walk != operator_walk) {
+      operator_walk = op.walk;
+      cycle.set_walking(op.walk);
+    }
+    if (resume_walk_at_s >= 0.0 && t >= resume_walk_at_s) {
+      resume_walk_at_s = -1.0;
+      if (operator_walk) cycle.set_walking(true);
+    }
+    float push_n_s = 0.0F;
+    bool pushed = false;
+    PushRequest p;
+    while (push_requests.try_pop(p)) {
+      if (sim != nullptr && cycle.walking()) {
+        sim->push_impulse(Eigen::Vector3d(0.0, p.impulse_n_s, 0.0));
+        push_n_s += static_cast<float>(p.impulse_n_s);
+        pushed = true;
+        ++pushes;
+      }
+    }
+
+    control::CycleRecord record = cycle.update(frame, command);
+    hw.write(command, deadline_ns);
+
+    if (sim != nullptr && sim->fall() != sim::FallReason::none) {
+      // The paper's protocol: reset to standing, then walk again.
+      ++falls;
+      record.flags |= control::kCycleFell;
+      sim->reset_to_standing();
+      cycle.reset();
+      resume_walk_at_s = t + options.stand_s;
+    }
+    if (pushed) {
+      record.flags |= control::kCyclePushed;
+      record.push_n_s = push_n_s;
+    }
+    const std::int64_t end_ns = rt::monotonic_now_ns();
+    record.cycle = info.cycle;
+    record.latency_us = static_cast<float>(static_cast<double>(info.latency_ns) * 1e-3);
+    record.compute_us = static_cast<float>(static_cast<double>(end_ns - start_ns) * 1e-3);
+    compute.record(end_ns - start_ns, info.cycle);
+    log.try_push(record);
+    StateSnapshot snap;
+    snap.record = record;
+    snap.pushes = pushes;
+    snap.falls = falls;
+    snap.log_dropped = log.dropped();
+    state.write(snap);
+  }
+};
+
+/// Drains the log ring into run_log.csv and the push segmenter (lowest priority).
+class Logger {
+ public:
+  Logger(LoopContext& ctx, const fs::path& csv, const control::BalanceConfig& bc)
+      : ctx_(ctx),
+        file_(std::fopen(csv.c_str(), "w")),
+        segmenter_({bc.controller.omega, bc.controller.alpha, 3.0, 0.01, 0.005}),
+        mode_(control::to_string(bc.mode)) {
+    if (!file_) throw std::runtime_error(csv.string() + ": cannot create the run log");
+    std::fprintf(file_,
+                 "cycle,t_s,y_m,ydot_m_s,com_z_m,roll_rad,pitch_rad,support_sign,phase,T_s,"
+                 "F_model_m,step_size_m,correction_m,apex_error_m,case,flags,steps,push_n_s,"
+                 "latency_us,compute_us\n");
+  }
+  ~Logger() {
+    if (file_) std::fclose(file_);
+  }
+  Logger(const Logger&) = delete;
+  Logger& operator=(const Logger&) = delete;
+
+  /// Writes everything queued; returns the number of records written.
+  std::size_t drain() {
+    std::size_t n = 0;
+    control::CycleRecord r;
+    while (ctx_.log.try_pop(r)) {
+      write(r);
+      ++n;
+    }
+    records_ += n;
+    return n;
+  }
+  std::uint64_t records() const noexcept { return records_; }
+  std::vector<sim::PushRecord>& pushes() { return finished_; }
+  std::vector<double> t, y, ydot, push_t, push_j, fall_t;
+
+ private:
+  void write(const control::CycleRecord& r) {
+    std::fprintf(file_,
+                 "%llu,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,%d,%.4f,%.4f,%.5f,%.5f,%.5f,%.5f,%u,%u,%u,"
+                 "%.3f,%.2f,%.2f\n",
+                 static_cast<unsigned long long>(r.cycle), r.t_s, double{r.y_m}, double{r.ydot_m_s}, double{r.com_z_m},
+                 double{r.roll_rad}, double{r.pitch_rad}, r.support_sign, double{r.phase}, double{r.T_s}, double{r.F_model_m},
+                 double{r.step_size_m}, double{r.correction_m}, double{r.apex_error_m}, r.controller_case, r.flags,
+                 r.steps, double{r.push_n_s}, double{r.latency_us}, double{r.compute_us});
+    if (r.cycle % 10 == 0) {  // 100 Hz for the plots
+      t.push_back(r.t_s);
+      y.push_back(double{r.y_m});
+      ydot.push_back(double{r.ydot_m_s});
+    }
+    if (r.flags & control::kCyclePushed) {
+      segmenter_.on_push(r.t_s, double{r.push_n_s}, double{r.phase}, mode_, 0, push_index_++);
+      push_t.push_back(r.t_s);
+      push_j.push_back(double{r.push_n_s});
+    }
+    if (r.flags & control::kCycleWalking)
+      segmenter_.on_cycle({r.t_s, double{r.y_m}, double{r.ydot_m_s}, r.support_sign, prev_exchanged_});
+    prev_exchanged_ = (r.flags & control::kCycleExchanged) != 0;
+    if (r.flags & control::kCycleFell) {
+      segmenter_.on_fall(r.t_s);
+      segmenter_.on_reset();
+      fall_t.push_back(r.t_s);
+    }
+    if (auto done = segmenter_.take_finished()) finished_.push_back(std::move(*done));
+  }
+
+  LoopContext& ctx_;
+  std::FILE* file_;
+  sim::PushSegmenter segmenter_;
+  std::string mode_;
+  int push_index_ = 0;
+  bool prev_exchanged_ = false;
+  std::uint64_t records_ = 0;
+  std::vector<sim::PushRecord> finished_;
+};
+
+void print_status(const StateSnapshot& s, const rt::LoopStats& st, double t0_s) {
+  const auto& r = s.record;
+  std::printf("t %7.1f s  %-8s  support %-5s  y %+6.3f m  ydot %+6.3f m/s  steps %5u  "
+              "pushes %3d  falls %2d  latency max %6.1f us  overruns %llu  log drops %llu\n",
+              r.t_s - t0_s, (r.flags & control::kCycleWalking) ? "stepping" : "standing",
+              r.support_sign > 0 ? "right" : "left", double{r.y_m}, double{r.ydot_m_s}, r.steps, s.pushes,
+              s.falls, static_cast<double>(st.max_latency_ns) * 1e-3,
+              static_cast<unsigned long long>(st.overrun_cycles),
+              static_cast<unsigned long long>(s.log_dropped));
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle& cycle,
+                                      sim::Simulation* sim, const RobotProcessOptions& o) {
+  const fs::path out(o.out_dir);
+  fs::create_directories(out);
+  if (!o.learner_table.empty() && fs::exists(o.learner_table)) {
+    cycle.balance().learner().load(o.learner_table);
+    std::printf("loaded the learned step corrections from %s\n", o.learner_table.c_str());
+  }
+  rt::LoopOptions loop_options = o.loop;
+  rt::validate_loop_options(loop_options);
+  auto ctx = std::make_unique<LoopContext>(hw, cycle, sim, o, loop_options.period_ns);
+  Logger logger(*ctx, out / "run_log.csv", cycle.balance().config());
+  rt::PeriodicLoop loop(loop_options);
+  rt::install_stop_signal_handlers();
+
+  loop.start(*ctx);
+  // Behaviour: stand, then step; in demo mode random pushes. Status once a second. Logger drains.
+  std::mt19937_64 rng(o.seed);
+  std::uniform_real_distribution<double> gap(o.push_interval_min_s, o.push_interval_max_s);
+  std::uniform_real_distribution<double> impulse(-o.max_impulse_n_s, o.max_impulse_n_s);
+  const auto t0 = std::chrono::steady_clock::now();
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  double next_status = 1.0, next_push = o.stand_s + 3.0 + gap(rng);
+  bool walk_sent = false;
+  double status_t0 = -1.0;  // robot clock at process start, for the status line
+  while (!rt::stop_signal_received() && (o.duration_s <= 0.0 || elapsed() < o.duration_s)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    const double now = elapsed();
+    if (o.walk && !walk_sent && now >= o.stand_s) {
+      ctx->commands.write({true});
+      walk_sent = true;
+    }
+    if (o.pushes && sim != nullptr && now >= next_push) {
+      ctx->push_requests.try_push({impulse(rng)});
+      next_push = now + gap(rng);
+    }
+    logger.drain();
+    if (o.status_line && now >= next_status) {
+      StateSnapshot s;
+      if (ctx->state.read(s) != 0) {
+        if (status_t0 < 0.0) status_t0 = s.record.t_s - now;
+        print_status(s, loop.stats(), status_t0);
+      }
+      next_status += 1.0;
+    }
+  }
+  loop.request_stop();
+  loop.join();
+  logger.drain();
+  hw.deactivate();
+
+  RobotProcessSummary s;
+  const rt::LoopStats st = loop.stats();
+  s.duration_s = elapsed();
+  s.cycles = st.cycles;
+  s.late_wakeups = st.late_wakeups;
+  s.overruns = st.overrun_cycles;
+  s.skipped_periods = st.skipped_periods;
+  s.allocations_after_warmup = st.allocations_after_warmup;
+  const rt::LatencySummary lat = loop.latency().summary();
+  s.latency_p50_us = lat.p50_us;
+  s.latency_p99_us = lat.p99_us;
+  s.latency_max_us = lat.max_us;
+  const rt::LatencySummary comp = ctx->compute.summary();
+  s.compute_p50_us = comp.p50_us;
+  s.compute_p99_us = comp.p99_us;
+  s.compute_p99_9_us = comp.p99_9_us;
+  s.compute_max_us = comp.max_us;
+  s.log_records = logger.records();
+  s.log_dropped = ctx->log.dropped();
+  s.pushes = ctx->pushes;
+  s.falls = ctx->falls;
+  s.steps = static_cast<int>(cycle.record().steps);
+  const auto& rep = loop.realtime_report();
+  s.realtime_ok = rep.sched_fifo && rep.memory_locked;
+  const auto eff = sim::step_efficiency(logger.pushes(), sim::kCaptureStep);
+  s.efficiency_pushes = eff.pushes;
+  s.step_efficiency = eff.mean;
+  s.step_efficiency_ci_lo = eff.ci_lo;
+  s.step_efficiency_ci_hi = eff.ci_hi;
+
+  if (!o.learner_table.empty()) cycle.balance().learner().save(o.learner_table);
+  RunSeries series{logger.t, logger.y, logger.ydot, logger.push_t, logger.push_j, logger.fall_t};
+  write_run_report(out, s, series, loop.latency(), ctx->compute, logger.pushes(),
+                   cycle.balance().config(), o.png);
+  return s;
+}
+
+void print_summary(const RobotProcessSummary& s, const std::string& hw_name) {
+  std::printf("\ncapstep run summary (%s)\n", hw_name.c_str());
+  std::printf("  duration            %.1f s, %llu cycles\n", s.duration_s,
+              static_cast<unsigned long long>(s.cycles));
+  std::printf("  steps               %d\n", s.steps);
+  std::printf("  pushes              %d\n", s.pushes);
+  std::printf("  falls               %d\n", s.falls);
+  if (s.efficiency_pushes > 0)
+    std::printf("  step efficiency     %.1f %% (95 %% interval %.1f .. %.1f %%, %d pushes)\n",
+                100 * s.step_efficiency, 100 * s.step_efficiency_ci_lo,
+                100 * s.step_efficiency_ci_hi, s.efficiency_pushes);
+  else
+    std::printf("  step efficiency     n/a (no recovered push)\n");
+  std::printf("  loop latency        p50 %.1f us, p99 %.1f us, max %.1f us\n", s.latency_p50_us,
+              s.latency_p99_us, s.latency_max_us);
+  std::printf("  cycle compute       p50 %.1f us, p99 %.1f us, p99.9 %.1f us, max %.1f us\n",
+              s.compute_p50_us, s.compute_p99_us, s.compute_p99_9_us, s.compute_max_us);
+  std::printf("  late wake-ups       %llu, overrun cycles %llu, skipped periods %llu\n",
+              static_cast<unsigned long long>(s.late_wakeups),
+              static_cast<unsigned long long>(s.overruns),
+              static_cast<unsigned long long>(s.skipped_periods));
+  std::printf("  loop allocations    %llu after warm-up\n",
+              static_cast<unsigned long long>(s.allocations_after_warmup));
+  std::printf("  log records         %llu written, %llu dropped\n",
+              static_cast<unsigned long long>(s.log_records),
+              static_cast<unsigned long long>(s.log_dropped));
+  std::printf("  real-time rights    %s\n", s.realtime_ok ? "SCHED_FIFO + mlockall" : "missing "
+                                                          "(ran without; see the warning above)");
+}
+
+}  // namespace capstep::tools

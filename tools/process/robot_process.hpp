@@ -1,0 +1,61 @@
+#pragma once
+/// The robot process behind `capstep run`: one SCHED_FIFO loop thread at the servo rate doing
+/// read -> estimate -> balance -> gait -> write on preallocated data, and lower-priority threads
+/// that reach it only through lock-free channels:
+///   behaviour  -> commands mailbox (walk/stop) and push ring (demo disturbances) -> loop
+///   loop       -> log ring (one CycleRecord per cycle)  -> logger thread -> run_log.csv
+///   loop       -> state mailbox (latest snapshot)        -> status thread (one line a second)
+/// The loop never blocks on them: a full ring drops (and counts) a record, a mailbox write is
+/// wait-free.
+#include <cstdint>
+#include <string>
+
+#include "control/cycle/robot_cycle.hpp"
+#include "drivers/hardware_interface.hpp"
+#include "rt/periodic_loop.hpp"
+
+namespace capstep::sim {
+class Simulation;
+}
+
+namespace capstep::tools {
+
+struct RobotProcessOptions {
+  double duration_s = 60.0;      ///< 0: until SIGINT/SIGTERM
+  double stand_s = 1.0;          ///< standing before stepping starts (and after a fall)
+  bool walk = true;
+  bool pushes = false;           ///< demo: random lateral pushes (simulation only)
+  double push_interval_min_s = 3.0, push_interval_max_s = 5.0;
+  double max_impulse_n_s = 9.0;
+  std::uint64_t seed = 1;
+  rt::LoopOptions loop;          ///< period from the servo rate, priority, CPU, memory locking
+  std::string out_dir = "run-results";
+  std::string learner_table;     ///< load at start if present, save at exit ("" = none)
+  bool status_line = true;
+  bool png = true;
+  std::size_t log_capacity = 1u << 14;  ///< records buffered between loop and logger
+};
+
+struct RobotProcessSummary {
+  double duration_s = 0.0;
+  std::uint64_t cycles = 0, late_wakeups = 0, overruns = 0, skipped_periods = 0;
+  std::uint64_t allocations_after_warmup = 0;
+  double latency_p50_us = 0.0, latency_p99_us = 0.0, latency_max_us = 0.0;
+  double compute_p50_us = 0.0, compute_p99_us = 0.0, compute_p99_9_us = 0.0, compute_max_us = 0.0;
+  std::uint64_t log_records = 0, log_dropped = 0;
+  int pushes = 0, falls = 0, steps = 0;
+  double step_efficiency = 0.0, step_efficiency_ci_lo = 0.0, step_efficiency_ci_hi = 0.0;
+  int efficiency_pushes = 0;
+  bool realtime_ok = false;      ///< SCHED_FIFO and memory locking were granted
+};
+
+/// Runs the process on `hw` (configured and activated by the caller). `sim`, when given, is the
+/// simulation behind `hw`: demo pushes and fall resets act on it. Writes run_log.csv, plots and
+/// summary.json into options.out_dir and returns the summary. Throws on set-up errors only.
+RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle& cycle,
+                                      sim::Simulation* sim, const RobotProcessOptions& options);
+
+/// Prints the summary in the form the README quotes.
+void print_summary(const RobotProcessSummary& s, const std::string& hw_name);
+
+}  // namespace capstep::tools
