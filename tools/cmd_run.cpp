@@ -13,6 +13,7 @@
 #include "sim/simulation.hpp"
 #include "tools/command_registry.hpp"
 #include "tools/data_files.hpp"
+#include "tools/process/hil_rig.hpp"
 #include "tools/process/robot_process.hpp"
 
 namespace {
@@ -28,6 +29,7 @@ struct RunArgs {
   int cpu = -1;
   bool no_pushes = false;
   bool no_learn_persist = false;
+  tools::HilOptions hil;
 };
 
 void run(RunArgs& a) {
@@ -65,6 +67,20 @@ void run(RunArgs& a) {
     std::printf("  outputs             %s (run_log.csv, summary.json, plots)\n", o.out_dir.c_str());
     return;
   }
+  if (a.hw == "hil") {
+    sim::SimConfig sim_config = sim::load_sim_config(a.files.sim_config);
+    if (o.seed != 0) sim_config.seed = o.seed;
+    o.pushes = false;  // the emulated devices' world is stepped by its own thread
+    tools::HilRig rig(model, sim_config, a.hil);
+    std::printf("capstep run: %s controller through the real drivers on emulated devices (servos "
+                "on %s, IMU on a CAN socket stand-in), %.0f Hz, %.0f s\n",
+                control::to_string(balance.mode), rig.servo_port().c_str(),
+                model.config().servo_rate_hz, o.duration_s);
+    const auto summary = tools::run_robot_process(rig.hardware(), cycle, nullptr, o);
+    tools::print_summary(summary, "hil");
+    rig.print_counters();
+    return;
+  }
   std::fprintf(stderr,
                "capstep run: --hw %s is not wired into the robot process in this build; use "
                "--hw sim\n",
@@ -85,6 +101,15 @@ const tools::CommandRegistration kRun{[](CLI::App& app) {
   cmd->add_option("--controller", a->controller,
                   "open_loop, timing, timing_step or timing_step_learning (default: the config's)");
   cmd->add_flag("--no-pushes", a->no_pushes, "No demo pushes (simulation)");
+  cmd->add_option("--baud", a->hil.baud, "hil: servo bus baud rate")->capture_default_str();
+  cmd->add_flag("--wire-time", a->hil.model_wire_time,
+                "hil: the emulator models wire time at the baud rate");
+  cmd->add_option("--drop-status", a->hil.faults.drop_status,
+                  "hil: fraction of status packets the emulator drops")
+      ->check(CLI::Range(0.0, 1.0));
+  cmd->add_option("--corrupt-bytes", a->hil.faults.corrupt_byte,
+                  "hil: fraction of status bytes the emulator corrupts")
+      ->check(CLI::Range(0.0, 1.0));
   cmd->add_option("--max-impulse", a->process.max_impulse_n_s, "Largest demo push |J| (N s)")
       ->check(CLI::Range(0.0, 50.0))
       ->capture_default_str();

@@ -60,7 +60,7 @@ bool CanImuEmulator::send_frame(std::uint32_t id, const std::uint8_t* data, std:
 
 void CanImuEmulator::send_sample() {
   const std::int64_t now = rt::monotonic_now_ns();
-  const ImuTruth t = backend_.imu_sample(now);
+  const EmulatedImuSample t = backend_.imu_sample(now);
   std::lock_guard lock(mutex_);
   const can::XsensIds& id = options_.ids;
   std::uint8_t b[8];

@@ -17,7 +17,7 @@
 namespace capstep::sim {
 
 /// The truth an IMU backend reports (the IMU's own frame, SI).
-struct ImuTruth {
+struct EmulatedImuSample {
   std::array<double, 4> q_wxyz{1.0, 0.0, 0.0, 0.0};
   std::array<double, 3> gyro_rad_s{};
   std::array<double, 3> acc_m_s2{0.0, 0.0, 9.81};
@@ -30,24 +30,24 @@ class ImuBackend {
  public:
   virtual ~ImuBackend() = default;
   /// The sample at CLOCK_MONOTONIC time `t_ns` (called from the emulator's thread).
-  virtual ImuTruth imu_sample(std::int64_t t_ns) = 0;
+  virtual EmulatedImuSample imu_sample(std::int64_t t_ns) = 0;
 };
 
 /// Returns whatever was last set (tests, `capstep dxl emulate`).
 class ConstantImuBackend final : public ImuBackend {
  public:
-  ImuTruth imu_sample(std::int64_t) override {
+  EmulatedImuSample imu_sample(std::int64_t) override {
     std::lock_guard lock(mutex_);
     return truth_;
   }
-  void set(const ImuTruth& t) {
+  void set(const EmulatedImuSample& t) {
     std::lock_guard lock(mutex_);
     truth_ = t;
   }
 
  private:
   std::mutex mutex_;
-  ImuTruth truth_{};
+  EmulatedImuSample truth_{};
 };
 
 struct CanImuEmulatorOptions {

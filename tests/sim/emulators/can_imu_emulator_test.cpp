@@ -35,7 +35,7 @@ struct Rig {
 
 TEST(CanImuEmulator, SamplesArriveCompleteWithTheBackendValues) {
   Rig r;
-  sim::ImuTruth t;
+  sim::EmulatedImuSample t;
   t.q_wxyz = {std::cos(0.3), 0.0, 0.0, std::sin(0.3)};
   t.gyro_rad_s = {0.1, -0.2, 0.3};
   t.acc_m_s2 = {0.5, 0.0, 9.81};

@@ -1,0 +1,43 @@
+#pragma once
+/// Hardware-in-the-loop: the real drivers (Dynamixel bus master over a serial port, SocketCAN IMU)
+/// against device emulators backed by the ODE world, all in one process: the servo bus on a pty,
+/// the IMU on one end of a socketpair(AF_UNIX, SOCK_SEQPACKET) standing in for a CAN socket.
+#include <memory>
+#include <string>
+
+#include "control/model/robot_model.hpp"
+#include "drivers/hardware_interface.hpp"
+#include "sim/emulators/dxl_bus_emulator.hpp"
+#include "sim/sim_config.hpp"
+
+namespace capstep::tools {
+
+struct HilOptions {
+  std::uint32_t baud = 4'000'000;
+  bool model_wire_time = false;  ///< emulator sends at the baud rate plus the return delay
+  sim::DxlFaults faults;         ///< dropped / corrupted / delayed status packets
+  double imu_rate_hz = 1000.0;
+  double imu_drop_frame = 0.0;
+};
+
+class HilRig {
+ public:
+  /// Starts the ODE world, the emulators and opens the real drivers on them (configure + activate
+  /// of the returned hardware are done here). Throws with a clear message on any failure.
+  HilRig(const control::RobotModel& model, const sim::SimConfig& sim_config,
+         const HilOptions& options);
+  ~HilRig();
+  HilRig(const HilRig&) = delete;
+  HilRig& operator=(const HilRig&) = delete;
+
+  HardwareInterface& hardware() noexcept;
+  const std::string& servo_port() const noexcept;
+  /// Every fault the drivers and the emulators counted, for the run summary.
+  void print_counters() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace capstep::tools
