@@ -10,6 +10,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -89,7 +90,8 @@ SerialPort::SerialPort(const std::string& path, const SerialOptions& options) : 
     info_.rs485_set = true;
   }
   info_.latency_timer_ms = read_latency_timer_ms(path);
-  if (options.warn_latency_timer && info_.latency_timer_ms > 1) {
+  static std::atomic<bool> warned{false};  // one warning per process (scan opens many ports)
+  if (options.warn_latency_timer && info_.latency_timer_ms > 1 && !warned.exchange(true)) {
     std::fprintf(stderr,
                  "capstep: warning: %s: FTDI latency timer is %d ms (every reply waits that long); "
                  "set it to 1: echo 1 | sudo tee /sys/bus/usb-serial/devices/%s/latency_timer, or "

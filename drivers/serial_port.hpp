@@ -16,7 +16,7 @@ struct SerialOptions {
   /// direction control; FTDI/U2D2 style adapters do it in hardware).
   bool rs485 = false;
   bool low_latency = true;
-  /// Warn on stderr once when an FTDI latency timer is above 1 ms.
+  /// Warn on stderr (once per process) when an FTDI latency timer is above 1 ms.
   bool warn_latency_timer = true;
 };
 

@@ -187,7 +187,8 @@ void cmd_monitor(const Options& o, std::vector<int> ids, bool once, int period_m
   auto port = open_port(o);
   dxl::Client c(port, o.timeout_ms * 1'000'000LL);
   if (ids.empty()) {
-    for (const auto& s : c.ping_all(20'000'000)) ids.push_back(s.id);
+    for (const auto& s : c.ping_all(std::max<std::int64_t>(20, o.timeout_ms) * 1'000'000))
+      ids.push_back(s.id);
     if (ids.empty()) fail(2, "no servo answered a broadcast ping on " + where(o));
   }
   g_stop = 0;

@@ -52,7 +52,8 @@ struct Emulator {
       waitpid(pid, &st, 0);
     }
   }
-  std::string port() const { return "dxl --port " + path + " "; }
+  /// Generous reply timeout: CI machines are shared and the emulator may answer late.
+  std::string port() const { return "dxl --timeout-ms 1000 --port " + path + " "; }
 };
 }  // namespace
 
@@ -66,7 +67,7 @@ TEST(DxlTool, ScanPingReadWriteMonitorAgainstTheEmulator) {
   r = run(emu.port() + "ping 2");
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("model 1030"), std::string::npos) << r.out;
-  r = run("dxl write 3 goal_position 1024 --port " + emu.path);  // options after the command
+  r = run("dxl write 3 goal_position 1024 --timeout-ms 1000 --port " + emu.path);  // options after the command
   EXPECT_EQ(r.code, 0) << r.out;
   r = run(emu.port() + "torque 3 on");
   EXPECT_EQ(r.code, 0) << r.out;

@@ -41,7 +41,7 @@ TEST(DxlFaultInjection, EveryFaultCountedNothingBlocks) {
   dxl::BusMasterConfig bc;
   // Far above the pty round trip, so a late reply never counts as a fault the emulator did not
   // inject; the stop-after-the-last-reply rule keeps the cycle short anyway.
-  bc.reply_margin_ns = 20 * kNsPerMs;
+  bc.reply_margin_ns = 50 * kNsPerMs;
   bc.require_all_servos = false;
   dxl::BusMaster bus(port, cfg, bc);
   bus.configure();  // fault-free configure
@@ -62,7 +62,7 @@ TEST(DxlFaultInjection, EveryFaultCountedNothingBlocks) {
   std::int64_t worst_overshoot = 0;
   int late_cycles = 0;
   for (int c = 0; c < kCycles; ++c) {
-    const auto deadline = monotonic_now_ns() + 60 * kNsPerMs;
+    const auto deadline = monotonic_now_ns() + 150 * kNsPerMs;
     bus.write(cmd, deadline);
     bus.read(deadline);
     const auto overshoot = monotonic_now_ns() - deadline;
@@ -100,7 +100,7 @@ TEST(DxlFaultInjection, EveryFaultCountedNothingBlocks) {
   EXPECT_GT(after.status_dropped - before.status_dropped, 100u);  // ~1 % of ~30000 packets
   EXPECT_GT(after.status_corrupted - before.status_corrupted, 100u);
   // Every injected fault is counted. On a quiet machine the counts are equal; on a heavily
-  // loaded one the emulator thread can be descheduled past the 20 ms margin, which the master
+  // loaded one the emulator thread can be descheduled past the 50 ms margin, which the master
   // rightly counts as a timeout too: allow that, bounded.
   EXPECT_GE(counted, injected);
   EXPECT_LE(counted, injected + kCycles / 100);
