@@ -341,7 +341,8 @@ bool BusMaster::read(std::int64_t deadline_ns) noexcept {
     if (s.age_cycles < UINT32_MAX) ++s.age_cycles;
   }
   const bool any = fast_read_ ? fast_read_present(deadline_ns) : sync_read_present(deadline_ns);
-  read_slow(deadline_ns);
+  const std::uint32_t period = config_.slow_period_cycles > 0 ? config_.slow_period_cycles : 1;
+  if (counters_.cycles % period == 0) read_slow(deadline_ns);
   return any;
 }
 

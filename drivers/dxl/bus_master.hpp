@@ -39,6 +39,9 @@ enum class ReadMode : std::uint8_t { automatic, sync_read, fast_sync_read };
 struct BusMasterConfig {
   ReadMode read_mode = ReadMode::automatic;  ///< automatic: Fast Sync Read if all are X-series
   std::uint32_t missing_after_cycles = 50;
+  /// The slow item (voltage + temperature, or a hardware error read) every this many cycles;
+  /// 1 = every cycle. Larger values save one transaction per cycle.
+  std::uint32_t slow_period_cycles = 1;
   /// Extra time allowed per transaction beyond the wire time (USB latency, servo turnaround).
   std::int64_t reply_margin_ns = 2'000'000;
   std::int64_t return_delay_ns = 0;  ///< the servos' Return Delay Time (addr 9 x 2 us)

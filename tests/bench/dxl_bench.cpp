@@ -5,7 +5,9 @@
 // 2. BM_BusCycleWireTime: the real bus master + serial port against the pty emulator with wire
 //    time modelled at the baud rate (return delay 0). The limit is the bytes the master actually
 //    moved per cycle at 10 bits per byte; counters report achieved Hz, limit Hz and their ratio
-//    (target >= 95 %).
+//    (target >= 95 %). Each transaction also pays the pty's latency twice (the emulation's
+//    stand-in for USB latency), so fewer transactions per cycle (slow item every 10th cycle)
+//    come closer to the wire limit.
 #include <benchmark/benchmark.h>
 
 #include <pthread.h>
@@ -67,6 +69,7 @@ BENCHMARK(BM_CodecCycle20);
 
 static void BM_BusCycleWireTime(benchmark::State& state) {
   const auto baud = static_cast<std::uint32_t>(state.range(0));
+  const auto slow_period = static_cast<std::uint32_t>(state.range(1));
   constexpr int kN = 20;
   sim::SimpleServoBackend backend(kN);
   std::vector<sim::EmulatedServoConfig> ecfg;
@@ -98,6 +101,7 @@ static void BM_BusCycleWireTime(benchmark::State& state) {
   drivers::SerialPort port(emu.slave_path(), so);
   dxl::BusMasterConfig bc;
   bc.reply_margin_ns = 5 * rt::kNsPerMs;
+  bc.slow_period_cycles = slow_period;
   dxl::BusMaster bus(port, cfg, bc);
   bus.configure();
   ActuatorCommand cmd;
@@ -136,6 +140,14 @@ static void BM_BusCycleWireTime(benchmark::State& state) {
   sp.sched_priority = 0;
   pthread_setschedparam(pthread_self(), SCHED_OTHER, &sp);
 }
-BENCHMARK(BM_BusCycleWireTime)->Arg(1'000'000)->Arg(3'000'000)->Iterations(400)->UseRealTime()->Unit(benchmark::kMicrosecond);
+// Args: baud, slow item every N cycles (1: every cycle; 10: voltage/temperature at a tenth).
+BENCHMARK(BM_BusCycleWireTime)
+    ->Args({1'000'000, 1})
+    ->Args({1'000'000, 10})
+    ->Args({3'000'000, 1})
+    ->Args({3'000'000, 10})
+    ->Iterations(400)
+    ->UseRealTime()
+    ->Unit(benchmark::kMicrosecond);
 
 BENCHMARK_MAIN();
