@@ -32,6 +32,12 @@ void BM_SpscRingRoundTrip(benchmark::State& state) {
     }
   });
   std::uint64_t n = 0;
+  {  // one round trip first, so the echo thread is known to run
+    std::uint64_t back = 0;
+    while (!ping.try_push(n)) {
+    }
+    while (!pong.try_pop(back)) std::this_thread::yield();
+  }
   for (auto _ : state) {
     while (!ping.try_push(n)) {
     }
@@ -93,6 +99,7 @@ void BM_MailboxReadSensorFrameContended(benchmark::State& state) {
       box.write(w);
     }
   });
+  while (box.version() == 0) std::this_thread::yield();  // the writer is running
   SensorFrame frame;
   std::int64_t failed = 0;
   for (auto _ : state) {
