@@ -23,6 +23,18 @@ void ensure_ode_ready() {
   }
 }
 
+bool ensure_ode_ready_noexcept() noexcept {
+  thread_local bool ready = false;
+  if (ready) return true;
+  try {
+    ensure_ode_ready();
+    ready = true;
+  } catch (...) {
+    return false;
+  }
+  return true;
+}
+
 const char* ode_configuration() noexcept { return dGetConfiguration(); }
 
 }  // namespace capstep::sim

@@ -10,6 +10,11 @@ namespace capstep::sim {
 /// Cheap after the first call in a thread (one thread_local load); not called in the step loop.
 void ensure_ode_ready();
 
+/// The same for use inside step functions: never throws; returns false if ODE refused (the
+/// caller then skips the step). After the first call in a thread it is one thread_local load,
+/// so a world built in one thread can be stepped safely in another (e.g. the loop thread).
+bool ensure_ode_ready_noexcept() noexcept;
+
 /// The ODE configuration string (`dGetConfiguration`), e.g. for a tool's --version output.
 const char* ode_configuration() noexcept;
 

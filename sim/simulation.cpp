@@ -121,8 +121,7 @@ void Simulation::step() noexcept {
     if (implicit) {
       world_.set_motor(j, drives_[j].v_star_rad_s, drives_[j].torque_max_nm,
                        world_.motor_cfm_for_damping(drives_[j].damping_nm_s_rad));
-    } else {
-      world_.set_motor(j, 0.0, 0.0, 0.0);
+    } else {  // the hinge motor stays off (FMax 0, ODE's default)
       world_.add_torque(j, servo_torque(drives_[j], world_.joint_rate(j)));
     }
   }

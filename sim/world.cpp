@@ -282,6 +282,7 @@ void World::collide() noexcept {
 }
 
 void World::step() noexcept {
+  if (!ensure_ode_ready_noexcept()) return;  // ODE refused this thread: nothing can step
   collide();
   if (physics_.solver == Solver::quickstep) {
     dWorldQuickStep(world_, physics_.step_s);

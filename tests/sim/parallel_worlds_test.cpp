@@ -58,3 +58,19 @@ TEST(ParallelWorlds, TwoWorldsStepInTwoThreads) {
 
 }  // namespace
 }  // namespace capstep::sim
+
+namespace capstep::sim {
+namespace {
+
+TEST(ParallelWorlds, WorldBuiltInOneThreadStepsInAnother) {
+  // The loop thread is rarely the thread that configured the hardware: stepping there must
+  // allocate ODE's thread data on first use instead of crashing.
+  Simulation sim(testing::shipped_robot(), testing::shipped_sim_config());
+  std::thread loop([&] { sim.advance(0.2); });
+  loop.join();
+  EXPECT_NEAR(sim.time_s(), 0.2, 1e-9);
+  EXPECT_EQ(sim.fall(), FallReason::none);
+}
+
+}  // namespace
+}  // namespace capstep::sim
