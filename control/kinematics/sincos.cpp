@@ -34,18 +34,27 @@ inline double from_bits(std::uint64_t u) noexcept {
 
 }  // namespace
 
+// Built twice on x86-64 with GCC: an x86-64-v3 (AVX2) clone and the baseline, chosen at load time
+// by the CPU (GNU ifunc), so the default build stays portable yet uses 4-wide vectors where the
+// robot's computer has them. No FMA contraction in either (ISO C++ mode), so both give identical
+// results.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__AVX2__)
+__attribute__((target_clones("arch=x86-64-v3", "default")))
+#endif
 void sincos_batch(const double* x, double* s, double* c, std::size_t n) noexcept {
   for (std::size_t i = 0; i < n; ++i) {
     const double t = x[i] * kTwoOverPi + kRound;
     const std::uint64_t quadrant = bits(t);  // low mantissa bits hold n (two's complement)
     const double k = t - kRound;
     const double r = ((x[i] - k * kPio2_1) - k * kPio2_2) - k * kPio2_3;
+    // Estrin's scheme: short dependency chains, so consecutive elements overlap in the pipeline.
     const double z = r * r;
-    const double sin_r = r + r * z * (S1 + z * (S2 + z * (S3 + z * (S4 + z * (S5 + z * S6)))));
-    const double hz = 0.5 * z;
-    const double w = 1.0 - hz;
-    const double cos_r =
-        w + (((1.0 - w) - hz) + z * z * (C1 + z * (C2 + z * (C3 + z * (C4 + z * (C5 + z * C6))))));
+    const double z2 = z * z;
+    const double z4 = z2 * z2;
+    const double ps = (S1 + S2 * z) + z2 * (S3 + S4 * z) + z4 * (S5 + S6 * z);
+    const double pc = (C1 + C2 * z) + z2 * (C3 + C4 * z) + z4 * (C5 + C6 * z);
+    const double sin_r = r + (r * z) * ps;
+    const double cos_r = (1.0 - 0.5 * z) + z2 * pc;
     // Quadrant q: sin = (s, c, -s, -c)[q], cos = (c, -s, -c, s)[q].
     const std::uint64_t swap = 0 - (quadrant & 1u);  // all ones when odd
     const std::uint64_t sb = bits(sin_r), cb = bits(cos_r);
