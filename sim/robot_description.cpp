@@ -99,10 +99,11 @@ int RobotDescription::find_joint(const std::string& name) const {
   return -1;
 }
 
-std::vector<Eigen::Isometry3d> link_poses(const RobotDescription& robot, const double* q_rad,
-                                          const Eigen::Isometry3d& X_world_root) {
-  std::vector<Eigen::Isometry3d> X(robot.bodies.size(), Eigen::Isometry3d::Identity());
-  std::vector<int> joint_of_body(robot.bodies.size(), -1);
+void link_poses(const RobotDescription& robot, const double* q_rad,
+                const Eigen::Isometry3d& X_world_root, std::vector<Eigen::Isometry3d>& X,
+                std::vector<int>& joint_of_body) {
+  X.assign(robot.bodies.size(), Eigen::Isometry3d::Identity());
+  joint_of_body.assign(robot.bodies.size(), -1);
   for (std::size_t j = 0; j < robot.joints.size(); ++j) {
     joint_of_body[static_cast<std::size_t>(robot.joints[j].child_body)] = static_cast<int>(j);
   }
@@ -114,6 +115,13 @@ std::vector<Eigen::Isometry3d> link_poses(const RobotDescription& robot, const d
     X[b] = X[static_cast<std::size_t>(h.parent_body)] * h.X_parent_joint *
            Eigen::AngleAxisd(q, h.axis_in_joint);
   }
+}
+
+std::vector<Eigen::Isometry3d> link_poses(const RobotDescription& robot, const double* q_rad,
+                                          const Eigen::Isometry3d& X_world_root) {
+  std::vector<Eigen::Isometry3d> X;
+  std::vector<int> joint_of_body;
+  link_poses(robot, q_rad, X_world_root, X, joint_of_body);
   return X;
 }
 

@@ -81,5 +81,9 @@ struct RobotDescription {
 /// Pure kinematics over the description (used to place the robot); not a loop function.
 std::vector<Eigen::Isometry3d> link_poses(const RobotDescription& robot, const double* q_rad,
                                           const Eigen::Isometry3d& X_world_root);
+/// The same into caller-owned buffers: allocation-free once they have the capacity (resets).
+void link_poses(const RobotDescription& robot, const double* q_rad,
+                const Eigen::Isometry3d& X_world_root, std::vector<Eigen::Isometry3d>& X,
+                std::vector<int>& joint_of_body);
 
 }  // namespace capstep::sim

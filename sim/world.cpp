@@ -190,7 +190,9 @@ World::~World() {
 }
 
 void World::place(const double* q_rad, const Eigen::Isometry3d& X_world_root) {
-  const auto X = link_poses(robot_, q_rad, X_world_root);
+  // Preallocated buffers: a reset after a fall happens inside the control loop.
+  link_poses(robot_, q_rad, X_world_root, pose_scratch_, joint_scratch_);
+  const auto& X = pose_scratch_;
   for (std::size_t b = 0; b < bodies_.size(); ++b) {
     const Eigen::Vector3d c = X[b] * robot_.bodies[b].com_in_link;
     dBodySetPosition(bodies_[b], c.x(), c.y(), c.z());
@@ -212,7 +214,8 @@ void World::place_on_ground(const double* q_rad) {
     place(q_rad, Eigen::Isometry3d::Identity());  // a rig stays where it is welded
     return;
   }
-  const auto X = link_poses(robot_, q_rad, Eigen::Isometry3d::Identity());
+  link_poses(robot_, q_rad, Eigen::Isometry3d::Identity(), ground_scratch_, joint_scratch_);
+  const auto& X = ground_scratch_;
   double zmin = std::numeric_limits<double>::infinity();
   for (std::size_t b = 0; b < X.size(); ++b) {
     for (const CollisionShape& s : robot_.bodies[b].shapes) {

@@ -100,6 +100,9 @@ class World {
   dSpaceID space_ = nullptr;
   dGeomID ground_ = nullptr;
   dJointGroupID contact_group_ = nullptr;
+  // Scratch for placing the robot without allocating (sized in the constructor).
+  std::vector<Eigen::Isometry3d> pose_scratch_, ground_scratch_;
+  std::vector<int> joint_scratch_;
   dThreadingImplementationID threading_ = nullptr;
   dJointID root_weld_ = nullptr;
   std::vector<dBodyID> bodies_;
