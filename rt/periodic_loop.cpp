@@ -21,6 +21,12 @@ void validate_loop_options(const LoopOptions& options) {
     throw std::invalid_argument("histogram range must be at least 1 us");
   }
   validate_realtime_options(options.realtime);
+  if (options.thread_stack_bytes < options.realtime.prefault_stack_bytes + 64U * 1024U) {
+    throw std::invalid_argument("thread stack (" + std::to_string(options.thread_stack_bytes) +
+                                " bytes) must exceed the stack pre-fault (" +
+                                std::to_string(options.realtime.prefault_stack_bytes) +
+                                " bytes) by at least 64 KiB");
+  }
 }
 
 namespace {
@@ -32,8 +38,8 @@ const LoopOptions& validated(const LoopOptions& options) {
 
 PeriodicLoop::PeriodicLoop(const LoopOptions& options)
     : options_(validated(options)),
-      schedule_(options.period_ns,
-                options.late_threshold_ns >= 0 ? options.late_threshold_ns : options.period_ns / 10),
+      schedule_(options.period_ns, options.late_threshold_ns >= 0 ? options.late_threshold_ns
+                                                                  : options.period_ns / 10),
       histogram_(options.histogram_range_us, options.outlier_capacity) {}
 
 PeriodicLoop::~PeriodicLoop() {
@@ -45,6 +51,7 @@ PeriodicLoop::~PeriodicLoop() {
 
 void PeriodicLoop::begin_run() {
   stop_.store(false, std::memory_order_relaxed);
+  histogram_.reset();  // a restarted loop reports its own run, like the schedule's counters
   report_ = RealtimeReport{};
   apply_process_settings(options_.realtime, dma_, report_);
   apply_thread_settings(options_.realtime, report_);
@@ -104,9 +111,7 @@ void PeriodicLoop::start_thread(std::function<void()> main) {
   thread_main_ = std::move(main);
   pthread_attr_t attr;
   pthread_attr_init(&attr);
-  // Room for the pre-fault plus the body's own frames.
-  const std::size_t stack = options_.realtime.prefault_stack_bytes + 8U * 1024U * 1024U;
-  pthread_attr_setstacksize(&attr, stack);
+  pthread_attr_setstacksize(&attr, options_.thread_stack_bytes);
   const int rc = pthread_create(&thread_, &attr, &PeriodicLoop::thread_entry, this);
   pthread_attr_destroy(&attr);
   if (rc != 0) throw std::system_error(rc, std::generic_category(), "pthread_create (loop thread)");

@@ -17,12 +17,12 @@
 namespace capstep::rt {
 
 struct RealtimeOptions {
-  int priority = 0;    ///< SCHED_FIFO priority 1..99; 0 keeps the default (SCHED_OTHER) policy
-  int cpu = -1;        ///< pin the loop thread to this CPU; -1 = no pinning
-  bool lock_memory = false;             ///< mlockall(MCL_CURRENT | MCL_FUTURE)
-  std::size_t prefault_stack_bytes = 0; ///< stack bytes touched before the loop starts
-  bool tune_malloc = false;             ///< mallopt(M_TRIM_THRESHOLD, -1), mallopt(M_MMAP_MAX, 0)
-  bool hold_cpu_dma_latency = false;    ///< write 0 to /dev/cpu_dma_latency while running
+  int priority = 0;  ///< SCHED_FIFO priority 1..99; 0 keeps the default (SCHED_OTHER) policy
+  int cpu = -1;      ///< pin the loop thread to this CPU; -1 = no pinning
+  bool lock_memory = false;              ///< mlockall(MCL_CURRENT | MCL_FUTURE)
+  std::size_t prefault_stack_bytes = 0;  ///< stack bytes touched before the loop starts
+  bool tune_malloc = false;              ///< mallopt(M_TRIM_THRESHOLD, -1), mallopt(M_MMAP_MAX, 0)
+  bool hold_cpu_dma_latency = false;     ///< write 0 to /dev/cpu_dma_latency while running
 
   /// Everything on, as a robot loop wants it.
   static RealtimeOptions full(int priority, int cpu = -1) {
@@ -34,6 +34,10 @@ struct RealtimeOptions {
 /// outside 0..sched_get_priority_max(SCHED_FIFO), a CPU that does not exist or that is not in this
 /// process's affinity mask, an absurd stack pre-fault.
 void validate_realtime_options(const RealtimeOptions& options);
+
+/// The lowest-numbered CPU in this process's affinity mask (0 if the mask cannot be read).
+/// cyclictest 2.x pins its first measurement thread there when no -a is given.
+int first_allowed_cpu() noexcept;
 
 /// Rights that were needed and refused.
 enum MissingRight : unsigned {
@@ -52,7 +56,7 @@ struct RealtimeReport {
   bool malloc_tuned = false;
   bool dma_latency_held = false;
   std::size_t stack_prefaulted_bytes = 0;
-  unsigned missing = 0;  ///< MissingRight bits
+  unsigned missing = 0;    ///< MissingRight bits
   int affinity_error = 0;  ///< errno of a failed pthread_setaffinity_np (0 = ok or not asked)
 };
 

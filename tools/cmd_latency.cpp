@@ -2,6 +2,7 @@
 // (rt/latency_probe.hpp), optionally side by side with cyclictest in alternating slices.
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -35,7 +36,7 @@ struct LatencyArgs {
   std::string out = "latency-out";
   std::string json;
   bool vs_cyclictest = false;
-  int slices = 10;
+  int slices = 0;  // 0: auto, one slice per ~0.5 s per side (at least 10)
   bool no_mlock = false;
 };
 
@@ -52,9 +53,9 @@ void make_directory(const std::string& dir) {
 std::string realtime_json(const rt::RealtimeReport& r) {
   auto b = [](bool v) { return v ? "true" : "false"; };
   return std::string("\"realtime\": {\"sched_fifo\": ") + b(r.sched_fifo) +
-         ", \"memory_locked\": " + b(r.memory_locked) + ", \"cpu_dma_latency_held\": " +
-         b(r.dma_latency_held) + ", \"pinned\": " + b(r.pinned) + ", \"malloc_tuned\": " +
-         b(r.malloc_tuned) + "}";
+         ", \"memory_locked\": " + b(r.memory_locked) +
+         ", \"cpu_dma_latency_held\": " + b(r.dma_latency_held) + ", \"pinned\": " + b(r.pinned) +
+         ", \"malloc_tuned\": " + b(r.malloc_tuned) + "}";
 }
 
 void run_latency(const LatencyArgs& a) {
@@ -70,13 +71,22 @@ void run_latency(const LatencyArgs& a) {
   }
   if (period_ns <= 0) usage_error("--period must be positive (got '" + a.period + "'), e.g. 1ms");
   if (duration_ns < period_ns) usage_error("--duration must be at least one --period");
-  if (a.slices < 1) usage_error("--slices must be at least 1");
+  if (a.slices < 0) usage_error("--slices must be at least 1 (or 0 for automatic)");
   if (a.vs_cyclictest && period_ns % rt::kNsPerUs != 0)
     usage_error("--vs-cyclictest needs a whole number of microseconds as --period (cyclictest -i)");
 
+  // cyclictest 2.x pins its thread to the first allowed CPU even without -a, and wake-up
+  // latency differs per CPU (device interrupts are not spread evenly). Without --cpu the
+  // comparison therefore pins both sides to that CPU, explicitly, so they run alike.
+  int cpu = a.cpu;
+  std::string cpu_note;
+  if (a.vs_cyclictest && cpu < 0) {
+    cpu = rt::first_allowed_cpu();
+    cpu_note = " (cyclictest's default placement; both sides pinned there)";
+  }
   rt::LatencyProbeOptions probe_options;
   probe_options.period_ns = period_ns;
-  probe_options.realtime = rt::RealtimeOptions::full(a.priority, a.cpu);
+  probe_options.realtime = rt::RealtimeOptions::full(a.priority, cpu);
   probe_options.realtime.lock_memory = !a.no_mlock;
   probe_options.histogram_range_us = a.histogram_range_us;
   std::unique_ptr<rt::LatencyProbe> probe;
@@ -94,13 +104,23 @@ void run_latency(const LatencyArgs& a) {
   dma.acquire();
 
   const auto total_cycles = static_cast<std::uint64_t>(duration_ns / period_ns);
-  const int slices = a.vs_cyclictest ? a.slices : 1;
-  std::printf("capstep latency: period %s, %s per side%s, priority %d (%s), cpu %s, %d slice%s%s\n",
-              rt::format_duration(period_ns).c_str(), rt::format_duration(duration_ns).c_str(),
-              a.vs_cyclictest ? " (capstep and cyclictest alternating)" : "", a.priority,
-              a.priority > 0 ? "SCHED_FIFO" : "SCHED_OTHER",
-              a.cpu >= 0 ? std::to_string(a.cpu).c_str() : "any", slices, slices > 1 ? "s each" : "",
-              load.empty() ? "" : (", load " + a.load).c_str());
+  // Short slices interleave the two sides finely, so bursts of machine noise (seconds long on a
+  // shared host) hit both alike; each slice still holds hundreds of cycles.
+  int slices = 1;
+  if (a.vs_cyclictest) {
+    const auto by_time =
+        static_cast<int>(std::min<std::int64_t>(duration_ns / (500 * rt::kNsPerMs), 120));
+    slices = a.slices > 0 ? a.slices : std::max(10, by_time);
+    slices =
+        static_cast<int>(std::min<std::uint64_t>(static_cast<std::uint64_t>(slices), total_cycles));
+  }
+  std::printf(
+      "capstep latency: period %s, %s per side%s, priority %d (%s), cpu %s%s, %d slice%s%s\n",
+      rt::format_duration(period_ns).c_str(), rt::format_duration(duration_ns).c_str(),
+      a.vs_cyclictest ? " (capstep and cyclictest alternating)" : "", a.priority,
+      a.priority > 0 ? "SCHED_FIFO" : "SCHED_OTHER", cpu >= 0 ? std::to_string(cpu).c_str() : "any",
+      cpu_note.c_str(), slices, slices > 1 ? "s each" : "",
+      load.empty() ? "" : (", load " + a.load).c_str());
   std::fflush(stdout);
 
   std::optional<rt::LoadGenerator> load_threads;
@@ -110,7 +130,7 @@ void run_latency(const LatencyArgs& a) {
   rt::CyclictestOptions ct;
   ct.period_us = period_ns / rt::kNsPerUs;
   ct.priority = a.priority;
-  ct.cpu = a.cpu;
+  ct.cpu = cpu;
   ct.histogram_range_us = a.histogram_range_us;
   ct.lock_memory = !a.no_mlock;
 
@@ -156,19 +176,21 @@ void run_latency(const LatencyArgs& a) {
                             ", priority " + std::to_string(a.priority) +
                             (a.vs_cyclictest ? ", capstep vs cyclictest" : "");
   write_latency_histograms(a.out, sides, title);
-  std::printf("wrote %s/latency_histogram.csv, %s/latency_histogram.png, %s/latency_outliers.csv\n",
-              a.out.c_str(), a.out.c_str(), a.out.c_str());
+  std::printf(
+      "wrote %s/latency_histogram.csv with latency_histogram.png, latency_tail.png and "
+      "latency_outliers.csv\n",
+      a.out.c_str());
   if (!a.json.empty()) {
-    std::string header = "\"period_us\": " + std::to_string(static_cast<double>(period_ns) / 1e3) +
-                         ", \"duration_s\": " + std::to_string(static_cast<double>(duration_ns) / 1e9) +
-                         ", \"priority\": " + std::to_string(a.priority) +
-                         ", \"cpu\": " + std::to_string(a.cpu) +
-                         ", \"slices\": " + std::to_string(slices) +
-                         ", \"histogram_range_us\": " + std::to_string(a.histogram_range_us) +
-                         ", \"load\": \"" + a.load + "\",\n  " + realtime_json(r) +
-                         // Per-stage compute-time histograms of the full control cycle
-                         // (rt::StageTimings) go here once the cycle runs in this tool.
-                         ",\n  \"stages\": {}";
+    std::string header =
+        "\"period_us\": " + std::to_string(static_cast<double>(period_ns) / 1e3) +
+        ", \"duration_s\": " + std::to_string(static_cast<double>(duration_ns) / 1e9) +
+        ", \"priority\": " + std::to_string(a.priority) + ", \"cpu\": " + std::to_string(cpu) +
+        ", \"slices\": " + std::to_string(slices) +
+        ", \"histogram_range_us\": " + std::to_string(a.histogram_range_us) + ", \"load\": \"" +
+        a.load + "\",\n  " + realtime_json(r) +
+        // Per-stage compute-time histograms of the full control cycle
+        // (rt::StageTimings) go here once the cycle runs in this tool.
+        ",\n  \"stages\": {}";
     write_latency_json(a.json, header, sides, ratios ? &*ratios : nullptr);
     std::printf("wrote %s\n", a.json.c_str());
   }
@@ -182,7 +204,8 @@ void run_latency(const LatencyArgs& a) {
 const CommandRegistration kLatency{[](CLI::App& app) {
   auto args = std::make_shared<LatencyArgs>();
   auto* cmd = app.add_subcommand(
-      "latency", "Measure the loop's wake-up latency as cyclictest does (latency = wake - deadline)");
+      "latency",
+      "Measure the loop's wake-up latency as cyclictest does (latency = wake - deadline)");
   cmd->add_option("--period", args->period,
                   "Loop period: 1ms, 500us, 250000ns; a plain number is in us (like cyclictest -i)")
       ->capture_default_str();
@@ -205,7 +228,8 @@ const CommandRegistration kLatency{[](CLI::App& app) {
   cmd->add_option("--json", args->json, "Write a JSON summary to this file");
   cmd->add_flag("--vs-cyclictest", args->vs_cyclictest,
                 "Also run Debian's cyclictest with the same settings, in alternating slices");
-  cmd->add_option("--slices", args->slices, "Slices per side with --vs-cyclictest")
+  cmd->add_option("--slices", args->slices,
+                  "Slices per side with --vs-cyclictest (0 = one per ~0.5 s, at least 10)")
       ->capture_default_str();
   cmd->add_flag("--no-mlock", args->no_mlock, "Do not lock memory (mlockall, cyclictest -m)");
   cmd->callback([args] { run_latency(*args); });
