@@ -26,7 +26,11 @@ void SimulatedHardware::configure() {
 
 void SimulatedHardware::activate() {
   if (!configured_) configure();
-  start_ns_ = rt::monotonic_now_ns() - std::llround(sim_.time_s() * 1e9);
+  // Lockstep stamps are simulated time alone, so a run does not depend on when it started
+  // (bit-identical experiments); real time stamps follow CLOCK_MONOTONIC.
+  start_ns_ = options_.pacing == Pacing::lockstep
+                  ? 0
+                  : rt::monotonic_now_ns() - std::llround(sim_.time_s() * 1e9);
   last_imu_count_ = sim_.imu().latest().sample_count;
   imu_age_cycles_ = 0;
   active_ = true;

@@ -9,7 +9,8 @@
 ///   allows; read() returns the state at the end of it. Deterministic.
 /// - real_time: physics follows CLOCK_MONOTONIC since activate(); read() steps physics up to the
 ///   present, stopping early at the deadline (the lag is counted and caught up later).
-/// Frame stamps are activate time + simulated time, so they advance with the simulated clock.
+/// Frame stamps: lockstep, the simulated time (so runs are bit-identical whenever they start);
+/// real time, activate time + simulated time, so they advance with CLOCK_MONOTONIC.
 #include "drivers/hardware_interface.hpp"
 #include "sim/simulation.hpp"
 
