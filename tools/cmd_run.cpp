@@ -29,6 +29,7 @@ struct RunArgs {
   int cpu = -1;
   bool no_pushes = false;
   bool no_learn_persist = false;
+  double rate_hz = 0.0;  // 0: the servo rate of config/robot.yaml
   tools::HilOptions hil;
 };
 
@@ -42,9 +43,11 @@ void run(RunArgs& a) {
 
   tools::RobotProcessOptions& o = a.process;
   o.pushes = !a.no_pushes;
-  o.loop.period_ns = static_cast<std::int64_t>(1e9 / model.config().servo_rate_hz + 0.5);
+  const double rate_hz = a.rate_hz > 0.0 ? a.rate_hz : model.config().servo_rate_hz;
+  o.loop.period_ns = static_cast<std::int64_t>(1e9 / rate_hz + 0.5);
+  cycle.set_period(1.0 / rate_hz);
   o.loop.realtime = rt::RealtimeOptions::full(a.priority, a.cpu);
-  o.loop.warmup_cycles = static_cast<std::uint64_t>(model.config().servo_rate_hz);  // 1 s
+  o.loop.warmup_cycles = static_cast<std::uint64_t>(rate_hz);  // 1 s
   o.loop.stop_on_signal = true;
   if (!a.no_learn_persist && balance.mode == control::BalanceMode::timing_step_learning)
     o.learner_table = (std::filesystem::path(o.out_dir) / balance.learner_table).string();
@@ -56,11 +59,11 @@ void run(RunArgs& a) {
     auto simulation = std::make_unique<sim::Simulation>(description, sim_config);
     simulation->reset(sim_config.seed);
     sim::SimulatedHardware hw(*simulation,
-                              {sim::Pacing::real_time, 1.0 / model.config().servo_rate_hz});
+                              {sim::Pacing::real_time, 1.0 / rate_hz});
     hw.configure();
     hw.activate();
     std::printf("capstep run: %s controller on the embedded ODE simulation, %.0f Hz, %.0f s%s\n",
-                control::to_string(balance.mode), model.config().servo_rate_hz, o.duration_s,
+                control::to_string(balance.mode), rate_hz, o.duration_s,
                 o.pushes ? ", random pushes" : "");
     const auto summary = tools::run_robot_process(hw, cycle, simulation.get(), o);
     tools::print_summary(summary, "sim");
@@ -74,8 +77,8 @@ void run(RunArgs& a) {
     tools::HilRig rig(model, sim_config, a.hil);
     std::printf("capstep run: %s controller through the real drivers on emulated devices (servos "
                 "on %s, IMU on a CAN socket stand-in), %.0f Hz, %.0f s\n",
-                control::to_string(balance.mode), rig.servo_port().c_str(),
-                model.config().servo_rate_hz, o.duration_s);
+                control::to_string(balance.mode), rig.servo_port().c_str(), rate_hz,
+                o.duration_s);
     const auto summary = tools::run_robot_process(rig.hardware(), cycle, nullptr, o);
     tools::print_summary(summary, "hil");
     rig.print_counters();
@@ -101,6 +104,8 @@ const tools::CommandRegistration kRun{[](CLI::App& app) {
   cmd->add_option("--controller", a->controller,
                   "open_loop, timing, timing_step or timing_step_learning (default: the config's)");
   cmd->add_flag("--no-pushes", a->no_pushes, "No demo pushes (simulation)");
+  cmd->add_option("--rate", a->rate_hz, "Loop rate in Hz (default: the servo rate of the config)")
+      ->check(CLI::Range(10.0, 4000.0));
   cmd->add_option("--baud", a->hil.baud, "hil: servo bus baud rate")->capture_default_str();
   cmd->add_flag("--wire-time", a->hil.model_wire_time,
                 "hil: the emulator models wire time at the baud rate");

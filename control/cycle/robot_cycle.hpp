@@ -87,6 +87,8 @@ class RobotCycle {
   const KinematicsData& kinematics() const noexcept { return kin_; }
   const CycleRecord& record() const noexcept { return record_; }
   double period_s() const noexcept { return period_s_; }
+  /// Overrides the nominal cycle time (default: 1 / the model's servo rate), e.g. for a slower bus.
+  void set_period(double period_s) noexcept { period_s_ = period_s; }
 
  private:
   const RobotModel& model_;

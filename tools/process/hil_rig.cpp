@@ -8,6 +8,7 @@
 
 #include "drivers/can/imu_can.hpp"
 #include "drivers/dxl/bus_master.hpp"
+#include "drivers/dxl/control_table.hpp"
 #include "drivers/robot_hardware.hpp"
 #include "drivers/serial_port.hpp"
 #include "rt/clock.hpp"
@@ -26,9 +27,20 @@ struct HilRig::Impl {
   std::unique_ptr<can::ImuCan> imu;
   std::unique_ptr<drivers::RobotHardware> hw;
 
+  static std::vector<sim::EmulatedServoConfig> at_baud(std::vector<sim::EmulatedServoConfig> s,
+                                                       std::uint32_t baud) {
+    const int code = dxl::baud_code(baud);
+    if (code < 0)
+      throw std::invalid_argument("--baud " + std::to_string(baud) +
+                                  ": not a Dynamixel rate (9600, 57600, 115200, 1000000, 2000000, "
+                                  "3000000, 4000000, 4500000)");
+    for (auto& e : s) e.baud_code = static_cast<std::uint8_t>(code);
+    return s;
+  }
+
   Impl(const control::RobotModel& model, const sim::SimConfig& sim_config, const HilOptions& o)
       : world(model, sim_config),
-        bus_emulator(world.emulated_servos(), world,
+        bus_emulator(at_baud(world.emulated_servos(), o.baud), world,
                      sim::DxlBusEmulatorOptions{o.model_wire_time, o.baud, {}, 0}) {
     world.start();
     bus_emulator.start();
