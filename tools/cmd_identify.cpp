@@ -27,14 +27,11 @@
 #include "sim/sim_config.hpp"
 #include "sim/simulation.hpp"
 #include "tools/command_registry.hpp"
+#include "tools/data_files.hpp"
 
 namespace {
 
-std::string data_file(const std::string& relative) {
-  const std::filesystem::path src = std::filesystem::path(CAPSTEP_DATA_DIR) / relative;
-  if (std::filesystem::exists(src)) return src.string();
-  return (std::filesystem::path(CAPSTEP_INSTALL_DATA_DIR) / relative).string();
-}
+using capstep::tools::data_file;
 
 struct IdentifyArgs {
   double duration_s = 20.0;

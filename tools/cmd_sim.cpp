@@ -6,6 +6,7 @@
 #include "sim/simulation.hpp"
 #include "sim/stand_run.hpp"
 #include "tools/command_registry.hpp"
+#include "tools/data_files.hpp"
 
 #include <cstdio>
 #include <filesystem>
@@ -16,11 +17,7 @@
 namespace {
 
 /// A shipped data file: the source tree when run from a build, else the installed copy.
-std::string data_file(const std::string& relative) {
-  const std::filesystem::path src = std::filesystem::path(CAPSTEP_DATA_DIR) / relative;
-  if (std::filesystem::exists(src)) return src.string();
-  return (std::filesystem::path(CAPSTEP_INSTALL_DATA_DIR) / relative).string();
-}
+using capstep::tools::data_file;
 
 struct StandArgs {
   double duration_s = 10.0;
