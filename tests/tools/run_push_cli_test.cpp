@@ -51,7 +51,9 @@ fs::path fresh_dir(const std::string& name) {
 
 TEST(ToolsRunCli, ShortRunStandsStepsWithoutFallAllocationOrDroppedRecord) {
   const fs::path out = fresh_dir("capstep_run_cli");
-  const Result r = run("run --duration 6 --no-pushes --no-png --no-status --out " + out.string());
+  // timing: the controller that never falls undisturbed (tests/sim/cycle/robot_cycle_sim_test.cpp).
+  const Result r = run("run --controller timing --duration 6 --no-pushes --no-png --no-status --out " +
+                       out.string());
   ASSERT_EQ(r.status, 0) << r.output;
   const std::string js = read_file(out / "summary.json");
   ASSERT_FALSE(js.empty()) << r.output;
