@@ -53,7 +53,7 @@ struct LoopContext {
   rt::SpscRing<PushRequest> push_requests{64};
   rt::SpscRing<control::CycleRecord> log;
   rt::Mailbox<StateSnapshot> state;
-  rt::LatencyHistogram compute{2000, 256};
+  rt::LatencyHistogram compute{10000, 256};  // 1 us bins up to 10 ms
   SensorFrame frame;
   ActuatorCommand command;
   std::int32_t pushes = 0, falls = 0;

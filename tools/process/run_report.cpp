@@ -70,9 +70,10 @@ void write_run_report(const fs::path& out, const RobotProcessSummary& s, const R
     com.ylabel = "y (m), ydot (m/s)";
     com.width = 1400;
     com.series = {{(out / "com_lateral.csv").string(), 1, 2, "y", "lines"},
-                  {(out / "com_lateral.csv").string(), 1, 3, "ydot", "lines"},
-                  {(out / "events.csv").string(), 1, 4, "push impulse / 50 (N s)",
-                   "impulses lw 3"}};
+                  {(out / "com_lateral.csv").string(), 1, 3, "ydot", "lines"}};
+    if (!series.push_t_s.empty())
+      com.series.push_back(
+          {(out / "events.csv").string(), 1, 4, "push impulse / 50 (N s)", "impulses lw 3"});
     render_png(com, (out / "com_lateral.png").string());
     PlotSpec lat;
     lat.title = "Loop wake-up latency (1 us bins)";
