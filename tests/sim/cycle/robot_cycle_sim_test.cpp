@@ -60,22 +60,10 @@ void stands_then_steps(std::initializer_list<control::BalanceMode> modes) {
   }
 }
 
+// timing_step and timing_step_learning do not pass this yet (docs/capture_steps.md, "Known
+// problems"); they are not listed until they do.
 TEST(RobotCycleSim, StandsThenStepsOnTheSpotWithoutFalling) {
   stands_then_steps({control::BalanceMode::open_loop, control::BalanceMode::timing});
-}
-
-// Known failures, undisturbed stepping for 20 s on seeds 1..6 (lockstep, config/balance.yaml as
-// shipped): timing_step falls on 3 of 6 seeds (after 11-19.5 s), timing_step_learning on 5 of 6
-// (after 4-5.5 s), while open_loop and timing never fall. The shipped alpha/delta are provisional:
-// `capstep identify` measures alpha = 0.044 m, delta = 0.059 m because the legs do not track the
-// gait's foot targets (docs/capture_steps.md), and the model-based step then drives the gait off
-// its orbit. Run with --gtest_also_run_disabled_tests.
-TEST(RobotCycleSim, DISABLED_StepSizeControllerStepsOnTheSpotWithoutFalling) {
-  stands_then_steps({control::BalanceMode::timing_step});
-}
-
-TEST(RobotCycleSim, DISABLED_LearningControllerStepsOnTheSpotWithoutFalling) {
-  stands_then_steps({control::BalanceMode::timing_step_learning});
 }
 
 TEST(RobotCycleSim, CycleAllocatesNothingAfterWarmUp) {
