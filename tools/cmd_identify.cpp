@@ -4,10 +4,9 @@
 // (control/balance/alpha_delta_identifier.hpp). Prints them and writes them into the balance
 // config (comments and all other lines kept).
 //
-// The CoM is measured the way the controller measures it: joint angles and velocities from the
-// simulated sensors through the model's kinematics, rotated about the support foot to the trunk
-// attitude. The attitude is taken from the simulator's ground truth until the IMU estimator
-// joins this loop.
+// The CoM is measured the way the controller measures it: the robot's own cycle
+// (control/cycle/robot_cycle.hpp) runs on the simulated sensors, with the IMU attitude estimate and
+// the kinematics rotated about the support foot.
 #include <array>
 #include <cmath>
 #include <cstdio>
@@ -17,12 +16,8 @@
 
 #include "control/balance/alpha_delta_identifier.hpp"
 #include "control/balance/balance_config.hpp"
-#include "control/balance/balance_stage.hpp"
-#include "control/gait/model_leg_ik.hpp"
-#include "control/kinematics/forward_kinematics.hpp"
-#include "control/kinematics/support_frame.hpp"
+#include "control/cycle/robot_cycle.hpp"
 #include "control/model/robot_model.hpp"
-#include "control/model/robot_state.hpp"
 #include "sim/model_adapter.hpp"
 #include "sim/sim_config.hpp"
 #include "sim/simulation.hpp"
@@ -60,24 +55,14 @@ void run_identify(const IdentifyArgs& a) {
 
   BalanceConfig bc = load_balance_config(a.balance_config);
   bc.mode = BalanceMode::open_loop;
-  const ModelLegIk ik(model);
-  BalanceStage stage(bc, ik, ik.leg_joints());
+  // The robot's own cycle: the CoM is measured exactly as the controller measures it (IMU
+  // attitude, kinematics rotated about the support foot).
+  RobotCycle cycle(model, bc);
+  const ModelLegIk& ik = cycle.leg_ik();
   AlphaDeltaIdentifier id(a.skip_steps);
-
-  const std::size_t dof = model.dof();
   const double dt = 1.0 / model.config().servo_rate_hz;
-  const KinematicsParams& kp = model.config().kinematics;
-  RobotState state(model);
-  KinematicsData kin(model);
-  SupportFrameData support;
   SensorFrame frame;
   ActuatorCommand cmd;
-  cmd.joint_count = static_cast<std::uint32_t>(dof);
-  cmd.torque_enable = true;
-  for (std::size_t j = 0; j < dof; ++j) {
-    cmd.q_goal_rad[j] = model.standing_pose()[j];
-    cmd.stiffness[j] = 1.0;
-  }
 
   std::FILE* trace = nullptr;
   if (!a.trace.empty()) {
@@ -85,55 +70,47 @@ void run_identify(const IdentifyArgs& a) {
     if (!trace) throw std::runtime_error(a.trace + ": cannot create the trace file");
     std::fprintf(trace,
                  "t,support_sign,phase,y,ydot,T,step_size,case,com_world_y,tilt,fall,swing_sole_y,"
-                 "swing_sole_z\n");
+                 "swing_sole_z,swing_err_y,swing_err_z,support_err_y,support_err_z\n");
   }
-  sim.set_command(cmd);
-  sim.advance(a.settle_s);
-  stage.reset(sim.time_s(), +1);
+  // Stand (the estimator converges), then step open-loop.
+  const double t_walk = sim.time_s() + a.settle_s;
+  while (sim.time_s() < t_walk) {
+    sim.read_sensors(frame);
+    cycle.update(frame, cmd);
+    sim.set_command(cmd);
+    sim.advance(dt);
+  }
+  cycle.set_walking(true);
   const double t_end = sim.time_s() + a.duration_s;
   while (sim.time_s() < t_end) {
     sim.read_sensors(frame);
-    for (std::size_t j = 0; j < dof; ++j) {
-      state.q[static_cast<Eigen::Index>(j)] = frame.q_rad[j];
-      state.dq[static_cast<Eigen::Index>(j)] = frame.dq_rad_s[j];
-    }
-    const sim::GroundTruth gt = sim.ground_truth();
-    const Eigen::Matrix3d R_world_trunk = gt.X_world_trunk.rotation();
-    const Eigen::Vector3d omega_trunk = R_world_trunk.transpose() * gt.trunk_omega_in_world;
-    forward_kinematics(model, kin, state.q, state.dq);
-    center_of_mass_velocity(model, kin);
-    const Foot foot = stage.support_sign() > 0 ? Foot::right : Foot::left;
-    support.switched = support.initialised && support.support != foot;
-    support.support = foot;
-    support.initialised = true;
-    com_in_support_frame(model, kin, R_world_trunk, omega_trunk, dt, kp.com_vel_filter_tau_s,
-                         support);
-    const double y = support.com_in_support.y(), ydot = support.com_vel_in_support.y();
-    const int l = stage.support_sign();
-    id.observe(l * y, l * ydot, sim.time_s());
-    const std::array<FootTarget, 2> target{stage.gait().foot(GaitLeg::left),
-                                           stage.gait().foot(GaitLeg::right)};
-    const BalanceOutput& out = stage.update(
-        {sim.time_s(), y, ydot, support.swing_sole_in_support.z()}, cmd.q_goal_rad.data(), dof);
-    if (out.exchanged) id.support_exchanged();
+    const SteppingGait& gait = cycle.balance().gait();
+    const std::array<FootTarget, 2> target{gait.foot(GaitLeg::left), gait.foot(GaitLeg::right)};
+    const CycleRecord& r = cycle.update(frame, cmd);
+    const int l = r.support_sign;
+    id.observe(l * double{r.y_m}, l * double{r.ydot_m_s}, r.t_s);
+    if (r.flags & kCycleExchanged) id.support_exchanged();
     if (trace) {
       // Sole tracking error (measured minus the gait's target of the previous cycle, trunk frame):
       // [0] swing, [1] support.
+      const Foot foot = l > 0 ? Foot::right : Foot::left;
+      const KinematicsData& kin = cycle.kinematics();
       Eigen::Vector3d err[2];
       for (int k = 0; k < 2; ++k) {
-        const bool swing = k == 0;
-        const Foot f = swing ? other(foot) : foot;
+        const Foot f = k == 0 ? other(foot) : foot;
         const GaitLeg g = f == Foot::left ? GaitLeg::left : GaitLeg::right;
         const auto& p = target[static_cast<std::size_t>(g)].p_hip_sole;
         const Eigen::Vector3d want = ik.leg(g).hip_in_trunk + Eigen::Vector3d(p[0], p[1], p[2]);
         err[k] = kin.X_trunk_link[static_cast<std::size_t>(model.sole_link(f))].p - want;
       }
+      const sim::GroundTruth gt = sim.ground_truth();
+      const Eigen::Vector3d& swing = cycle.support().swing_sole_in_support;
       std::fprintf(
           trace, "%.4f,%d,%.4f,%.5f,%.5f,%.4f,%.4f,%s,%.5f,%.4f,%d,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f\n",
-          sim.time_s(), l, out.phase, y, ydot, out.command.T, out.command.step_size,
-          to_string(out.command.status), gt.com_in_world.y(), gt.trunk_tilt_rad,
-          static_cast<int>(sim.fall()), support.swing_sole_in_support.y(),
-          support.swing_sole_in_support.z(), err[0].y(), err[0].z(), err[1].y(), err[1].z());
+          r.t_s, l, double{r.phase}, double{r.y_m}, double{r.ydot_m_s}, double{r.T_s},
+          double{r.step_size_m}, to_string(static_cast<CaptureStepCase>(r.controller_case)),
+          gt.com_in_world.y(), gt.trunk_tilt_rad, static_cast<int>(sim.fall()), swing.y(),
+          swing.z(), err[0].y(), err[0].z(), err[1].y(), err[1].z());
     }
     sim.set_command(cmd);
     sim.advance(dt);

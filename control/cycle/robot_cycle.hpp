@@ -80,6 +80,7 @@ class RobotCycle {
   void set_attitude(const Eigen::Matrix3d& R_world_trunk) noexcept;
 
   const RobotModel& model() const noexcept { return model_; }
+  const ModelLegIk& leg_ik() const noexcept { return ik_; }
   BalanceStage& balance() noexcept { return stage_; }
   const BalanceStage& balance() const noexcept { return stage_; }
   const AttitudeEstimatorData& attitude() const noexcept { return attitude_; }
