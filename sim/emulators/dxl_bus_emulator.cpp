@@ -5,8 +5,12 @@
 #include <sched.h>
 #include <unistd.h>
 
+#include <sys/socket.h>
+
 #include <algorithm>
 #include <array>
+#include <cerrno>
+#include <cstring>
 #include <stdexcept>
 
 #include "drivers/dxl/control_table.hpp"
@@ -20,19 +24,38 @@ namespace capstep::sim {
 namespace {
 using dxl::Instruction;
 constexpr auto u8 = [](Instruction i) { return static_cast<std::uint8_t>(i); };
+
+/// Wire time of `bytes` at `baud`, 10 bits per byte (8N1), in ns.
+std::int64_t wire_ns(std::size_t bytes, std::uint32_t baud) {
+  return static_cast<std::int64_t>(bytes) * 10 * rt::kNsPerSec / baud;
+}
 }  // namespace
 
 DxlBusEmulator::DxlBusEmulator(std::vector<EmulatedServoConfig> servos, ServoBackend& backend,
                                const DxlBusEmulatorOptions& options)
     : options_(options), rng_(options.faults.seed) {
-  std::sort(servos.begin(), servos.end(),
-            [](const auto& a, const auto& b) { return a.id < b.id; });
-  for (std::size_t i = 0; i < servos.size(); ++i) servos_.emplace_back(servos[i], backend, i);
+  // Served in ID order, but servo i of the caller's list stays the backend's servo i (a robot
+  // lists its servos in joint order, and a joint's second servo has a higher ID).
+  std::vector<std::size_t> order(servos.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return servos[a].id < servos[b].id; });
+  for (const std::size_t i : order) servos_.emplace_back(servos[i], backend, i);
   removed_.assign(servos_.size(), false);
-  const PtyPair pty = open_raw_pty();
-  master_ = pty.master;
-  slave_hold_ = pty.slave;
-  slave_path_ = pty.slave_path;
+  if (options_.transport == DxlTransport::socket) {
+    int fds[2];
+    if (socketpair(AF_UNIX, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0, fds) != 0)
+      throw std::runtime_error(std::string("socketpair(AF_UNIX, SOCK_STREAM): ") +
+                               std::strerror(errno));
+    master_ = fds[0];
+    slave_hold_ = fds[1];
+    slave_path_ = "socketpair";
+  } else {
+    const PtyPair pty = open_raw_pty();
+    master_ = pty.master;
+    slave_hold_ = pty.slave;
+    slave_path_ = pty.slave_path;
+  }
   out_.resize(dxl::kMaxPacketSize * 2);
 }
 
@@ -40,6 +63,13 @@ DxlBusEmulator::~DxlBusEmulator() {
   stop();
   if (master_ >= 0) ::close(master_);
   if (slave_hold_ >= 0) ::close(slave_hold_);
+}
+
+int DxlBusEmulator::take_client_fd() noexcept {
+  if (options_.transport != DxlTransport::socket) return -1;
+  const int fd = slave_hold_;
+  slave_hold_ = -1;
+  return fd;
 }
 
 void DxlBusEmulator::start() {
@@ -96,22 +126,33 @@ DxlEmulatorCounters DxlBusEmulator::counters() {
 
 void DxlBusEmulator::run() {
   std::array<std::uint8_t, 4096> in{};
+  const bool socket = options_.transport == DxlTransport::socket;
+  const std::int64_t spin_ns = socket ? options_.listen_spin_ns : 0;
+  std::int64_t spin_until = 0;
   while (running_.load(std::memory_order_relaxed)) {
-    pollfd p{master_, POLLIN, 0};
-    if (poll(&p, 1, 10) <= 0 || !(p.revents & POLLIN)) continue;
     const ssize_t r = ::read(master_, in.data(), in.size());
-    if (r <= 0) continue;
+    if (r <= 0) {
+      if (spin_ns > 0 && rt::monotonic_now_ns() < spin_until) continue;
+      pollfd p{master_, POLLIN, 0};
+      poll(&p, 1, 10);
+      continue;
+    }
     const std::int64_t now = rt::monotonic_now_ns();
-    std::lock_guard lock(mutex_);
-    parser_.feed(in.data(), static_cast<std::size_t>(r));
-    dxl::Packet pkt;
-    while (parser_.next(pkt)) handle(pkt, now);
+    {
+      std::lock_guard lock(mutex_);
+      // One termios query per batch: the client's baud decides which servos hear it.
+      client_baud_ = socket ? 0 : pty_client_baud(master_);
+      parser_.feed(in.data(), static_cast<std::size_t>(r));
+      dxl::Packet pkt;
+      while (parser_.next(pkt)) handle(pkt, now);
+    }
+    if (spin_ns > 0) spin_until = rt::monotonic_now_ns() + spin_ns;
   }
 }
 
 EmulatedServo* DxlBusEmulator::find(std::uint8_t id) {
   // Only servos whose baud rate matches the client's answer, as on a real bus.
-  const std::uint32_t client_baud = pty_client_baud(master_);
+  const std::uint32_t client_baud = client_baud_;
   for (std::size_t i = 0; i < servos_.size(); ++i) {
     if (servos_[i].id() != id) continue;
     std::uint8_t code = 0;
@@ -170,8 +211,7 @@ void DxlBusEmulator::send_raw(const std::uint8_t* data, std::size_t n,
   }
   std::int64_t send_at = 0;
   if (options_.model_wire_time && options_.baud > 0) {
-    const std::int64_t byte_ns = 10 * rt::kNsPerSec / options_.baud;
-    send_at = wire_free_ns_ + return_delay_2us * 2000 + static_cast<std::int64_t>(n) * byte_ns;
+    send_at = wire_free_ns_ + return_delay_2us * 2000 + wire_ns(n, options_.baud);
     wire_free_ns_ = send_at;
   } else if (return_delay_2us > 0) {
     send_at = rt::monotonic_now_ns() + return_delay_2us * 2000;
@@ -199,11 +239,8 @@ void DxlBusEmulator::send_status(EmulatedServo& s, std::uint8_t error_number,
 
 void DxlBusEmulator::handle(const dxl::Packet& pkt, std::int64_t received_ns) {
   ++counters_.instructions;
-  if (options_.model_wire_time && options_.baud > 0) {
-    const std::int64_t byte_ns = 10 * rt::kNsPerSec / options_.baud;
-    wire_free_ns_ = std::max(wire_free_ns_, received_ns) +
-                    static_cast<std::int64_t>(pkt.raw_size) * byte_ns;
-  }
+  if (options_.model_wire_time && options_.baud > 0)
+    wire_free_ns_ = std::max(wire_free_ns_, received_ns) + wire_ns(pkt.raw_size, options_.baud);
   const std::uint8_t inst = pkt.instruction;
   const std::uint8_t* p = pkt.data;
   const std::size_t n = pkt.data_size;

@@ -43,6 +43,11 @@ struct DxlEmulatorCounters {
   std::uint64_t to_removed_servo = 0;  ///< replies a removed servo would have sent
 };
 
+/// What the client talks to: a pty (any serial client, the kernel's tty path) or one end of a
+/// socketpair(AF_UNIX, SOCK_STREAM) that the client adopts (drivers::SerialPort::adopt): the
+/// same bytes without the tty layer's flip-buffer worker between the two ends.
+enum class DxlTransport : std::uint8_t { pty, socket };
+
 struct DxlBusEmulatorOptions {
   /// Model wire time: each status is written when its last byte would have arrived at `baud`
   /// (10 bits per byte) after the instruction's own wire time and the return delay.
@@ -52,18 +57,28 @@ struct DxlBusEmulatorOptions {
   /// SCHED_FIFO priority for the serving thread (0 = normal); for wire-time measurements on a
   /// busy machine. Ignored when not permitted.
   int rt_priority = 0;
+  DxlTransport transport = DxlTransport::pty;
+  /// After its last reply the emulator busy-polls for the next instruction this long before it
+  /// sleeps in poll(), as a servo's UART is always listening (0 = always poll()). Socket
+  /// transport only: on a pty the spin would hold off the kernel worker that delivers the bytes.
+  std::int64_t listen_spin_ns = 0;
 };
 
 class DxlBusEmulator {
  public:
+  /// Servo i of `servos` is the backend's servo i, whatever the order of the IDs.
   DxlBusEmulator(std::vector<EmulatedServoConfig> servos, ServoBackend& backend,
                  const DxlBusEmulatorOptions& options = {});
   ~DxlBusEmulator();
   DxlBusEmulator(const DxlBusEmulator&) = delete;
   DxlBusEmulator& operator=(const DxlBusEmulator&) = delete;
 
-  /// The pty slave path clients open (valid from construction).
+  /// The pty slave path clients open (valid from construction); "socketpair" for the socket
+  /// transport.
   const std::string& slave_path() const noexcept { return slave_path_; }
+  /// Socket transport: the client's end (ownership passes to the caller; -1 after the first
+  /// call and for the pty transport).
+  int take_client_fd() noexcept;
   /// Starts / stops the serving thread (the destructor stops it).
   void start();
   void stop();
@@ -94,7 +109,8 @@ class DxlBusEmulator {
   std::mt19937_64 rng_;
   dxl::PacketParser parser_{dxl::PacketParser::Mode::instruction};
   int master_ = -1;
-  int slave_hold_ = -1;
+  int slave_hold_ = -1;  ///< pty: our own slave fd; socket: the client's end until taken
+  std::uint32_t client_baud_ = 0;  ///< the client's baud for this batch (0: not known)
   std::string slave_path_;
   std::atomic<bool> running_{false};
   std::thread thread_;

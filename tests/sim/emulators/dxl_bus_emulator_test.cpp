@@ -242,3 +242,40 @@ TEST(DxlBusEmulator, ServoRulesTorqueLockAndStatusReturnLevel) {
   ASSERT_TRUE(transact(port, tx, dxl::encode_ping(tx, 1), st, parser));
   EXPECT_EQ(dxl::get_u16(st.data), 1030);
 }
+
+TEST(DxlBusEmulator, BackendIndexFollowsTheListNotTheIdOrder) {
+  // A robot lists its servos in joint order: a joint's second servo (ID 21) comes before ID 2.
+  sim::SimpleServoBackend backend(3);
+  const std::uint8_t ids[3] = {1, 21, 2};
+  std::vector<sim::EmulatedServoConfig> ecfg;
+  std::vector<dxl::ServoConfig> cfg;
+  for (int i = 0; i < 3; ++i) {
+    backend.set_position(static_cast<std::size_t>(i), 0.3 * (i + 1));
+    sim::EmulatedServoConfig e;
+    e.id = ids[i];
+    e.model_number = 311;
+    ecfg.push_back(e);
+    dxl::ServoConfig c;
+    c.id = ids[i];
+    c.joint_index = static_cast<std::uint32_t>(i);
+    cfg.push_back(c);
+  }
+  sim::DxlBusEmulator emu(ecfg, backend);
+  emu.start();
+  drivers::SerialPort port(emu.slave_path(), port_options());
+  dxl::BusMaster bus(port, cfg, relaxed());
+  bus.configure();
+  ASSERT_TRUE(bus.read(monotonic_now_ns() + 50 * kNsPerMs));
+  SensorFrame frame;
+  bus.fill(frame);
+  ActuatorCommand cmd;
+  cmd.joint_count = 3;
+  cmd.torque_enable = true;
+  for (std::size_t j = 0; j < 3; ++j) {
+    EXPECT_NEAR(frame.q_rad[j], 0.3 * static_cast<double>(j + 1), 2e-3) << "servo ID " << +ids[j];
+    cmd.q_goal_rad[j] = -0.2 * static_cast<double>(j + 1);
+  }
+  ASSERT_TRUE(bus.write(cmd, monotonic_now_ns() + 50 * kNsPerMs));
+  bus.read(monotonic_now_ns() + 50 * kNsPerMs);  // the bus has settled
+  for (std::size_t j = 0; j < 3; ++j) EXPECT_NEAR(backend.goal(j), cmd.q_goal_rad[j], 2e-3) << j;
+}
