@@ -88,6 +88,9 @@ class HardwareInterface {
   virtual bool read(SensorFrame& frame, std::int64_t deadline_ns) noexcept = 0;
   /// Sends `command`; returns false when it could not be sent before `deadline_ns`.
   virtual bool write(const ActuatorCommand& command, std::int64_t deadline_ns) noexcept = 0;
+  /// How long the last read() sat in a kernel wait past the deadline that bounded the wait: the
+  /// scheduler woke it late (a late host, not a late device). 0 when it never did. Loop function.
+  virtual std::int64_t read_wait_lateness_ns() const noexcept { return 0; }
 };
 
 }  // namespace capstep

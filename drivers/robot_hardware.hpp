@@ -20,6 +20,9 @@ class RobotHardware final : public HardwareInterface {
   void deactivate() noexcept override;
   bool read(SensorFrame& frame, std::int64_t deadline_ns) noexcept override;
   bool write(const ActuatorCommand& command, std::int64_t deadline_ns) noexcept override;
+  std::int64_t read_wait_lateness_ns() const noexcept override {
+    return bus_.read_wait_lateness_ns();
+  }
 
   dxl::BusMaster& bus() noexcept { return bus_; }
   can::ImuCan* imu() noexcept { return imu_; }

@@ -10,6 +10,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cstdio>
@@ -101,6 +102,19 @@ SerialPort::SerialPort(const std::string& path, const SerialOptions& options) : 
   flush_input();
 }
 
+SerialPort SerialPort::adopt(int fd, std::uint32_t baud, const std::string& name) {
+  if (fd < 0) throw std::invalid_argument("serial line " + name + ": no file descriptor");
+  if (baud == 0) throw std::invalid_argument("serial line " + name + ": baud rate 0");
+  SerialPort port;
+  const int flags = fcntl(fd, F_GETFL);
+  if (flags < 0 || fcntl(fd, F_SETFL, flags | O_NONBLOCK) != 0)
+    throw std::runtime_error("serial line " + name + ": " + std::strerror(errno));
+  port.fd_ = fd;
+  port.baud_ = baud;
+  port.path_ = name;
+  return port;
+}
+
 SerialPort::~SerialPort() { close(); }
 
 SerialPort::SerialPort(SerialPort&& other) noexcept
@@ -162,21 +176,39 @@ bool SerialPort::write_all(const std::uint8_t* data, std::size_t n,
     }
     if (w < 0 && errno == EINTR) continue;
     if (w < 0 && errno != EAGAIN) return false;
-    if (!wait_fd(fd_, POLLOUT, deadline_ns)) return false;
+    const bool ready = wait_fd(fd_, POLLOUT, deadline_ns);
+    note_wait_end(deadline_ns);
+    if (!ready) return false;
   }
   return true;
 }
 
 long SerialPort::read_some(std::uint8_t* buffer, std::size_t capacity,
                            std::int64_t deadline_ns) noexcept {
+  return read_some(buffer, capacity, deadline_ns, 0, 0);
+}
+
+long SerialPort::read_some(std::uint8_t* buffer, std::size_t capacity, std::int64_t deadline_ns,
+                           std::int64_t spin_from_ns, std::int64_t spin_until_ns) noexcept {
   for (;;) {
     const ssize_t r = ::read(fd_, buffer, capacity);
     if (r > 0) return static_cast<long>(r);
     if (r < 0 && errno == EINTR) continue;
     if (r < 0 && errno != EAGAIN) return -1;
     // r == 0 on a tty with VMIN=0 means "nothing yet" (a hung-up pty reads EIO instead).
-    if (!wait_fd(fd_, POLLIN, deadline_ns)) return 0;
+    const std::int64_t now = rt::monotonic_now_ns();
+    if (now >= deadline_ns) return 0;
+    if (now >= spin_from_ns && now < spin_until_ns) continue;  // busy wait: read again
+    const std::int64_t wake = now < spin_from_ns ? std::min(spin_from_ns, deadline_ns) : deadline_ns;
+    const bool ready = wait_fd(fd_, POLLIN, wake);
+    note_wait_end(wake);
+    if (!ready && wake == deadline_ns) return 0;
   }
+}
+
+void SerialPort::note_wait_end(std::int64_t bound_ns) noexcept {
+  const std::int64_t late = rt::monotonic_now_ns() - bound_ns;
+  if (late > wait_lateness_ns_) wait_lateness_ns_ = late;
 }
 
 void SerialPort::flush_input() noexcept {

@@ -33,6 +33,10 @@ class SerialPort {
   /// Opens and configures `path`. Throws std::runtime_error naming the device and the fix for a
   /// missing device, a permission problem (dialout group / udev rule) or a non-tty.
   SerialPort(const std::string& path, const SerialOptions& options);
+  /// Takes over `fd`, a byte stream that is not a tty (one end of an emulator's socketpair),
+  /// as a serial line at `baud`: no termios, the baud only sets wire_time_ns(). Made
+  /// non-blocking. Throws std::invalid_argument for a negative fd or a zero baud.
+  static SerialPort adopt(int fd, std::uint32_t baud, const std::string& name);
   ~SerialPort();
   SerialPort(SerialPort&& other) noexcept;
   SerialPort& operator=(SerialPort&& other) noexcept;
@@ -52,6 +56,11 @@ class SerialPort {
   /// Reads what is available, waiting until at least one byte arrives or `deadline_ns` passes.
   /// Returns the byte count, 0 on timeout, -1 on error.
   long read_some(std::uint8_t* buffer, std::size_t capacity, std::int64_t deadline_ns) noexcept;
+  /// As read_some, but from `spin_from_ns` on (until `spin_until_ns`, both absolute) the wait
+  /// is a busy loop of non-blocking reads instead of poll(): the bytes are taken the moment they
+  /// arrive, without a thread wake-up. Before and after that window the wait sleeps in poll().
+  long read_some(std::uint8_t* buffer, std::size_t capacity, std::int64_t deadline_ns,
+                 std::int64_t spin_from_ns, std::int64_t spin_until_ns) noexcept;
   /// Discards unread input with TCFLSH (tools, configure). Not for the loop: the kernel's flush
   /// takes the tty buffer lock that the (non-real-time) flip-buffer worker holds while it pushes
   /// data, so a loop thread can wait on a preempted kworker (priority inversion).
@@ -59,6 +68,13 @@ class SerialPort {
   /// Reads and drops whatever input is pending, without waiting (the loop's way to clear stale
   /// replies). Returns the number of bytes dropped. Loop function.
   std::size_t discard_pending(std::uint8_t* scratch, std::size_t capacity) noexcept;
+  /// The longest a wait of this port stayed asleep past the deadline bounding it, since the
+  /// last call (then reset): time the scheduler took to wake the thread, not the device's.
+  std::int64_t take_wait_lateness_ns() noexcept {
+    const std::int64_t v = wait_lateness_ns_;
+    wait_lateness_ns_ = 0;
+    return v;
+  }
   /// Time on the wire for `bytes` bytes at the current baud (10 bits per byte, 8N1), in ns.
   std::int64_t wire_time_ns(std::size_t bytes) const noexcept;
   void close() noexcept;
@@ -68,6 +84,8 @@ class SerialPort {
   std::uint32_t baud_ = 0;
   std::string path_;
   SerialInfo info_{};
+  std::int64_t wait_lateness_ns_ = 0;
+  void note_wait_end(std::int64_t bound_ns) noexcept;
 };
 
 /// FTDI latency timer of a tty (/sys/bus/usb-serial/devices/<tty>/latency_timer), -1 if absent.

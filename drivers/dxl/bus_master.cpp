@@ -62,6 +62,25 @@ std::int64_t BusMaster::transaction_timeout_ns(std::size_t tx_bytes, std::size_t
          static_cast<std::int64_t>(replies) * config_.return_delay_ns + config_.reply_margin_ns;
 }
 
+bool BusMaster::send(std::size_t tx_bytes, std::size_t rx_bytes, std::size_t replies,
+                     std::int64_t deadline_ns) noexcept {
+  if (tx_bytes == 0 || !port_.write_all(tx_.data(), tx_bytes, deadline_ns)) return false;
+  counters_.tx_bytes += tx_bytes;
+  const std::int64_t now = rt::monotonic_now_ns();
+  wire_idle_ns_ = std::max(wire_idle_ns_, now) + port_.wire_time_ns(tx_bytes);
+  replies_done_ns_ = wire_idle_ns_ + port_.wire_time_ns(rx_bytes) +
+                     static_cast<std::int64_t>(replies) * config_.return_delay_ns;
+  if (replies > 0) wire_idle_ns_ = replies_done_ns_;
+  return true;
+}
+
+long BusMaster::receive(std::int64_t until) noexcept {
+  if (config_.spin_window_ns <= 0) return port_.read_some(rx_.data(), rx_.size(), until);
+  return port_.read_some(rx_.data(), rx_.size(), until,
+                         replies_done_ns_ - config_.spin_window_ns,
+                         replies_done_ns_ + config_.spin_window_ns);
+}
+
 std::size_t BusMaster::cycle_tx_bytes() const noexcept {
   const std::size_t n = servos_.size();
   const std::size_t goals = 14 + n * 5;
@@ -80,7 +99,7 @@ void BusMaster::configure() {
     const std::size_t n = encode_ping(tx_, s.id);
     Packet reply;
     const std::int64_t deadline = rt::monotonic_now_ns() + config_.configure_timeout_ns;
-    if (!transact(n, s.id, deadline, config_.configure_timeout_ns, reply) ||
+    if (!transact(n, s.id, 3, deadline, config_.configure_timeout_ns, reply) ||
         reply.data_size < 2) {
       missing += (missing.empty() ? "" : ", ") + std::to_string(s.id);
       continue;
@@ -115,25 +134,26 @@ void BusMaster::configure() {
   read(rt::monotonic_now_ns() + config_.configure_timeout_ns);
 }
 
-bool BusMaster::transact(std::size_t tx_size, std::uint8_t id, std::int64_t deadline_ns,
-                         std::int64_t timeout_ns, Packet& reply) noexcept {
+bool BusMaster::transact(std::size_t tx_size, std::uint8_t id, std::size_t reply_data_bytes,
+                         std::int64_t deadline_ns, std::int64_t timeout_ns,
+                         Packet& reply) noexcept {
   parser_.reset();
   parser_.set_max_length(kMaxLength);
   clear_input();
   const std::int64_t t0 = rt::monotonic_now_ns();
-  if (tx_size == 0 || !port_.write_all(tx_.data(), tx_size, deadline_ns)) {
+  if (!send(tx_size, kStatusOverhead + reply_data_bytes, 1, deadline_ns)) {
     ++counters_.write_failures;
     return false;
   }
-  counters_.tx_bytes += tx_size;
   const std::int64_t until = std::min(deadline_ns, t0 + timeout_ns);
   for (;;) {
-    const long r = port_.read_some(rx_.data(), rx_.size(), until);
+    const long r = receive(until);
     if (r <= 0) return false;
     counters_.rx_bytes += static_cast<std::uint64_t>(r);
     parser_.feed(rx_.data(), static_cast<std::size_t>(r));
     while (parser_.next(reply))
       if (reply.id == id) return true;
+    if (rt::monotonic_now_ns() >= until) return false;  // bytes still flowing: not our reply
   }
 }
 
@@ -179,16 +199,15 @@ bool BusMaster::sync_read_present(std::int64_t deadline_ns) noexcept {
   const std::size_t tx = encode_sync_read(tx_, kPresentAddress, kPresentLength, ids_);
   const std::int64_t t0 = rt::monotonic_now_ns();
   std::fill(received_.begin(), received_.end(), std::uint8_t{0});
-  if (tx == 0 || !port_.write_all(tx_.data(), tx, deadline_ns)) {
+  if (!send(tx, sync_read_size_, n, deadline_ns)) {
     ++counters_.write_failures;
     for (auto& s : states_) ++s.counters.timeouts;
     return false;
   }
-  counters_.tx_bytes += tx;
   const std::int64_t until = std::min(deadline_ns, t0 + transaction_timeout_ns(tx, sync_read_size_, n));
   std::size_t pending = n;
   while (pending > 0) {
-    const long r = port_.read_some(rx_.data(), rx_.size(), until);
+    const long r = receive(until);
     if (r <= 0) break;
     counters_.rx_bytes += static_cast<std::uint64_t>(r);
     parser_.feed(rx_.data(), static_cast<std::size_t>(r));
@@ -207,6 +226,7 @@ bool BusMaster::sync_read_present(std::int64_t deadline_ns) noexcept {
       // Replies come in the listed order: after the last servo's, the missing ones are lost.
       if (k + 1 == n) pending = 0;
     }
+    if (pending > 0 && rt::monotonic_now_ns() >= until) break;  // never past the budget
   }
   if (pending > 0 && rt::monotonic_now_ns() >= deadline_ns) ++counters_.deadline_hits;
   for (std::size_t k = 0; k < n; ++k) {
@@ -230,15 +250,14 @@ bool BusMaster::fast_read_present(std::int64_t deadline_ns) noexcept {
   std::fill(received_.begin(), received_.end(), std::uint8_t{0});
   bool crc_failed = false;
   std::size_t got = 0;
-  if (tx == 0 || !port_.write_all(tx_.data(), tx, deadline_ns)) {
+  if (!send(tx, fast_read_size_, n, deadline_ns)) {
     ++counters_.write_failures;
   } else {
-    counters_.tx_bytes += tx;
     const std::int64_t until =
         std::min(deadline_ns, t0 + transaction_timeout_ns(tx, fast_read_size_, n));
     bool done = false;
     while (!done) {
-      const long r = port_.read_some(rx_.data(), rx_.size(), until);
+      const long r = receive(until);
       if (r <= 0) break;
       counters_.rx_bytes += static_cast<std::uint64_t>(r);
       parser_.feed(rx_.data(), static_cast<std::size_t>(r));
@@ -256,6 +275,7 @@ bool BusMaster::fast_read_present(std::int64_t deadline_ns) noexcept {
         }
         if (got < n) crc_failed = true;
       }
+      if (!done && rt::monotonic_now_ns() >= until) break;  // never past the budget
     }
     crc_failed = crc_failed || parser_.had_crc_error(kBroadcastId);
   }
@@ -316,7 +336,7 @@ void BusMaster::read_slow(std::int64_t deadline_ns) noexcept {
   parser_.clear_crc_error_ids();
   parser_.set_max_length(4 + length + 2);
   auto& s = states_[pick];
-  if (!transact(tx, id, deadline_ns, needed, reply)) {
+  if (!transact(tx, id, length, deadline_ns, needed, reply)) {
     if (parser_.had_crc_error(id))
       ++s.counters.crc_errors;
     else
@@ -340,9 +360,11 @@ bool BusMaster::read(std::int64_t deadline_ns) noexcept {
     s.fresh = false;
     if (s.age_cycles < UINT32_MAX) ++s.age_cycles;
   }
+  port_.take_wait_lateness_ns();
   const bool any = fast_read_ ? fast_read_present(deadline_ns) : sync_read_present(deadline_ns);
   const std::uint32_t period = config_.slow_period_cycles > 0 ? config_.slow_period_cycles : 1;
   if (counters_.cycles % period == 0) read_slow(deadline_ns);
+  read_wait_lateness_ns_ = port_.take_wait_lateness_ns();
   return any;
 }
 
@@ -405,14 +427,13 @@ bool BusMaster::write(const ActuatorCommand& command, std::int64_t deadline_ns) 
     }
   }
   if (want_torque == 1 && torque_state_ != 1) torque_packet();  // goals first, then torque on
-  if (!port_.write_all(tx_.data(), off, deadline_ns)) {
+  if (!send(off, 0, 0, deadline_ns)) {
     ++counters_.write_failures;
     torque_state_ = -1;  // unknown: resend next cycle
     std::fill(sent_p_gain_.begin(), sent_p_gain_.end(), std::uint16_t{0xFFFF});
     std::fill(sent_goal_current_.begin(), sent_goal_current_.end(), std::int16_t{INT16_MIN});
     return false;
   }
-  counters_.tx_bytes += off;
   torque_state_ = want_torque;
   return true;
 }

@@ -45,6 +45,12 @@ struct BusMasterConfig {
   /// Extra time allowed per transaction beyond the wire time (USB latency, servo turnaround).
   std::int64_t reply_margin_ns = 2'000'000;
   std::int64_t return_delay_ns = 0;  ///< the servos' Return Delay Time (addr 9 x 2 us)
+  /// Busy-wait for a reply from this long before the wire should have carried its last byte
+  /// until this long after (0 = always sleep in poll()). Saves the thread wake-up per
+  /// transaction at the cost of that much CPU; only for a line whose bytes arrive without a
+  /// kernel worker (an emulator's socket): on a tty the spin would hold off the flip-buffer
+  /// worker that delivers them.
+  std::int64_t spin_window_ns = 0;
   /// Consecutive failed Fast Sync Reads before falling back to plain Sync Read for good.
   std::uint32_t fast_read_fallback_after = 10;
   /// configure(): fail when a servo does not answer a ping (false: start with it missing).
@@ -112,6 +118,8 @@ class BusMaster {
   const BusCounters& counters() const noexcept { return counters_; }
   const ParserCounters& parser_counters() const noexcept { return parser_.counters(); }
   bool using_fast_read() const noexcept { return fast_read_; }
+  /// How long the last read()'s waits slept past their deadlines (SerialPort::take_wait_lateness_ns).
+  std::int64_t read_wait_lateness_ns() const noexcept { return read_wait_lateness_ns_; }
   /// Bytes of one cycle's transactions (for the wire-time limit of the bus rate).
   std::size_t cycle_tx_bytes() const noexcept;
   std::size_t cycle_rx_bytes() const noexcept;
@@ -124,14 +132,20 @@ class BusMaster {
   bool fast_read_present(std::int64_t deadline_ns) noexcept;
   void read_slow(std::int64_t deadline_ns) noexcept;
   /// One single-servo transaction; the reply lands in `reply`. Loop function.
-  bool transact(std::size_t tx_size, std::uint8_t id, std::int64_t deadline_ns,
-                std::int64_t timeout_ns, Packet& reply) noexcept;
+  bool transact(std::size_t tx_size, std::uint8_t id, std::size_t reply_data_bytes,
+                std::int64_t deadline_ns, std::int64_t timeout_ns, Packet& reply) noexcept;
   /// Drops stale input before a transaction, counting it (no TCFLSH in the loop).
   void clear_input() noexcept;
   void apply_present(std::size_t servo, std::uint8_t error, const std::uint8_t* data) noexcept;
   void note_status_error(std::size_t servo, std::uint8_t error) noexcept;
   std::int64_t transaction_timeout_ns(std::size_t tx_bytes, std::size_t rx_bytes,
                                       std::size_t replies) const noexcept;
+  /// Writes a transaction and notes when the wire should be idle again (instruction bytes
+  /// queued behind earlier ones, then `rx_bytes` of replies and their return delays).
+  bool send(std::size_t tx_bytes, std::size_t rx_bytes, std::size_t replies,
+            std::int64_t deadline_ns) noexcept;
+  /// read_some bounded by `until`, busy-waiting around the expected end of the replies.
+  long receive(std::int64_t until) noexcept;
 
   drivers::SerialPort& port_;
   std::vector<ServoConfig> servos_;
@@ -155,6 +169,9 @@ class BusMaster {
   std::vector<std::int16_t> sent_goal_current_;
   std::uint32_t joint_count_ = 0;
   std::uint64_t last_slow_cycle_ = 0;
+  std::int64_t read_wait_lateness_ns_ = 0;
+  std::int64_t wire_idle_ns_ = 0;  ///< when the bytes written so far are off the wire
+  std::int64_t replies_done_ns_ = 0;  ///< when the pending transaction's replies should be in
 };
 
 }  // namespace capstep::dxl

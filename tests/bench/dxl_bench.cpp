@@ -2,12 +2,18 @@
 // 1. BM_CodecCycle20: CPU time of one cycle's protocol work for 20 servos: encode the Sync Write
 //    of 20 goal positions and the Sync Read instruction, then parse 20 Sync Read status packets
 //    and extract current/velocity/position. Target <= 2 us.
-// 2. BM_BusCycleWireTime: the real bus master + serial port against the pty emulator with wire
-//    time modelled at the baud rate (return delay 0). The limit is the bytes the master actually
-//    moved per cycle at 10 bits per byte; counters report achieved Hz, limit Hz and their ratio
-//    (target >= 95 %). Each transaction also pays the pty's latency twice (the emulation's
-//    stand-in for USB latency), so fewer transactions per cycle (slow item every 10th cycle)
-//    come closer to the wire limit.
+// 2. BM_BusCycleWireTime: the real bus master + serial port against the emulator with wire time
+//    modelled at the baud rate. The limit is what the wire must carry per cycle and nothing
+//    else: every byte the master wrote or read at 10 bits per byte (8N1), plus the Return Delay
+//    Time of every status packet the emulator sent (the emulator models exactly these; it adds
+//    no inter-packet gap, so neither does the limit):
+//        T_wire = 10 (tx_bytes + rx_bytes) / baud + status_packets * return_delay
+//    Counters report achieved Hz, limit Hz = 1 / T_wire and their ratio (target >= 95 %).
+//    Transport 0: a pty, both ends sleeping in poll(): every transaction also pays the tty's
+//    flip-buffer worker and two thread wake-ups (the emulation's stand-in for USB latency).
+//    Transport 1: the emulator's socketpair, the master busy-waiting around the expected end of
+//    each reply (BusMasterConfig::spin_window_ns) and the emulator listening the same way, so
+//    what is left is the wire and the master's own work.
 #include <benchmark/benchmark.h>
 
 #include <pthread.h>
@@ -70,6 +76,9 @@ BENCHMARK(BM_CodecCycle20);
 static void BM_BusCycleWireTime(benchmark::State& state) {
   const auto baud = static_cast<std::uint32_t>(state.range(0));
   const auto slow_period = static_cast<std::uint32_t>(state.range(1));
+  const bool socket = state.range(2) != 0;
+  const auto return_delay_2us = static_cast<std::uint8_t>(state.range(3));
+  constexpr std::int64_t kSpinNs = 200 * rt::kNsPerUs;
   constexpr int kN = 20;
   sim::SimpleServoBackend backend(kN);
   std::vector<sim::EmulatedServoConfig> ecfg;
@@ -79,6 +88,7 @@ static void BM_BusCycleWireTime(benchmark::State& state) {
     e.id = static_cast<std::uint8_t>(i + 1);
     e.model_number = 321;
     e.baud_code = static_cast<std::uint8_t>(dxl::baud_code(baud));
+    e.return_delay_2us = return_delay_2us;
     ecfg.push_back(e);
     dxl::ServoConfig c;
     c.id = e.id;
@@ -89,6 +99,10 @@ static void BM_BusCycleWireTime(benchmark::State& state) {
   eo.model_wire_time = true;
   eo.baud = baud;
   eo.rt_priority = 80;
+  if (socket) {
+    eo.transport = sim::DxlTransport::socket;
+    eo.listen_spin_ns = kSpinNs;
+  }
   sim::DxlBusEmulator emu(ecfg, backend, eo);
   // Both ends under SCHED_FIFO when permitted, so other processes do not stretch the cycle.
   sched_param sp{};
@@ -98,10 +112,14 @@ static void BM_BusCycleWireTime(benchmark::State& state) {
   drivers::SerialOptions so;
   so.baud = baud;
   so.warn_latency_timer = false;
-  drivers::SerialPort port(emu.slave_path(), so);
+  drivers::SerialPort port = socket ? drivers::SerialPort::adopt(emu.take_client_fd(), baud,
+                                                                 emu.slave_path())
+                                     : drivers::SerialPort(emu.slave_path(), so);
   dxl::BusMasterConfig bc;
   bc.reply_margin_ns = 5 * rt::kNsPerMs;
   bc.slow_period_cycles = slow_period;
+  bc.return_delay_ns = 2000 * return_delay_2us;
+  if (socket) bc.spin_window_ns = kSpinNs;
   dxl::BusMaster bus(port, cfg, bc);
   bus.configure();
   ActuatorCommand cmd;
@@ -112,6 +130,7 @@ static void BM_BusCycleWireTime(benchmark::State& state) {
     bus.read(d);
   }
   const auto c0 = bus.counters();
+  const auto e0 = emu.counters();
   std::uint64_t faults0 = 0;
   for (const auto& s : bus.states()) faults0 += s.counters.timeouts + s.counters.crc_errors;
   const auto t0 = rt::monotonic_now_ns();
@@ -124,10 +143,13 @@ static void BM_BusCycleWireTime(benchmark::State& state) {
   }
   const double elapsed_s = static_cast<double>(rt::monotonic_now_ns() - t0) * 1e-9;
   const auto c1 = bus.counters();
+  const auto e1 = emu.counters();
   std::uint64_t faults1 = 0;
   for (const auto& s : bus.states()) faults1 += s.counters.timeouts + s.counters.crc_errors;
   const double bytes = static_cast<double>((c1.tx_bytes - c0.tx_bytes) + (c1.rx_bytes - c0.rx_bytes));
-  const double wire_s_per_cycle = bytes * 10.0 / baud / static_cast<double>(cycles);
+  const double statuses = static_cast<double>(e1.status_sent - e0.status_sent);
+  const double wire_s = bytes * 10.0 / baud + statuses * 2e-6 * return_delay_2us;
+  const double wire_s_per_cycle = wire_s / static_cast<double>(cycles);
   const double achieved_hz = static_cast<double>(cycles) / elapsed_s;
   const double limit_hz = 1.0 / wire_s_per_cycle;
   state.counters["bytes_per_cycle"] = bytes / static_cast<double>(cycles);
@@ -140,12 +162,19 @@ static void BM_BusCycleWireTime(benchmark::State& state) {
   sp.sched_priority = 0;
   pthread_setschedparam(pthread_self(), SCHED_OTHER, &sp);
 }
-// Args: baud, slow item every N cycles (1: every cycle; 10: voltage/temperature at a tenth).
+// Args: baud, slow item every N cycles (1: every cycle; 10: voltage/temperature at a tenth),
+// transport (0: pty, sleeping waits; 1: socket, spinning waits), Return Delay Time (x 2 us).
 BENCHMARK(BM_BusCycleWireTime)
-    ->Args({1'000'000, 1})
-    ->Args({1'000'000, 10})
-    ->Args({3'000'000, 1})
-    ->Args({3'000'000, 10})
+    ->ArgNames({"baud", "slow", "socket", "rdt2us"})
+    ->Args({1'000'000, 1, 0, 0})
+    ->Args({1'000'000, 10, 0, 0})
+    ->Args({3'000'000, 1, 0, 0})
+    ->Args({1'000'000, 1, 1, 0})
+    ->Args({1'000'000, 10, 1, 0})
+    ->Args({3'000'000, 1, 1, 0})
+    ->Args({3'000'000, 10, 1, 0})
+    ->Args({4'000'000, 1, 1, 0})
+    ->Args({1'000'000, 1, 1, 25})
     ->Iterations(400)
     ->UseRealTime()
     ->Unit(benchmark::kMicrosecond);

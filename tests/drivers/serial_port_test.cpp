@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <fcntl.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -108,4 +109,47 @@ TEST(SerialPort, WireTime) {
   opt.baud = 1'000'000;
   SerialPort port(pty.slave, opt);
   EXPECT_EQ(port.wire_time_ns(100), 1'000'000);  // 100 bytes x 10 bits at 1 Mbit/s = 1 ms
+}
+
+TEST(SerialPort, AdoptsAByteStreamThatIsNotATty) {
+  int fds[2];
+  ASSERT_EQ(socketpair(AF_UNIX, SOCK_STREAM, 0, fds), 0);
+  SerialPort port = SerialPort::adopt(fds[0], 3'000'000, "emulator socket");
+  EXPECT_EQ(port.path(), "emulator socket");
+  EXPECT_EQ(port.wire_time_ns(3), 10'000);  // 3 bytes x 10 bits at 3 Mbit/s
+  EXPECT_NE(fcntl(port.fd(), F_GETFL) & O_NONBLOCK, 0);  // made non-blocking
+  const std::uint8_t out[] = {0xFF, 0xFF, 0xFD};
+  ASSERT_TRUE(port.write_all(out, sizeof out, monotonic_now_ns() + 100 * kNsPerMs));
+  std::uint8_t got[8];
+  ASSERT_EQ(::read(fds[1], got, sizeof got), 3);
+  EXPECT_EQ(0, std::memcmp(got, out, 3));
+  EXPECT_THROW(SerialPort::adopt(-1, 1'000'000, "x"), std::invalid_argument);
+  EXPECT_THROW(SerialPort::adopt(fds[1], 0, "x"), std::invalid_argument);
+  ::close(fds[1]);
+}
+
+TEST(SerialPort, SpinningReadTakesBytesAndStillEndsAtTheDeadline) {
+  int fds[2];
+  ASSERT_EQ(socketpair(AF_UNIX, SOCK_STREAM, 0, fds), 0);
+  SerialPort port = SerialPort::adopt(fds[0], 1'000'000, "socket");
+  std::uint8_t in[8];
+  // Sleep 2 ms, then spin 3 ms, then sleep again: nothing arrives, the read ends at 8 ms.
+  auto t0 = monotonic_now_ns();
+  EXPECT_EQ(port.read_some(in, sizeof in, t0 + 8 * kNsPerMs, t0 + 2 * kNsPerMs, t0 + 5 * kNsPerMs),
+            0);
+  auto waited = monotonic_now_ns() - t0;
+  EXPECT_GE(waited, 8 * kNsPerMs);
+  EXPECT_LT(waited, 500 * kNsPerMs);
+  // A spin window reaching past the deadline still ends at the deadline.
+  t0 = monotonic_now_ns();
+  EXPECT_EQ(port.read_some(in, sizeof in, t0 + 3 * kNsPerMs, t0, t0 + 50 * kNsPerMs), 0);
+  waited = monotonic_now_ns() - t0;
+  EXPECT_GE(waited, 3 * kNsPerMs);
+  EXPECT_LT(waited, 40 * kNsPerMs);
+  // Bytes written during the spin are returned.
+  const std::uint8_t b[] = {1, 2};
+  ASSERT_EQ(::write(fds[1], b, 2), 2);
+  t0 = monotonic_now_ns();
+  EXPECT_EQ(port.read_some(in, sizeof in, t0 + 100 * kNsPerMs, t0, t0 + 100 * kNsPerMs), 2);
+  ::close(fds[1]);
 }
