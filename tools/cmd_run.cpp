@@ -1,6 +1,7 @@
 // `capstep run`: the robot process (tools/process/robot_process.hpp) on the embedded simulation
 // (--hw sim, paced in real time), the emulated devices (--hw hil) or the robot (--hw real).
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <string>
 
@@ -79,6 +80,7 @@ void run(RunArgs& a) {
                 "on %s, IMU on a CAN socket stand-in), %.0f Hz, %.0f s\n",
                 control::to_string(balance.mode), rig.servo_port().c_str(), rate_hz,
                 o.duration_s);
+    o.world_falls = &rig.world_falls();  // the world resets itself: restart the controller too
     const auto summary = tools::run_robot_process(rig.hardware(), cycle, nullptr, o);
     tools::print_summary(summary, "hil");
     rig.print_counters();
@@ -109,6 +111,11 @@ const tools::CommandRegistration kRun{[](CLI::App& app) {
   cmd->add_option("--baud", a->hil.baud, "hil: servo bus baud rate")->capture_default_str();
   cmd->add_flag("--wire-time", a->hil.model_wire_time,
                 "hil: the emulator models wire time at the baud rate");
+  cmd->add_option("--servo-line", a->hil.servo_transport,
+                  "hil: servo bus line, socket (default) or pty (through the kernel's tty layer)")
+      ->transform(CLI::CheckedTransformer(
+          std::map<std::string, sim::DxlTransport>{{"socket", sim::DxlTransport::socket},
+                                                   {"pty", sim::DxlTransport::pty}}));
   cmd->add_option("--drop-status", a->hil.faults.drop_status,
                   "hil: fraction of status packets the emulator drops")
       ->check(CLI::Range(0.0, 1.0));

@@ -1,6 +1,8 @@
 #include "sim/emulators/can_imu_emulator.hpp"
 
 #include <linux/can.h>
+#include <pthread.h>
+#include <sched.h>
 #include <linux/can/error.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -18,7 +20,14 @@ CanImuEmulator::~CanImuEmulator() { stop(); }
 
 void CanImuEmulator::start() {
   if (running_.exchange(true)) return;
-  thread_ = std::thread([this] { run(); });
+  thread_ = std::thread([this] {
+    if (options_.rt_priority > 0) {
+      sched_param sp{};
+      sp.sched_priority = options_.rt_priority;
+      pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
+    }
+    run();
+  });
 }
 
 void CanImuEmulator::stop() {

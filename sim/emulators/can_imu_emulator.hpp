@@ -58,6 +58,9 @@ struct CanImuEmulatorOptions {
   bool send_status_word = true;
   double drop_frame = 0.0;  ///< fraction of data frames not sent
   std::uint64_t seed = 1;
+  /// SCHED_FIFO priority of the streaming thread (0 = normal); below the control loop's, so the
+  /// device keeps its rate on a busy machine without starving the loop. Ignored if not permitted.
+  int rt_priority = 0;
 };
 
 struct CanImuEmulatorCounters {

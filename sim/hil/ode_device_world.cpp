@@ -1,5 +1,8 @@
 #include "sim/hil/ode_device_world.hpp"
 
+#include <pthread.h>
+#include <sched.h>
+
 #include <cmath>
 
 #include "rt/clock.hpp"
@@ -49,13 +52,22 @@ OdeDeviceWorld::OdeDeviceWorld(const control::RobotModel& model, const SimConfig
   command_.torque_enable = true;
   sim_.set_command(command_);
   sim_.read_sensors(frame_);
+  truth_ = sim_.ground_truth();
+  fall_times_s_.reserve(256);
 }
 
 OdeDeviceWorld::~OdeDeviceWorld() { stop(); }
 
-void OdeDeviceWorld::start() {
+void OdeDeviceWorld::start(int rt_priority) {
   if (running_.exchange(true)) return;
-  thread_ = std::thread([this] { run(); });
+  thread_ = std::thread([this, rt_priority] {
+    if (rt_priority > 0) {
+      sched_param sp{};
+      sp.sched_priority = rt_priority;
+      pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
+    }
+    run();
+  });
 }
 
 void OdeDeviceWorld::stop() {
@@ -70,13 +82,24 @@ void OdeDeviceWorld::run() {
   while (running_.load(std::memory_order_relaxed)) {
     {
       std::lock_guard lock(mutex_);
-      sim_.set_command(command_);
-      sim_.step();
-      if (sim_.fall() != FallReason::none) {
-        ++falls_;
-        sim_.reset_to_standing();
-      }
-      sim_.read_sensors(frame_);
+      step_command_ = command_;
+    }
+    sim_.set_command(step_command_);
+    sim_.step();
+    bool fell = false;
+    const double fall_t = sim_.time_s();
+    if (sim_.fall() != FallReason::none) {
+      ++falls_;
+      fell = true;
+      sim_.reset_to_standing();
+    }
+    sim_.read_sensors(step_frame_);
+    const GroundTruth truth = sim_.ground_truth();
+    {
+      std::lock_guard lock(mutex_);
+      frame_ = step_frame_;
+      truth_ = truth;
+      if (fell && fall_times_s_.size() < fall_times_s_.capacity()) fall_times_s_.push_back(fall_t);
     }
     ++steps_;
     next += step_ns;
@@ -123,7 +146,7 @@ void OdeDeviceWorld::set_torque_enable(std::size_t i, bool enabled) {
 
 EmulatedImuSample OdeDeviceWorld::imu_sample(std::int64_t) {
   std::lock_guard lock(mutex_);
-  const GroundTruth gt = sim_.ground_truth();
+  const GroundTruth& gt = truth_;
   EmulatedImuSample t;
   const Eigen::Quaterniond q(gt.X_world_trunk.rotation());
   t.q_wxyz = {q.w(), q.x(), q.y(), q.z()};
@@ -136,9 +159,14 @@ EmulatedImuSample OdeDeviceWorld::imu_sample(std::int64_t) {
   return t;
 }
 
+std::vector<double> OdeDeviceWorld::fall_times_s() {
+  std::lock_guard lock(mutex_);
+  return fall_times_s_;
+}
+
 GroundTruth OdeDeviceWorld::ground_truth() {
   std::lock_guard lock(mutex_);
-  return sim_.ground_truth();
+  return truth_;
 }
 
 }  // namespace capstep::sim

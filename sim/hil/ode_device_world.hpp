@@ -8,7 +8,9 @@
 /// Servo i is the i-th entry of servo_configs(): every servo of every joint in the model's joint
 /// order (a joint with two servos in parallel lists both; the first one's goal drives the joint).
 /// Servo angles are the servos' own: joint = direction * servo + zero_offset, as on the robot.
-/// Not real time itself: the emulators' and the physics thread synchronise on one mutex.
+/// The physics thread alone touches the simulation; after each step it publishes the sensor
+/// frame and ground truth under a short lock, so an emulator answering a read never waits for
+/// a physics step (which would turn into a late reply the driver counts as a timeout).
 #include <atomic>
 #include <cstdint>
 #include <mutex>
@@ -37,7 +39,9 @@ class OdeDeviceWorld final : public ServoBackend, public ImuBackend {
   OdeDeviceWorld& operator=(const OdeDeviceWorld&) = delete;
 
   /// Starts stepping in real time (the robot stands, servos torque-off until enabled).
-  void start();
+  /// `rt_priority` > 0: SCHED_FIFO for the physics thread (keep it below the emulators' and the
+  /// control loop's); ignored when not permitted.
+  void start(int rt_priority = 0);
   void stop();
 
   /// What the emulator serves and the bus master expects, one entry per servo.
@@ -61,15 +65,23 @@ class OdeDeviceWorld final : public ServoBackend, public ImuBackend {
   std::uint64_t physics_lag_steps() const noexcept { return lag_.load(); }
   /// The simulated robot fell and was reset to standing this many times.
   std::uint64_t falls() const noexcept { return falls_.load(); }
+  /// The same count, for a loop that resets its controller when the world reset the robot.
+  const std::atomic<std::uint64_t>& fall_counter() const noexcept { return falls_; }
+  /// Simulated times (s) of the first falls (up to 256 kept).
+  std::vector<double> fall_times_s();
 
  private:
   void run();
 
   RobotDescription description_;
-  std::mutex mutex_;  // guards sim_, command_, frame_
-  Simulation sim_;
+  Simulation sim_;  // the physics thread's (and the constructor's) only
+  std::mutex mutex_;  // guards command_, frame_, truth_: held for copies only
   ActuatorCommand command_;
   SensorFrame frame_;
+  GroundTruth truth_;
+  std::vector<double> fall_times_s_;  // capacity reserved: the physics thread never allocates
+  ActuatorCommand step_command_;  // the physics thread's copies
+  SensorFrame step_frame_;
   std::vector<EmulatedServoConfig> emulated_;
   std::vector<dxl::ServoConfig> configs_;
   std::vector<std::uint32_t> joint_of_servo_;

@@ -38,23 +38,35 @@ struct HilRig::Impl {
     return s;
   }
 
+  static sim::DxlBusEmulatorOptions emulator_options(const HilOptions& o) {
+    sim::DxlBusEmulatorOptions eo;
+    eo.model_wire_time = o.model_wire_time;
+    eo.baud = o.baud;
+    eo.rt_priority = o.emulator_priority;
+    eo.transport = o.servo_transport;
+    return eo;
+  }
+
   Impl(const control::RobotModel& model, const sim::SimConfig& sim_config, const HilOptions& o)
       : world(model, sim_config),
-        bus_emulator(at_baud(world.emulated_servos(), o.baud), world,
-                     sim::DxlBusEmulatorOptions{o.model_wire_time, o.baud, {}, 0}) {
-    world.start();
+        bus_emulator(at_baud(world.emulated_servos(), o.baud), world, emulator_options(o)) {
+    world.start(o.physics_priority);
     bus_emulator.start();
     if (socketpair(AF_UNIX, SOCK_SEQPACKET | SOCK_NONBLOCK, 0, fds) != 0)
       throw std::runtime_error("socketpair(AF_UNIX, SOCK_SEQPACKET) failed for the CAN IMU");
     sim::CanImuEmulatorOptions io;
     io.rate_hz = o.imu_rate_hz;
     io.drop_frame = o.imu_drop_frame;
+    io.rt_priority = o.emulator_priority;
     imu_emulator = std::make_unique<sim::CanImuEmulator>(world, fds[1], io);
     imu_emulator->start();
     drivers::SerialOptions so;
     so.baud = o.baud;
     so.warn_latency_timer = false;  // a pty has no FTDI latency timer
-    port = drivers::SerialPort(bus_emulator.slave_path(), so);
+    port = o.servo_transport == sim::DxlTransport::socket
+               ? drivers::SerialPort::adopt(bus_emulator.take_client_fd(), o.baud,
+                                            bus_emulator.slave_path())
+               : drivers::SerialPort(bus_emulator.slave_path(), so);
     dxl::BusMasterConfig bc;
     bc.reply_margin_ns = 300 * rt::kNsPerUs;
     bus = std::make_unique<dxl::BusMaster>(port, world.servo_configs(), bc);
@@ -83,6 +95,9 @@ HilRig::~HilRig() = default;
 
 HardwareInterface& HilRig::hardware() noexcept { return *impl_->hw; }
 const std::string& HilRig::servo_port() const noexcept { return impl_->bus_emulator.slave_path(); }
+const std::atomic<std::uint64_t>& HilRig::world_falls() const noexcept {
+  return impl_->world.fall_counter();
+}
 
 void HilRig::print_counters() const {
   auto& i = *impl_;
@@ -133,6 +148,13 @@ void HilRig::print_counters() const {
               static_cast<unsigned long long>(i.world.physics_steps()),
               static_cast<unsigned long long>(i.world.physics_lag_steps()),
               static_cast<unsigned long long>(i.world.falls()));
+  const std::vector<double> falls = i.world.fall_times_s();
+  if (!falls.empty()) {
+    std::printf("  world falls at      %.2f s of world time, then ", falls[0]);
+    for (std::size_t k = 0; k < falls.size() && k < 12; ++k)
+      std::printf("%s%.2f", k ? ", " : "", falls[k] - falls[0]);
+    std::printf("%s s after the first\n", falls.size() > 12 ? ", ..." : "");
+  }
 }
 
 }  // namespace capstep::tools

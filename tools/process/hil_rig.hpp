@@ -2,6 +2,7 @@
 /// Hardware-in-the-loop: the real drivers (Dynamixel bus master over a serial port, SocketCAN IMU)
 /// against device emulators backed by the ODE world, all in one process: the servo bus on a pty,
 /// the IMU on one end of a socketpair(AF_UNIX, SOCK_SEQPACKET) standing in for a CAN socket.
+#include <atomic>
 #include <memory>
 #include <string>
 
@@ -18,6 +19,14 @@ struct HilOptions {
   sim::DxlFaults faults;         ///< dropped / corrupted / delayed status packets
   double imu_rate_hz = 1000.0;
   double imu_drop_frame = 0.0;
+  /// SCHED_FIFO priorities of the simulated world's threads, below the control loop's (80 by
+  /// default): the device emulators answer promptly on a busy machine, the physics keeps real
+  /// time, and neither can delay the loop. 0 = normal scheduling.
+  int emulator_priority = 70;
+  int physics_priority = 60;
+  /// The servo bus line: a pty (the kernel's tty layer, as a USB adapter goes through) or the
+  /// emulator's socketpair (same bytes and driver code, without the tty layer's worker thread).
+  sim::DxlTransport servo_transport = sim::DxlTransport::socket;
 };
 
 class HilRig {
@@ -32,6 +41,9 @@ class HilRig {
 
   HardwareInterface& hardware() noexcept;
   const std::string& servo_port() const noexcept;
+  /// Falls of the world behind the devices (it resets the robot to standing itself): give it to
+  /// the robot process (RobotProcessOptions::world_falls) so the controller restarts too.
+  const std::atomic<std::uint64_t>& world_falls() const noexcept;
   /// Every fault the drivers and the emulators counted, for the run summary.
   void print_counters() const;
 

@@ -1,5 +1,6 @@
 #include "tools/process/robot_process.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -42,6 +43,30 @@ struct StateSnapshot {
   std::uint64_t log_dropped = 0;
 };
 
+/// The smallest value (ns) at or below which a fraction `p` of the histogram's samples lie, from
+/// its 1 us bins (an overflow reads as the range). Allocation-free: the loop calls it.
+std::int64_t percentile_ns(const rt::LatencyHistogram& h, double p) noexcept {
+  const std::uint64_t n = h.count();
+  if (n == 0) return 0;
+  const auto need = static_cast<std::uint64_t>(std::ceil(p * static_cast<double>(n)));
+  std::uint64_t seen = 0;
+  for (std::int64_t us = 0; us < h.range_us(); ++us) {
+    seen += h.bin(us);
+    if (seen >= need) return (us + 1) * 1000;
+  }
+  return h.range_us() * 1000;
+}
+
+/// Why a cycle overran (counted by the loop thread, read after join).
+struct OverrunCauses {
+  std::uint64_t io_read = 0;   ///< the read returned later than its deadline + slack
+  std::uint64_t io_write = 0;  ///< the write took longer than the slack
+  std::uint64_t late_wakeup = 0;  ///< the loop woke after the read deadline (the scheduler)
+  std::uint64_t read_woke_late = 0;  ///< the read was late because its wait woke late (same)
+  std::uint64_t compute = 0;  ///< I/O on time; compute + write outgrew the reserve (or preemption)
+  std::int64_t max_read_overshoot_ns = 0;
+};
+
 /// Everything the loop thread touches, allocated before it starts.
 struct LoopContext {
   HardwareInterface& hw;
@@ -54,20 +79,40 @@ struct LoopContext {
   rt::SpscRing<control::CycleRecord> log;
   rt::Mailbox<StateSnapshot> state;
   rt::LatencyHistogram compute{10000, 256};  // 1 us bins up to 10 ms
+  // Read end -> cycle end (compute + write) and read overshoot past its deadline: their p99.9
+  // is the time the read leaves before the cycle deadline.
+  rt::LatencyHistogram after_read{10000, 256};
+  rt::LatencyHistogram read_overshoot{10000, 256};
+  std::int64_t reserve_ns;
+  OverrunCauses overrun_causes;
   SensorFrame frame;
   ActuatorCommand command;
   std::int32_t pushes = 0, falls = 0;
+  std::uint64_t world_falls_seen = 0;
   double resume_walk_at_s = -1.0;
   bool operator_walk = false;
 
   LoopContext(HardwareInterface& h, control::RobotCycle& c, sim::Simulation* s,
               const RobotProcessOptions& o, std::int64_t period)
-      : hw(h), cycle(c), sim(s), options(o), period_ns(period), log(o.log_capacity) {}
+      : hw(h), cycle(c), sim(s), options(o), period_ns(period), log(o.log_capacity),
+        reserve_ns(period / 4),
+        world_falls_seen(o.world_falls ? o.world_falls->load(std::memory_order_relaxed) : 0) {}
+
+  /// Every I/O wait ends early enough for the rest of the cycle: the read's budget is the time
+  /// left minus the measured p99.9 of compute + write (+ the read's own wake-up overshoot).
+  void update_reserve() noexcept {
+    const std::int64_t want = percentile_ns(after_read, 0.999) +
+                              percentile_ns(read_overshoot, 0.999) + 50 * rt::kNsPerUs;
+    reserve_ns = std::clamp(want, period_ns / 10, period_ns / 2);
+  }
 
   void operator()(const rt::CycleInfo& info) noexcept {
     const std::int64_t start_ns = rt::monotonic_now_ns();
     const std::int64_t deadline_ns = info.deadline_ns + period_ns;
-    hw.read(frame, deadline_ns - period_ns / 4);
+    const std::int64_t read_deadline_ns = deadline_ns - reserve_ns;
+    hw.read(frame, read_deadline_ns);
+    const std::int64_t read_end_ns = rt::monotonic_now_ns();
+    read_overshoot.record(std::max<std::int64_t>(0, read_end_ns - read_deadline_ns), info.cycle);
     const double t = static_cast<double>(frame.stamp_ns) * 1e-9;
 
     OperatorCommand op;
@@ -92,7 +137,9 @@ struct LoopContext {
     }
 
     control::CycleRecord record = cycle.update(frame, command);
+    const std::int64_t write_start_ns = rt::monotonic_now_ns();
     hw.write(command, deadline_ns);
+    const std::int64_t write_end_ns = rt::monotonic_now_ns();
 
     if (sim != nullptr && sim->fall() != sim::FallReason::none) {
       // The paper's protocol: reset to standing, then walk again.
@@ -101,6 +148,16 @@ struct LoopContext {
       sim->reset_to_standing();
       cycle.reset();
       resume_walk_at_s = t + options.stand_s;
+    }
+    if (options.world_falls != nullptr) {
+      const std::uint64_t f = options.world_falls->load(std::memory_order_relaxed);
+      if (f != world_falls_seen) {  // the world has put the robot back on its feet
+        world_falls_seen = f;
+        ++falls;
+        record.flags |= control::kCycleFell;
+        cycle.reset();
+        resume_walk_at_s = t + options.stand_s;
+      }
     }
     if (pushed) {
       record.flags |= control::kCyclePushed;
@@ -118,6 +175,29 @@ struct LoopContext {
     snap.falls = falls;
     snap.log_dropped = log.dropped();
     state.write(snap);
+    const std::int64_t done_ns = rt::monotonic_now_ns();
+    after_read.record(done_ns - read_end_ns, info.cycle);
+    if (info.cycle % 256 == 255) update_reserve();
+    if (done_ns > deadline_ns) note_overrun(start_ns, read_deadline_ns, read_end_ns,
+                                            write_end_ns - write_start_ns);
+  }
+
+  void note_overrun(std::int64_t read_start_ns, std::int64_t read_deadline_ns,
+                    std::int64_t read_end_ns, std::int64_t write_ns) noexcept {
+    auto& c = overrun_causes;
+    const std::int64_t slack = period_ns / 10;  // the loop's own late wake-up threshold
+    const std::int64_t overshoot = read_end_ns - read_deadline_ns;
+    c.max_read_overshoot_ns = std::max(c.max_read_overshoot_ns, overshoot);
+    if (read_start_ns > read_deadline_ns)
+      ++c.late_wakeup;
+    else if (overshoot > slack && overshoot - hw.read_wait_lateness_ns() <= slack)
+      ++c.read_woke_late;
+    else if (overshoot > slack)
+      ++c.io_read;
+    else if (write_ns > slack)
+      ++c.io_write;
+    else
+      ++c.compute;
   }
 };
 
@@ -280,6 +360,15 @@ RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle
   s.compute_p99_us = comp.p99_us;
   s.compute_p99_9_us = comp.p99_9_us;
   s.compute_max_us = comp.max_us;
+  s.overruns_io_read = ctx->overrun_causes.io_read;
+  s.overruns_io_write = ctx->overrun_causes.io_write;
+  s.overruns_late_wakeup = ctx->overrun_causes.late_wakeup;
+  s.overruns_read_woke_late = ctx->overrun_causes.read_woke_late;
+  s.overruns_compute = ctx->overrun_causes.compute;
+  s.read_reserve_us = static_cast<double>(ctx->reserve_ns) * 1e-3;
+  s.max_read_overshoot_us = static_cast<double>(ctx->overrun_causes.max_read_overshoot_ns) * 1e-3;
+  s.after_read_p99_9_us = static_cast<double>(percentile_ns(ctx->after_read, 0.999)) * 1e-3;
+  s.read_overshoot_p99_9_us = static_cast<double>(percentile_ns(ctx->read_overshoot, 0.999)) * 1e-3;
   s.log_records = logger.records();
   s.log_dropped = ctx->log.dropped();
   s.pushes = ctx->pushes;
@@ -321,6 +410,21 @@ void print_summary(const RobotProcessSummary& s, const std::string& hw_name) {
               static_cast<unsigned long long>(s.late_wakeups),
               static_cast<unsigned long long>(s.overruns),
               static_cast<unsigned long long>(s.skipped_periods));
+  std::printf("  overruns by cause   I/O %llu (read past its deadline %llu, write %llu); host %llu "
+              "(loop woke after the read deadline %llu, a read wait woke late %llu); compute "
+              "%llu\n",
+              static_cast<unsigned long long>(s.overruns_io_read + s.overruns_io_write),
+              static_cast<unsigned long long>(s.overruns_io_read),
+              static_cast<unsigned long long>(s.overruns_io_write),
+              static_cast<unsigned long long>(s.overruns_late_wakeup + s.overruns_read_woke_late),
+              static_cast<unsigned long long>(s.overruns_late_wakeup),
+              static_cast<unsigned long long>(s.overruns_read_woke_late),
+              static_cast<unsigned long long>(s.overruns_compute));
+  std::printf("  read budget         ends %.0f us before the cycle deadline: compute + write "
+              "p99.9 %.0f us, read return past its deadline p99.9 %.0f us (worst in an overrun "
+              "%.0f us)\n",
+              s.read_reserve_us, s.after_read_p99_9_us, s.read_overshoot_p99_9_us,
+              s.max_read_overshoot_us);
   std::printf("  loop allocations    %llu after warm-up\n",
               static_cast<unsigned long long>(s.allocations_after_warmup));
   std::printf("  log records         %llu written, %llu dropped\n",

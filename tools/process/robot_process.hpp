@@ -7,6 +7,7 @@
 ///   loop       -> state mailbox (latest snapshot)        -> status thread (one line a second)
 /// The loop never blocks on them: a full ring drops (and counts) a record, a mailbox write is
 /// wait-free.
+#include <atomic>
 #include <cstdint>
 #include <string>
 
@@ -34,12 +35,25 @@ struct RobotProcessOptions {
   bool status_line = true;
   bool png = true;
   std::size_t log_capacity = 1u << 14;  ///< records buffered between loop and logger
+  /// Falls of a world that resets the robot itself (hil: the world behind the emulated
+  /// devices): each one resets the controller and stands before walking again, as after a
+  /// simulated fall. Null: none.
+  const std::atomic<std::uint64_t>* world_falls = nullptr;
 };
 
 struct RobotProcessSummary {
   double duration_s = 0.0;
   std::uint64_t cycles = 0, late_wakeups = 0, overruns = 0, skipped_periods = 0;
   std::uint64_t allocations_after_warmup = 0;
+  /// Overrun cycles by cause: I/O (the read returned past its deadline though its waits woke on
+  /// time, or the write was slow); the host (the loop woke after the read deadline, or a wait of
+  /// the read slept past its deadline: the scheduler); or compute + write outgrew the reserve.
+  std::uint64_t overruns_io_read = 0, overruns_io_write = 0, overruns_late_wakeup = 0,
+                overruns_read_woke_late = 0, overruns_compute = 0;
+  double read_reserve_us = 0.0;  ///< time the read left for compute + write (last estimate)
+  double max_read_overshoot_us = 0.0;  ///< worst read return past its deadline in an overrun
+  double after_read_p99_9_us = 0.0;  ///< compute + write, read end -> cycle end
+  double read_overshoot_p99_9_us = 0.0;  ///< read return past its deadline
   double latency_p50_us = 0.0, latency_p99_us = 0.0, latency_max_us = 0.0;
   double compute_p50_us = 0.0, compute_p99_us = 0.0, compute_p99_9_us = 0.0, compute_max_us = 0.0;
   std::uint64_t log_records = 0, log_dropped = 0;
