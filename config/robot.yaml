@@ -80,4 +80,7 @@ estimator:
 # Kinematics stage.
 kinematics:
   support_hysteresis_m: 0.005   # the other foot must be this much lower to become the support
-  com_vel_filter_tau_s: 0.005   # first-order low-pass on the CoM velocity (delay ~tau at low freq.)
+  # First-order low-pass on the CoM velocity (delay ~tau at low frequencies). The servos shake the
+  # trunk at tens of Hz while stepping, and the gyro term puts that into the CoM velocity (+-0.3 m/s
+  # against a true +-0.15 m/s); 40 ms keeps the step-size controllers stepping (docs/capture_steps.md).
+  com_vel_filter_tau_s: 0.04

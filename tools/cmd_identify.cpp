@@ -20,6 +20,7 @@
 #include "control/model/robot_model.hpp"
 #include "sim/model_adapter.hpp"
 #include "sim/sim_config.hpp"
+#include "sim/simulated_hardware.hpp"
 #include "sim/simulation.hpp"
 #include "tools/command_registry.hpp"
 #include "tools/data_files.hpp"
@@ -52,6 +53,12 @@ void run_identify(const IdentifyArgs& a) {
   const sim::RobotDescription robot = sim::describe_robot(model);
   sim::Simulation sim(robot, sim_cfg);
   sim.reset(sim_cfg.seed);
+  // Through the simulated hardware, as `capstep run` and `capstep push` see the robot: IMU
+  // samples at the IMU's rate, flagged fresh or stale, servo readings in device units.
+  const double dt = 1.0 / model.config().servo_rate_hz;
+  sim::SimulatedHardware hw(sim, {sim::Pacing::lockstep, dt});
+  hw.configure();
+  hw.activate();
 
   BalanceConfig bc = load_balance_config(a.balance_config);
   bc.mode = BalanceMode::open_loop;
@@ -60,7 +67,6 @@ void run_identify(const IdentifyArgs& a) {
   RobotCycle cycle(model, bc);
   const ModelLegIk& ik = cycle.leg_ik();
   AlphaDeltaIdentifier id(a.skip_steps);
-  const double dt = 1.0 / model.config().servo_rate_hz;
   SensorFrame frame;
   ActuatorCommand cmd;
 
@@ -75,15 +81,14 @@ void run_identify(const IdentifyArgs& a) {
   // Stand (the estimator converges), then step open-loop.
   const double t_walk = sim.time_s() + a.settle_s;
   while (sim.time_s() < t_walk) {
-    sim.read_sensors(frame);
+    hw.read(frame, 0);
     cycle.update(frame, cmd);
-    sim.set_command(cmd);
-    sim.advance(dt);
+    hw.write(cmd, 0);
   }
   cycle.set_walking(true);
   const double t_end = sim.time_s() + a.duration_s;
   while (sim.time_s() < t_end) {
-    sim.read_sensors(frame);
+    hw.read(frame, 0);
     const SteppingGait& gait = cycle.balance().gait();
     const std::array<FootTarget, 2> target{gait.foot(GaitLeg::left), gait.foot(GaitLeg::right)};
     const CycleRecord& r = cycle.update(frame, cmd);
@@ -112,8 +117,7 @@ void run_identify(const IdentifyArgs& a) {
           gt.com_in_world.y(), gt.trunk_tilt_rad, static_cast<int>(sim.fall()), swing.y(),
           swing.z(), err[0].y(), err[0].z(), err[1].y(), err[1].z());
     }
-    sim.set_command(cmd);
-    sim.advance(dt);
+    hw.write(cmd, 0);
     if (sim.fall() != sim::FallReason::none) {
       if (trace) std::fclose(trace);
       std::fprintf(stderr,

@@ -52,18 +52,19 @@ void stands_then_steps(std::initializer_list<control::BalanceMode> modes) {
     Rig rig(mode, seed);
     ASSERT_TRUE(rig.run(1.0)) << to_string(mode) << " fell while standing";
     rig.cycle.set_walking(true);
-    ASSERT_TRUE(rig.run(8.0)) << to_string(mode) << " fell while stepping, after "
+    ASSERT_TRUE(rig.run(20.0)) << to_string(mode) << " fell while stepping, after "
                               << rig.cycle.record().steps << " steps";
-    EXPECT_GT(rig.cycle.record().steps, 10u) << to_string(mode);
+    EXPECT_GT(rig.cycle.record().steps, 30u) << to_string(mode);
     const double drift = rig.simulation.ground_truth().com_in_world.head<2>().norm();
     EXPECT_LT(drift, 0.25) << to_string(mode) << ": walked away while stepping on the spot";
   }
 }
 
-// timing_step and timing_step_learning do not pass this yet (docs/capture_steps.md, "Known
-// problems"); they are not listed until they do.
+// timing_step_learning does not pass this on every seed yet (docs/capture_steps.md, "Known
+// problems"); it is not listed until it does.
 TEST(RobotCycleSim, StandsThenStepsOnTheSpotWithoutFalling) {
-  stands_then_steps({control::BalanceMode::open_loop, control::BalanceMode::timing});
+  stands_then_steps({control::BalanceMode::open_loop, control::BalanceMode::timing,
+                     control::BalanceMode::timing_step});
 }
 
 TEST(RobotCycleSim, CycleAllocatesNothingAfterWarmUp) {
