@@ -1,12 +1,15 @@
-// LatencyProbe: slices of an empty-body PeriodicLoop, merged.
+// LatencyProbe: slices of a PeriodicLoop (empty body, or a timed workload), merged.
 #include "rt/latency_probe.hpp"
 
+#include "rt/clock.hpp"
 #include "rt/stop_signal.hpp"
 
 namespace capstep::rt {
 
 LatencyProbe::LatencyProbe(const LatencyProbeOptions& options)
-    : options_(options), merged_(options.histogram_range_us, options.outlier_capacity) {
+    : options_(options),
+      merged_(options.histogram_range_us, options.outlier_capacity),
+      compute_(options.histogram_range_us, options.outlier_capacity) {
   validate_loop_options(loop_options(1));
 }
 
@@ -26,8 +29,14 @@ bool LatencyProbe::run_slice(std::uint64_t cycles) {
   if (cycles == 0) return true;
   PeriodicLoop loop(loop_options(cycles));
   // The measured cycle: nothing between the wake-up timestamp and the next sleep but the
-  // loop's own bookkeeping (histogram bin, counters).
-  auto body = [](const CycleInfo&) noexcept {};
+  // loop's own bookkeeping (histogram bin, counters) and the workload, if any, timed.
+  const std::uint64_t offset = totals_.cycles;
+  auto body = [this, offset](const CycleInfo& info) noexcept {
+    if (workload_ == nullptr) return;
+    const std::int64_t t0 = monotonic_now_ns();
+    workload_->run_cycle(offset + info.cycle);
+    compute_.record(monotonic_now_ns() - t0, offset + info.cycle);
+  };
   loop.start(body);
   loop.join();
   const LoopStats s = loop.stats();

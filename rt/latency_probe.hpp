@@ -34,6 +34,15 @@ struct LatencyProbeTotals {
   RealtimeReport realtime{};  ///< of the last slice
 };
 
+/// Work run in every measured cycle right after the wake-up (for example the control cycle's
+/// compute on recorded sensor data), so the probe reports its compute time beside the wake-up
+/// latency. Runs on the loop thread: noexcept, allocation-free (the probe counts allocations).
+class LatencyWorkload {
+ public:
+  virtual ~LatencyWorkload() = default;
+  virtual void run_cycle(std::uint64_t cycle) noexcept = 0;
+};
+
 class LatencyProbe {
  public:
   /// Validates (std::invalid_argument naming the field) and allocates the merged histogram.
@@ -44,6 +53,10 @@ class LatencyProbe {
   bool run_slice(std::uint64_t cycles);
 
   const LatencyHistogram& histogram() const noexcept { return merged_; }
+  /// `workload` (nullptr: none, the default) runs in every later cycle; it must outlive the
+  /// slices. Its compute time per cycle goes into compute_histogram().
+  void set_workload(LatencyWorkload* workload) noexcept { workload_ = workload; }
+  const LatencyHistogram& compute_histogram() const noexcept { return compute_; }
   const LatencyProbeTotals& totals() const noexcept { return totals_; }
   const LatencyProbeOptions& options() const noexcept { return options_; }
 
@@ -52,6 +65,8 @@ class LatencyProbe {
 
   LatencyProbeOptions options_;
   LatencyHistogram merged_;
+  LatencyHistogram compute_;
+  LatencyWorkload* workload_ = nullptr;
   LatencyProbeTotals totals_{};
 };
 

@@ -21,6 +21,7 @@
 #include "rt/stop_signal.hpp"
 #include "tools/command_registry.hpp"
 #include "tools/latency_report.hpp"
+#include "tools/process/cycle_replay_workload.hpp"
 
 namespace capstep::tools {
 namespace {
@@ -38,6 +39,7 @@ struct LatencyArgs {
   bool vs_cyclictest = false;
   int slices = 0;  // 0: auto, one slice per ~0.5 s per side (at least 10)
   bool no_mlock = false;
+  std::string workload = "none";  // none | cycle
 };
 
 [[noreturn]] void usage_error(const std::string& message) {
@@ -56,6 +58,19 @@ std::string realtime_json(const rt::RealtimeReport& r) {
          ", \"memory_locked\": " + b(r.memory_locked) +
          ", \"cpu_dma_latency_held\": " + b(r.dma_latency_held) + ", \"pinned\": " + b(r.pinned) +
          ", \"malloc_tuned\": " + b(r.malloc_tuned) + "}";
+}
+
+// Compute time of the workload's cycle, when one ran.
+std::string stages_json(const rt::LatencyProbe& probe, const CycleReplayWorkload* workload) {
+  if (workload == nullptr) return "";
+  const rt::LatencySummary c = probe.compute_histogram().summary();
+  char buf[320];
+  std::snprintf(buf, sizeof buf,
+                "\"cycle\": {\"count\": %llu, \"min_us\": %.3f, \"mean_us\": %.3f, "
+                "\"p50_us\": %.1f, \"p99_us\": %.1f, \"p99_9_us\": %.1f, \"max_us\": %.3f}",
+                static_cast<unsigned long long>(c.count), c.min_us, c.mean_us, c.p50_us, c.p99_us,
+                c.p99_9_us, c.max_us);
+  return buf;
 }
 
 void run_latency(const LatencyArgs& a) {
@@ -94,6 +109,21 @@ void run_latency(const LatencyArgs& a) {
     probe = std::make_unique<rt::LatencyProbe>(probe_options);
   } catch (const std::invalid_argument& e) {
     usage_error(std::string(e.what()).insert(0, "--priority/--cpu/--histogram-range: "));
+  }
+  // The control cycle as the measured body: set up (and its frames recorded) before the loop.
+  std::unique_ptr<CycleReplayWorkload> workload;
+  if (a.workload == "cycle") {
+    std::printf("workload: the robot's control cycle (estimation, kinematics, capture step, "
+                "learner, gait, leg IK) on recorded frames; recording...\n");
+    std::fflush(stdout);
+    workload = std::make_unique<CycleReplayWorkload>(CycleReplayOptions{});
+    std::printf("workload: %zu frames of stepping on the spot with pushes (%llu falls while "
+                "recording)\n",
+                workload->frames(),
+                static_cast<unsigned long long>(workload->falls_while_recording()));
+    probe->set_workload(workload.get());
+  } else if (a.workload != "none") {
+    usage_error("--workload must be none or cycle (got '" + a.workload + "')");
   }
   make_directory(a.out);
 
@@ -166,6 +196,15 @@ void run_latency(const LatencyArgs& a) {
     ratios = latency_ratios(probe->histogram().summary(), cyclictest_hist.summary());
   }
   print_latency_table(sides, ratios ? &*ratios : nullptr);
+  if (workload) {
+    const rt::LatencySummary c = probe->compute_histogram().summary();
+    std::printf(
+        "cycle compute (us): min %.2f  mean %.2f  p50 %.0f  p99 %.0f  p99.9 %.0f  max %.2f  over "
+        "%llu cycles, %llu steps (percentiles at 1 us resolution)\n",
+        c.min_us, c.mean_us, c.p50_us, c.p99_us, c.p99_9_us, c.max_us,
+        static_cast<unsigned long long>(c.count),
+        static_cast<unsigned long long>(workload->steps_replayed()));
+  }
   const rt::RealtimeReport& r = t.realtime;
   std::printf("real-time: %s, memory %s, cpu_dma_latency %s, allocation counting: %s\n",
               r.sched_fifo ? ("SCHED_FIFO " + std::to_string(r.priority)).c_str() : "SCHED_OTHER",
@@ -187,10 +226,7 @@ void run_latency(const LatencyArgs& a) {
         ", \"priority\": " + std::to_string(a.priority) + ", \"cpu\": " + std::to_string(cpu) +
         ", \"slices\": " + std::to_string(slices) +
         ", \"histogram_range_us\": " + std::to_string(a.histogram_range_us) + ", \"load\": \"" +
-        a.load + "\",\n  " + realtime_json(r) +
-        // Per-stage compute-time histograms of the full control cycle
-        // (rt::StageTimings) go here once the cycle runs in this tool.
-        ",\n  \"stages\": {}";
+        a.load + "\",\n  " + realtime_json(r) + ",\n  \"stages\": {" + stages_json(*probe, workload.get()) + "}";
     write_latency_json(a.json, header, sides, ratios ? &*ratios : nullptr);
     std::printf("wrote %s\n", a.json.c_str());
   }
@@ -232,6 +268,10 @@ const CommandRegistration kLatency{[](CLI::App& app) {
                   "Slices per side with --vs-cyclictest (0 = one per ~0.5 s, at least 10)")
       ->capture_default_str();
   cmd->add_flag("--no-mlock", args->no_mlock, "Do not lock memory (mlockall, cyclictest -m)");
+  cmd->add_option("--workload", args->workload,
+                  "Measured body: none (empty, as cyclictest) or cycle (the robot's control "
+                  "cycle on recorded sensor frames; its compute time is reported)")
+      ->capture_default_str();
   cmd->callback([args] { run_latency(*args); });
 }};
 

@@ -6,6 +6,8 @@
 
 #include <stdexcept>
 
+#include "rt/clock.hpp"
+
 namespace capstep::rt {
 namespace {
 
@@ -38,6 +40,40 @@ TEST(RtLatencyProbe, SlicesMergeAndCountGlobally) {
   EXPECT_LE(s.min_us, s.p50_us + 1.0);
   EXPECT_LE(s.p50_us, s.p99_us);
   EXPECT_LE(s.p99_us, s.max_us + 1.0);
+}
+
+// Spins for a known time per cycle, so its compute histogram can be checked against it.
+class SpinWorkload final : public LatencyWorkload {
+ public:
+  explicit SpinWorkload(std::int64_t spin_ns) : spin_ns_(spin_ns) {}
+  void run_cycle(std::uint64_t cycle) noexcept override {
+    const std::int64_t end = monotonic_now_ns() + spin_ns_;
+    while (monotonic_now_ns() < end) {
+    }
+    last_cycle = cycle;
+    ++calls;
+  }
+  std::uint64_t calls = 0;
+  std::uint64_t last_cycle = 0;
+
+ private:
+  std::int64_t spin_ns_;
+};
+
+TEST(RtLatencyProbe, TimesTheWorkloadEveryCycleAcrossSlices) {
+  LatencyProbe probe(quiet_options());
+  SpinWorkload work(20'000);
+  ASSERT_TRUE(probe.run_slice(30));  // without a workload: no compute samples
+  EXPECT_EQ(probe.compute_histogram().count(), 0U);
+  probe.set_workload(&work);
+  ASSERT_TRUE(probe.run_slice(50));
+  ASSERT_TRUE(probe.run_slice(50));
+  EXPECT_EQ(work.calls, 100U);
+  EXPECT_EQ(work.last_cycle, 129U);  // global cycle numbers
+  EXPECT_EQ(probe.compute_histogram().count(), 100U);
+  EXPECT_EQ(probe.totals().loop_allocations, 0U);
+  // Every cycle spun at least 20 us; a preempted one may take longer, never shorter.
+  EXPECT_GE(probe.compute_histogram().min_ns(), 20'000);
 }
 
 TEST(RtLatencyProbe, RejectsZeroPeriod) {

@@ -86,6 +86,26 @@ TEST(ToolsLatencyCli, ShortRunWritesCsvPlotAndJson) {
   EXPECT_EQ(json.find("\"cyclictest\""), std::string::npos);
 }
 
+TEST(ToolsLatencyCli, UnknownWorkloadIsRejected) {
+  expect_error("--workload physics", "--workload must be none or cycle");
+}
+
+// The control cycle as the loop body: its compute time is reported, in the table and the JSON,
+// and the loop still allocates nothing (the frames were recorded before it started).
+TEST(ToolsLatencyCli, CycleWorkloadReportsItsComputeTime) {
+  const std::string dir = temp_dir("latency-cycle");
+  ASSERT_EQ(std::system(("mkdir -p " + dir).c_str()), 0);
+  const Result r = run_capstep("latency --workload cycle --period 1ms --duration 0.5s --no-mlock --out " +
+                               dir + " --json " + dir + "/summary.json");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("cycle compute (us)"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("over 500 cycles"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("0 heap allocations in the loop"), std::string::npos) << r.output;
+  const std::string json = read_file(dir + "/summary.json");
+  EXPECT_NE(json.find("\"stages\": {\"cycle\": {\"count\": 500"), std::string::npos) << json;
+  EXPECT_NE(json.find("\"p99_9_us\""), std::string::npos) << json;
+}
+
 TEST(ToolsLatencyCli, VsCyclictestReportsBothRowsAndRatios) {
   if (access("/usr/bin/cyclictest", X_OK) != 0) GTEST_SKIP() << "cyclictest not installed";
   const std::string dir = temp_dir("latency-vs");
