@@ -1,6 +1,8 @@
 #include "sim/experiment/push_job.hpp"
 
+#include <array>
 #include <chrono>
+#include <cmath>
 #include <random>
 #include <stdexcept>
 
@@ -11,6 +13,7 @@
 #include "sim/sim_config.hpp"
 #include "sim/simulated_hardware.hpp"
 #include "sim/simulation.hpp"
+#include "sim/world.hpp"
 
 namespace capstep::sim {
 namespace {
@@ -34,6 +37,37 @@ class PushRig {
     sim_.reset(spec.seed);
     hw_.configure();
     hw_.activate();
+    for (const control::Foot foot_id : {control::Foot::left, control::Foot::right}) {
+      const auto k = static_cast<std::size_t>(foot_id);
+      const control::Link& sole = model_.link(static_cast<std::size_t>(model_.sole_link(foot_id)));
+      const control::Link& foot = model_.link(static_cast<std::size_t>(sole.parent));
+      const control::Transform& X = model_.joint(static_cast<std::size_t>(sole.parent_joint))
+                                        .X_parent_child_zero;
+      X_foot_sole_[k].linear() = X.R;
+      X_foot_sole_[k].translation() = X.p;
+      foot_body_[k] = body_index(foot.name);
+    }
+  }
+
+  std::size_t body_index(const std::string& link_name) const {
+    for (std::size_t b = 0; b < description_.bodies.size(); ++b)
+      if (description_.bodies[b].name == link_name) return b;
+    throw std::runtime_error("push job: no simulated body for link '" + link_name + "'");
+  }
+
+  /// The true lateral CoM state in the frame of the gait's support sole (support_sign +1: the
+  /// right foot), z up, x the sole's x axis on the ground (docs/push_experiment.md).
+  LateralSample true_lateral_state(const control::CycleRecord& r) const {
+    const auto k = static_cast<std::size_t>(r.support_sign > 0 ? control::Foot::right
+                                                               : control::Foot::left);
+    const Eigen::Isometry3d X_world_sole = sim_.world().link_pose(foot_body_[k]) * X_foot_sole_[k];
+    const Eigen::Vector3d x = X_world_sole.linear().col(0);
+    const double psi = std::atan2(x.y(), x.x());
+    const Eigen::Vector2d lateral(-std::sin(psi), std::cos(psi));  // support frame y in the world
+    const Eigen::Vector3d c = sim_.world().com() - X_world_sole.translation();
+    const Eigen::Vector3d v = sim_.world().com_velocity();
+    return {r.t_s, lateral.dot(c.head<2>()), lateral.dot(v.head<2>()), r.support_sign,
+            prev_exchanged_};
   }
 
   static control::BalanceConfig load_balance(const std::string& path, const std::string& mode) {
@@ -50,7 +84,7 @@ class PushRig {
       hw_.read(frame_, 0);
       const control::CycleRecord& r = cycle_.update(frame_, command_);
       hw_.write(command_, 0);
-      segmenter_.on_cycle({r.t_s, r.y_m, r.ydot_m_s, r.support_sign, prev_exchanged_});
+      segmenter_.on_cycle(true_lateral_state(r));
       prev_exchanged_ = (r.flags & control::kCycleExchanged) != 0;
       if (sim_.fall() != FallReason::none) return false;
     }
@@ -132,6 +166,8 @@ class PushRig {
   ActuatorCommand command_;
   bool prev_exchanged_ = false;
   int settle_falls_ = 0;
+  std::array<std::size_t, 2> foot_body_{};            // simulated body of each foot, Foot order
+  std::array<Eigen::Isometry3d, 2> X_foot_sole_{};    // sole frame in the foot body
 };
 
 }  // namespace
