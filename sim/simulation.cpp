@@ -84,8 +84,8 @@ void Simulation::reset_to_standing() {
 }
 
 void Simulation::reset(std::uint64_t seed) {
-  // ODE's QuickStep reorders constraints with dRandInt; its seed is process-wide (see header).
-  dRandSetSeed(static_cast<unsigned long>(seed));
+  // QuickStep reorders constraints with ODE's dRandInt: on this world's own stream.
+  world_.seed_random(seed);
   imu_.reset(seed);
   reset_to_standing();
   world_.reset_time();
@@ -108,7 +108,7 @@ void Simulation::step() noexcept {
   const bool implicit = config_.physics.actuation == Actuation::implicit_motor;
   const std::size_t commanded = std::min<std::size_t>(active_.joint_count, n);
   for (std::size_t j = 0; j < n; ++j) {
-    const double q_meas = ticks_to_angle(angle_to_ticks(world_.joint_angle(j)));
+    const double q_meas = ticks_to_angle(angle_to_ticks(world_.last_joint_angle(j)));
     const bool on = enabled && j < commanded;
     // Max/Min Position Limit (addr 48/52): the firmware clamps the goal into the joint's range.
     const HingeSpec& hinge = world_.robot().joints[j];
@@ -122,7 +122,7 @@ void Simulation::step() noexcept {
       world_.set_motor(j, drives_[j].v_star_rad_s, drives_[j].torque_max_nm,
                        world_.motor_cfm_for_damping(drives_[j].damping_nm_s_rad));
     } else {  // the hinge motor stays off (FMax 0, ODE's default)
-      world_.add_torque(j, servo_torque(drives_[j], world_.joint_rate(j)));
+      world_.add_torque(j, servo_torque(drives_[j], world_.last_joint_rate(j)));
     }
   }
   if (push_until_s_ > world_.time_s() + 0.5 * h) {
@@ -139,7 +139,7 @@ void Simulation::step() noexcept {
   double total_current = 0.0;
   for (std::size_t j = 0; j < n; ++j) {
     // What the motor applied: the same law at the solved speed (explicit: at the old speed).
-    const double tau = servo_torque(drives_[j], world_.joint_rate(j));
+    const double tau = servo_torque(drives_[j], world_.last_joint_rate(j));
     servo_after_step(servo_params_[j], servo_states_[j], tau, supply_v_, h);
     total_current += std::abs(servo_states_[j].current_a);
   }
@@ -179,8 +179,8 @@ void Simulation::read_sensors(SensorFrame& f) const noexcept {
   const double v = quantize(supply_v_, kVoltageLsb);
   for (std::size_t j = 0; j < n; ++j) {
     const ServoState& s = servo_states_[j];
-    f.q_rad[j] = ticks_to_angle(angle_to_ticks(world_.joint_angle(j)));
-    f.dq_rad_s[j] = quantize(world_.joint_rate(j), kVelocityLsb);
+    f.q_rad[j] = ticks_to_angle(angle_to_ticks(world_.last_joint_angle(j)));
+    f.dq_rad_s[j] = quantize(world_.last_joint_rate(j), kVelocityLsb);
     f.current_a[j] = quantize(s.current_a, kCurrentLsbMx);
     f.voltage_v[j] = v;
     f.temperature_c[j] = std::round(s.temperature_c);

@@ -4,10 +4,10 @@
 /// sim::SimulatedHardware (what the controller sees) and the ground truth tests and experiments
 /// read (what the controller must never see).
 ///
-/// Determinism: reset(seed) seeds the sensor noise and ODE's QuickStep constraint reordering
-/// (dRandSetSeed). ODE's generator is one process-wide static, so only one world per process may
-/// step at a time when bit-identical QuickStep runs are needed: run parallel deterministic
-/// experiments as worker processes (dWorldStep does not use the generator).
+/// Determinism: reset(seed) seeds the sensor noise and this world's own stream of ODE's random
+/// generator, from which QuickStep's constraint reordering draws (sim/ode_random.hpp). Same seed
+/// and config give a bit-identical run, whatever other worlds step at the same time in other
+/// threads or in between in the same thread.
 #include "drivers/hardware_interface.hpp"
 #include "sim/imu_model.hpp"
 #include "sim/robot_description.hpp"

@@ -157,6 +157,10 @@ World::World(const RobotDescription& robot, const PhysicsConfig& physics,
     }
   }
 
+  q_rad_.assign(joints_.size(), 0.0);
+  dq_rad_s_.assign(joints_.size(), 0.0);
+  read_joints();
+
   if (robot_.fixed_root) {
     root_weld_ = dJointCreateFixed(world_, nullptr);
     dJointAttach(root_weld_, bodies_[0], nullptr);
@@ -207,6 +211,14 @@ void World::place(const double* q_rad, const Eigen::Isometry3d& X_world_root) {
   dJointGroupEmpty(contact_group_);
   contacts_ = ContactSummary{};
   if (root_weld_ != nullptr) dJointSetFixed(root_weld_);
+  read_joints();
+}
+
+void World::read_joints() noexcept {
+  for (std::size_t j = 0; j < joints_.size(); ++j) {
+    q_rad_[j] = dJointGetHingeAngle(joints_[j]);
+    dq_rad_s_[j] = dJointGetHingeAngleRate(joints_[j]);
+  }
 }
 
 void World::place_on_ground(const double* q_rad) {
@@ -286,6 +298,7 @@ void World::collide() noexcept {
 
 void World::step() noexcept {
   if (!ensure_ode_ready_noexcept()) return;  // ODE refused this thread: nothing can step
+  const OdeRandomScope random_scope(random_);  // QuickStep's reordering draws from this world
   collide();
   if (physics_.solver == Solver::quickstep) {
     dWorldQuickStep(world_, physics_.step_s);
@@ -297,6 +310,7 @@ void World::step() noexcept {
     const int foot = feedback_foot_[i];
     if (foot >= 0) contacts_.force_on_foot[static_cast<std::size_t>(foot)] += vec(feedback_[i].f1);
   }
+  read_joints();
   time_s_ += physics_.step_s;
 }
 

@@ -8,6 +8,7 @@
 /// allocation-free: contacts use preallocated feedback and ODE's reused joint-group and step
 /// memory). Ground truth (CoM, momentum, poses, contacts, foot forces) is read here; the
 /// simulated hardware never passes it to the controller.
+#include "sim/ode_random.hpp"
 #include "sim/robot_description.hpp"
 #include "sim/sim_config.hpp"
 
@@ -17,6 +18,7 @@
 
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
 
 namespace capstep::sim {
@@ -53,12 +55,20 @@ class World {
   void place_on_ground(const double* q_rad);
   void reset_time() noexcept { time_s_ = 0.0; }
 
+  /// Seeds this world's own stream of ODE's random generator (QuickStep's constraint reordering;
+  /// sim/ode_random.hpp), so worlds stepping in parallel threads stay reproducible.
+  void seed_random(std::uint64_t seed) noexcept { seed_ode_random(random_, seed); }
+
   /// Collides, steps by step_s, gathers contact forces. Applied torques and forces are consumed.
   void step() noexcept;
 
   // Actuation (applied in the next step).
   double joint_angle(std::size_t j) const noexcept { return dJointGetHingeAngle(joints_[j]); }
   double joint_rate(std::size_t j) const noexcept { return dJointGetHingeAngleRate(joints_[j]); }
+  /// The same at the end of the last step() or place(), read once there (dJointGetHingeAngle
+  /// costs an atan2 and two quaternion products): what the servos and encoders see.
+  double last_joint_angle(std::size_t j) const noexcept { return q_rad_[j]; }
+  double last_joint_rate(std::size_t j) const noexcept { return dq_rad_s_[j]; }
   /// Implicit velocity motor: torque = clamp((vel - rate) / cfm_per_step..., +-fmax); see servo.
   void set_motor(std::size_t j, double vel_rad_s, double fmax_nm, double cfm) noexcept;
   void add_torque(std::size_t j, double tau_nm) noexcept;
@@ -89,6 +99,7 @@ class World {
 
  private:
   void collide() noexcept;
+  void read_joints() noexcept;
 
   RobotDescription robot_;
   PhysicsConfig physics_;
@@ -107,6 +118,8 @@ class World {
   dJointID root_weld_ = nullptr;
   std::vector<dBodyID> bodies_;
   std::vector<dJointID> joints_;
+  std::vector<double> q_rad_, dq_rad_s_;  ///< joint state after the last step or placement
+  OdeRandomStream random_;
   std::vector<dGeomID> geoms_;     ///< robot geoms, collided against the ground only
   std::vector<int> geom_body_;     ///< body index of each geom
   std::vector<int> foot_of_body_;  ///< foot index per body, -1 if not a foot

@@ -3,6 +3,9 @@
 //   sim_stand/<solver>/<iterations>/<actuation>: standing still, solver settings compared
 //   sim_step_in_place: the open-loop stepping pattern (falls are counted and reset)
 //   .../threads:2: one world per thread, two threads: total throughput (items_per_second)
+//   sim_parallel_scaling/<stepping>: one world alone, then two worlds on two threads, alternated
+//     (ABAB...) inside one run; counters: median real-time factor of each phase and their ratio
+//     (the two-thread speed-up measured under the same machine load), CPU time per step
 // Counters: rtf = simulated seconds per wall-clock second (summed over threads).
 // Run interleaved with medians, as the machine is shared:
 //   sim_bench --benchmark_repetitions=5 --benchmark_enable_random_interleaving=true
@@ -15,7 +18,11 @@
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <ctime>
 #include <string>
+#include <thread>
+#include <vector>
 
 namespace {
 
@@ -91,6 +98,114 @@ void sim_stand_default(benchmark::State& state) {
   run(state, c, false);
 }
 
+// One world driven through SimulatedHardware, standing or stepping in place.
+class Driven {
+ public:
+  Driven(const sim::SimConfig& cfg, std::uint64_t seed, bool stepping)
+      : sim_(robot(), cfg), hw_(sim_, sim::SimulatedHardwareOptions{}), pattern_(robot(), {}),
+        stepping_(stepping) {
+    sim_.reset(seed);
+    hw_.configure();
+    hw_.activate();
+    cmd_.joint_count = static_cast<std::uint32_t>(robot().joints.size());
+    cmd_.torque_enable = true;
+    for (std::size_t j = 0; j < robot().joints.size(); ++j) {
+      cmd_.q_goal_rad[j] = robot().standing_q_rad[j];
+      cmd_.stiffness[j] = 1.0;
+    }
+  }
+  /// Runs `periods` 1 ms control periods; returns the calling thread's CPU seconds.
+  double run(int periods) {
+    const double cpu0 = thread_cpu_s();
+    for (int i = 0; i < periods; ++i) {
+      hw_.read(frame_, 0);
+      if (stepping_) pattern_.command(t_, cmd_);
+      hw_.write(cmd_, 0);
+      t_ += 0.001;
+      if (sim_.fall() != sim::FallReason::none) {
+        ++falls_;
+        sim_.reset_to_standing();
+        t_ = 0.0;
+      }
+    }
+    benchmark::DoNotOptimize(frame_);
+    return thread_cpu_s() - cpu0;
+  }
+  std::int64_t falls() const { return falls_; }
+
+ private:
+  static double thread_cpu_s() {
+    timespec ts{};
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+  }
+  sim::Simulation sim_;
+  sim::SimulatedHardware hw_;
+  sim::SteppingInPlace pattern_;
+  bool stepping_;
+  ActuatorCommand cmd_{};
+  SensorFrame frame_{};
+  double t_ = 0.0;
+  std::int64_t falls_ = 0;
+};
+
+double wall_s() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// The two-thread speed-up under one and the same machine load: rounds of (A) world 1 alone for
+// `periods`, then (B) worlds 1 and 2 on two threads for `periods` each. Counters are medians over
+// rounds: rtf_1w and rtf_2w (total simulated s per wall s), ratio = rtf_2w / rtf_1w,
+// cpu_us_1w / cpu_us_2w = CPU time per 1 ms step (per thread), which shows whether the worlds
+// contend inside ODE (it would grow) or only for the cores (wall time grows, CPU time does not).
+void sim_parallel_scaling(benchmark::State& state) {
+  const bool stepping = state.range(0) != 0;
+  constexpr int kRounds = 9;
+  constexpr int kPeriods = 1500;
+  const sim::SimConfig c =
+      sim::load_sim_config(std::string(CAPSTEP_SOURCE_DIR) + "/config/sim.yaml");
+  Driven a(c, 1, stepping);
+  Driven b(c, 2, stepping);
+  a.run(200);  // warm caches and ODE's step memory
+  b.run(200);
+  std::vector<double> rtf1, rtf2, cpu1, cpu2;
+  for (auto _ : state) {
+    double total = 0.0;
+    for (int r = 0; r < kRounds; ++r) {
+      double t0 = wall_s();
+      const double ca = a.run(kPeriods);
+      double t1 = wall_s();
+      rtf1.push_back(kPeriods * 1e-3 / (t1 - t0));
+      cpu1.push_back(ca / kPeriods * 1e6);
+      total += t1 - t0;
+      double cb = 0.0;
+      t0 = wall_s();
+      std::thread other([&] { cb = b.run(kPeriods); });
+      const double ca2 = a.run(kPeriods);
+      other.join();
+      t1 = wall_s();
+      rtf2.push_back(2.0 * kPeriods * 1e-3 / (t1 - t0));
+      cpu2.push_back(0.5 * (ca2 + cb) / kPeriods * 1e6);
+      total += t1 - t0;
+    }
+    state.SetIterationTime(total);
+  }
+  state.counters["rtf_1w"] = median(rtf1);
+  state.counters["rtf_2w"] = median(rtf2);
+  state.counters["ratio"] = median(rtf2) / median(rtf1);
+  state.counters["cpu_us_1w"] = median(cpu1);
+  state.counters["cpu_us_2w"] = median(cpu2);
+  state.counters["falls"] = static_cast<double>(a.falls() + b.falls());
+}
+
 // Solver table: (solver 0 = quickstep / 1 = dworldstep, iterations, actuation 0 = explicit /
 // 1 = implicit motor).
 BENCHMARK(sim_stand)
@@ -107,6 +222,7 @@ BENCHMARK(sim_stand)
 // The shipped configuration, one thread and one world per thread on two threads.
 BENCHMARK(sim_stand_default)->UseRealTime()->MinTime(2.0)->Threads(1)->Threads(2);
 BENCHMARK(sim_step_in_place)->UseRealTime()->MinTime(2.0)->Threads(1)->Threads(2);
+BENCHMARK(sim_parallel_scaling)->ArgName("stepping")->Arg(0)->Arg(1)->UseManualTime()->Iterations(1);
 
 }  // namespace
 

@@ -1,14 +1,15 @@
-// Several worlds in several threads: each world has its own ODE threading implementation and
-// each thread its own ODE thread data, so they step concurrently without crashing (the shared
-// default implementation crashes ODE 0.16.2), and dWorldStep runs stay bit-identical to serial
-// ones. (QuickStep's constraint reordering shares one process-wide generator: concurrent
-// QuickStep worlds are not reproducible; use worker processes for that.)
+// Several worlds in several threads: each world has its own ODE threading implementation, each
+// thread its own ODE thread data and each world its own stream of ODE's random generator
+// (QuickStep's constraint reordering, sim/ode_random.hpp), so they step concurrently without
+// crashing (the shared default implementation crashes ODE 0.16.2) and both solvers' runs stay
+// bit-identical to serial ones.
 #include "sim/simulation.hpp"
 
 #include "tests/sim/robot_fixture.hpp"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <thread>
 #include <vector>
@@ -35,25 +36,51 @@ std::vector<double> final_state(std::uint64_t seed, Solver solver) {
   return out;
 }
 
+bool same(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
 TEST(ParallelWorlds, TwoWorldsStepInTwoThreads) {
-  const auto serial_a = final_state(11, Solver::dworldstep);
-  const auto serial_b = final_state(12, Solver::dworldstep);
-  std::vector<double> par_a, par_b, qs_a, qs_b;
-  std::thread ta([&] {
-    par_a = final_state(11, Solver::dworldstep);
-    qs_a = final_state(11, Solver::quickstep);
-  });
-  std::thread tb([&] {
-    par_b = final_state(12, Solver::dworldstep);
-    qs_b = final_state(12, Solver::quickstep);
-  });
-  ta.join();
-  tb.join();
-  ASSERT_EQ(par_a.size(), serial_a.size());
-  EXPECT_EQ(std::memcmp(par_a.data(), serial_a.data(), par_a.size() * sizeof(double)), 0);
-  EXPECT_EQ(std::memcmp(par_b.data(), serial_b.data(), par_b.size() * sizeof(double)), 0);
-  EXPECT_EQ(qs_a.size(), serial_a.size());  // QuickStep worlds ran concurrently too
-  EXPECT_EQ(qs_b.size(), serial_b.size());
+  for (const Solver solver : {Solver::dworldstep, Solver::quickstep}) {
+    const auto serial_a = final_state(11, solver);
+    const auto serial_b = final_state(12, solver);
+    ASSERT_FALSE(same(serial_a, serial_b));  // the seeds differ, so must the runs
+    std::vector<double> par_a, par_b;
+    std::thread ta([&] { par_a = final_state(11, solver); });
+    std::thread tb([&] { par_b = final_state(12, solver); });
+    ta.join();
+    tb.join();
+    EXPECT_TRUE(same(par_a, serial_a)) << to_string(solver);
+    EXPECT_TRUE(same(par_b, serial_b)) << to_string(solver);
+  }
+}
+
+TEST(ParallelWorlds, QuickStepWorldsInterleavedInOneThreadStayReproducible) {
+  // Each world draws QuickStep's reordering from its own stream, so stepping another world in
+  // between (here: in the same thread, step for step) changes nothing.
+  const auto alone = final_state(21, Solver::quickstep);
+  SimConfig c = testing::shipped_sim_config();
+  Simulation a(testing::shipped_robot(), c);
+  Simulation b(testing::shipped_robot(), c);
+  a.reset(21);
+  b.reset(22);
+  a.push_impulse(Eigen::Vector3d(2.0, 1.0, 0.0));
+  b.push_impulse(Eigen::Vector3d(2.0, 1.0, 0.0));
+  const auto steps = std::lround(0.4 / a.step_s());
+  for (long k = 0; k < steps; ++k) {
+    a.step();
+    b.step();
+  }
+  std::vector<double> out;
+  for (std::size_t i = 0; i < a.world().body_count(); ++i) {
+    const dReal* p = dBodyGetPosition(a.world().ode_body(i));
+    const dReal* v = dBodyGetLinearVel(a.world().ode_body(i));
+    out.insert(out.end(), {p[0], p[1], p[2], v[0], v[1], v[2]});
+  }
+  SensorFrame f{};
+  a.read_sensors(f);
+  out.insert(out.end(), f.imu.gyro_in_imu_rad_s.begin(), f.imu.gyro_in_imu_rad_s.end());
+  EXPECT_TRUE(same(out, alone));
 }
 
 }  // namespace
