@@ -48,6 +48,21 @@ double lowest_z(const CollisionShape& s, const Eigen::Isometry3d& X_world_shape)
   return cz;
 }
 
+/// Radius of a sphere about the shape's origin that contains the shape.
+double bounding_radius(const CollisionShape& s) {
+  switch (s.type) {
+    case CollisionShape::Type::box:
+      return 0.5 * s.size.norm();
+    case CollisionShape::Type::sphere:
+      return s.size(0);
+    case CollisionShape::Type::capsule:
+      return 0.5 * s.size(1) + s.size(0);
+    case CollisionShape::Type::cylinder:
+      return std::hypot(s.size(0), 0.5 * s.size(1));
+  }
+  return 0.0;
+}
+
 }  // namespace
 
 World::World(const RobotDescription& robot, const PhysicsConfig& physics,
@@ -127,6 +142,7 @@ World::World(const RobotDescription& robot, const PhysicsConfig& physics,
       dGeomSetOffsetRotation(g, R);
       geoms_.push_back(g);
       geom_body_.push_back(static_cast<int>(b));
+      geom_reach_.push_back(off.norm() + bounding_radius(s));
     }
   }
   place(nullptr, Eigen::Isometry3d::Identity());
@@ -271,6 +287,10 @@ void World::collide() noexcept {
   feedback_used_ = 0;
   const int max_per_geom = contact_cfg_.max_per_geom;
   for (std::size_t g = 0; g < geoms_.size(); ++g) {
+    // A geom whose bounding sphere is wholly above the plane z = 0 cannot touch it: skipping
+    // it skips no contact (most of the robot, most of the time).
+    const dReal* origin = dBodyGetPosition(bodies_[static_cast<std::size_t>(geom_body_[g])]);
+    if (origin[2] - geom_reach_[g] > 1e-9) continue;
     const int n =
         dCollide(geoms_[g], ground_, max_per_geom, contact_scratch_.data(), sizeof(dContactGeom));
     const auto b = static_cast<std::size_t>(geom_body_[g]);

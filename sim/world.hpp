@@ -122,6 +122,7 @@ class World {
   OdeRandomStream random_;
   std::vector<dGeomID> geoms_;     ///< robot geoms, collided against the ground only
   std::vector<int> geom_body_;     ///< body index of each geom
+  std::vector<double> geom_reach_;  ///< radius about the body origin that holds the geom
   std::vector<int> foot_of_body_;  ///< foot index per body, -1 if not a foot
   std::vector<int> feet_;
   std::vector<dContactGeom> contact_scratch_;

@@ -146,5 +146,39 @@ TEST(World, BoxRestsOnFourSoftContactsCarryingItsWeight) {
   EXPECT_LT(w.body_com_velocity(0).norm(), 1e-4);
 }
 
+
+TEST(World, EveryShapeReachingTheGroundTouchesItWhateverItsOffsetAndTilt) {
+  // The world skips the plane test for geoms whose bounding sphere is above the ground: a shape
+  // whose lowest point dips 0.2 mm below z = 0 must still make contact, at +0.2 mm it must not,
+  // for every primitive, off the body origin and tilted.
+  const Eigen::Vector3d sizes[] = {{0.2, 0.1, 0.05}, {0.04, 0, 0}, {0.03, 0.2, 0}, {0.05, 0.1, 0}};
+  const CollisionShape::Type types[] = {CollisionShape::Type::box, CollisionShape::Type::sphere,
+                                        CollisionShape::Type::capsule,
+                                        CollisionShape::Type::cylinder};
+  for (int k = 0; k < 4; ++k) {
+    RobotDescription r = single_box(1.0, {0.1, 0.1, 0.1}, false);
+    CollisionShape shape;
+    shape.type = types[k];
+    shape.size = sizes[k];
+    shape.X_link_shape.translation() = Eigen::Vector3d(0.05, -0.1, -0.3);
+    shape.X_link_shape.linear() =
+        Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 0).normalized()).toRotationMatrix();
+    r.bodies[0].shapes.push_back(shape);
+    World w(r, physics(Solver::quickstep), ContactConfig{});
+    for (const double gap : {-2e-4, 2e-4}) {
+      w.place_on_ground(nullptr);  // lowest point at z = 0 (upright root)
+      Eigen::Isometry3d X = w.link_pose(0);
+      X.translation().z() += gap;
+      w.place(nullptr, X);
+      w.step();
+      if (gap < 0) {
+        EXPECT_GT(w.contacts().other_points, 0) << "shape " << k;
+      } else {
+        EXPECT_EQ(w.contacts().other_points, 0) << "shape " << k;
+      }
+    }
+  }
+}
+
 }  // namespace
 }  // namespace capstep::sim
