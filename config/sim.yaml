@@ -11,6 +11,7 @@ physics:
   erp: 0.2
   cfm: 1.0e-10
   actuation: explicit_torque  # explicit_torque | implicit_motor (see docs/simulation.md)
+  constraint_order: random # random (ODE's reshuffle) | fixed (natural row order, less foot creep)
 
 contact:                   # soft contacts: ERP/CFM from a spring and damper per contact point
   surface_layer_m: 0.001

@@ -12,9 +12,11 @@ namespace {
 thread_local OdeRandomStream thread_stream;
 thread_local OdeRandomStream* current_stream = nullptr;
 
-inline std::uint32_t& state() noexcept {
-  return current_stream != nullptr ? current_stream->state : thread_stream.state;
+inline OdeRandomStream& stream() noexcept {
+  return current_stream != nullptr ? *current_stream : thread_stream;
 }
+
+inline std::uint32_t& state() noexcept { return stream().state; }
 
 }  // namespace
 
@@ -72,6 +74,7 @@ __attribute__((visibility("default"))) void dRandSetSeed(unsigned long s) {
 __attribute__((visibility("default"))) int dRandInt(int n) {
   // ODE's mapping of a 32-bit draw to [0, n): fold the high bits down as far as n needs, then
   // scale the low bits by n.
+  if (capstep::sim::stream().fixed_order) return n > 0 ? n - 1 : 0;
   std::uint32_t r = static_cast<std::uint32_t>(dRand());
   const auto un = static_cast<std::uint32_t>(n);
   if (un <= 0x00010000u) {

@@ -20,6 +20,10 @@ namespace capstep::sim {
 /// The state of one stream (ODE's LCG: s <- 1664525 s + 1013904223 mod 2^32).
 struct OdeRandomStream {
   std::uint32_t state = 0;
+  /// QuickStep shuffles its rows every 8 iterations with swap(order[i], order[dRandInt(i + 1)]);
+  /// with `fixed_order` dRandInt(n) returns n - 1 (draws nothing), so the shuffle is the identity
+  /// and the rows keep their natural order. Only QuickStep calls dRandInt while a world steps.
+  bool fixed_order = false;
 };
 
 /// While alive, ODE's random functions called in this thread draw from `stream`. Scopes nest.
@@ -39,7 +43,7 @@ class OdeRandomScope {
 /// once per process.
 bool ode_random_is_per_world() noexcept;
 
-/// Seeds `stream`; without interposition also ODE's process-wide generator (the old behaviour:
+/// Seeds `stream` (keeps fixed_order); without interposition also ODE's process-wide generator (the old behaviour:
 /// reproducible only while one world per process steps QuickStep at a time).
 void seed_ode_random(OdeRandomStream& stream, std::uint64_t seed) noexcept;
 

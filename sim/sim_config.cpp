@@ -113,6 +113,10 @@ const char* to_string(Actuation a) noexcept {
   return a == Actuation::implicit_motor ? "implicit_motor" : "explicit_torque";
 }
 
+const char* to_string(ConstraintOrder o) noexcept {
+  return o == ConstraintOrder::fixed ? "fixed" : "random";
+}
+
 void SimConfig::validate() const {
   const auto& p = physics;
   check(p.step_s >= 1e-5 && p.step_s <= 0.01, "physics.step_s", "must be in [1e-5, 0.01] s");
@@ -197,6 +201,16 @@ SimConfig parse_sim_config(const std::string& yaml_text, const std::string& sour
     } else {
       s.error(s.child("actuation"), "physics.actuation",
               "'" + act + "': use implicit_motor or explicit_torque");
+    }
+    std::string order = to_string(p.constraint_order);
+    s.get("constraint_order", order, "random or fixed");
+    if (order == "random") {
+      p.constraint_order = ConstraintOrder::random;
+    } else if (order == "fixed") {
+      p.constraint_order = ConstraintOrder::fixed;
+    } else {
+      s.error(s.child("constraint_order"), "physics.constraint_order",
+              "'" + order + "': use random or fixed");
     }
     s.finish();
   }

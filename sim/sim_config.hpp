@@ -13,6 +13,9 @@ enum class Solver { quickstep, dworldstep };
 /// How servo torque enters ODE: an implicit velocity motor (dParamVel/dParamFMax/dParamCFM, the
 /// back-EMF damping solved implicitly) or an explicit clamped torque (dJointAddHingeTorque).
 enum class Actuation { implicit_motor, explicit_torque };
+/// QuickStep's row order: ODE's random reshuffle every 8 iterations, or the natural order kept
+/// (sim/ode_random.hpp; docs/simulation.md compares them).
+enum class ConstraintOrder { random, fixed };
 
 struct PhysicsConfig {
   double step_s = 0.001;
@@ -23,6 +26,7 @@ struct PhysicsConfig {
   double erp = 0.2;
   double cfm = 1e-10;
   Actuation actuation = Actuation::explicit_torque;
+  ConstraintOrder constraint_order = ConstraintOrder::random;
 };
 
 /// Soft contacts for a legged robot: soft ERP/CFM from a contact spring and damper per point,
@@ -108,5 +112,6 @@ SimConfig parse_sim_config(const std::string& yaml_text, const std::string& sour
 
 const char* to_string(Solver s) noexcept;
 const char* to_string(Actuation a) noexcept;
+const char* to_string(ConstraintOrder o) noexcept;
 
 }  // namespace capstep::sim

@@ -81,6 +81,7 @@ World::World(const RobotDescription& robot, const PhysicsConfig& physics,
   dWorldSetQuickStepNumIterations(world_, physics_.iterations);
   dWorldSetQuickStepW(world_, physics_.sor);
   dWorldSetAutoDisableFlag(world_, 0);
+  random_.fixed_order = physics_.constraint_order == ConstraintOrder::fixed;
   // Each world its own threading implementation: the shared default one crashes ODE 0.16.2 in
   // WaitWakeup() when two worlds step in two threads.
   threading_ = dThreadingAllocateSelfThreadedImplementation();

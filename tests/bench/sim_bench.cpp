@@ -35,11 +35,13 @@ const sim::RobotDescription& robot() {
   return r;
 }
 
-sim::SimConfig config(sim::Solver solver, int iterations, sim::Actuation actuation) {
+sim::SimConfig config(sim::Solver solver, int iterations, sim::Actuation actuation,
+                      sim::ConstraintOrder order) {
   sim::SimConfig c = sim::load_sim_config(std::string(CAPSTEP_SOURCE_DIR) + "/config/sim.yaml");
   c.physics.solver = solver;
   c.physics.iterations = iterations;
   c.physics.actuation = actuation;
+  c.physics.constraint_order = order;
   return c;
 }
 
@@ -83,7 +85,9 @@ void sim_stand(benchmark::State& state) {
   const auto solver = state.range(0) == 0 ? sim::Solver::quickstep : sim::Solver::dworldstep;
   const auto act =
       state.range(2) == 0 ? sim::Actuation::explicit_torque : sim::Actuation::implicit_motor;
-  run(state, config(solver, static_cast<int>(state.range(1)), act), false);
+  const auto order =
+      state.range(3) == 0 ? sim::ConstraintOrder::random : sim::ConstraintOrder::fixed;
+  run(state, config(solver, static_cast<int>(state.range(1)), act, order), false);
 }
 
 void sim_step_in_place(benchmark::State& state) {
@@ -207,16 +211,19 @@ void sim_parallel_scaling(benchmark::State& state) {
 }
 
 // Solver table: (solver 0 = quickstep / 1 = dworldstep, iterations, actuation 0 = explicit /
-// 1 = implicit motor).
+// 1 = implicit motor, constraint order 0 = random / 1 = fixed).
 BENCHMARK(sim_stand)
-    ->ArgNames({"dworldstep", "iterations", "implicit"})
-    ->Args({0, 10, 0})
-    ->Args({0, 15, 0})
-    ->Args({0, 20, 0})
-    ->Args({0, 30, 0})
-    ->Args({0, 50, 0})
-    ->Args({0, 20, 1})
-    ->Args({1, 20, 0})
+    ->ArgNames({"dworldstep", "iterations", "implicit", "fixed_order"})
+    ->Args({0, 10, 0, 0})
+    ->Args({0, 15, 0, 0})
+    ->Args({0, 20, 0, 0})
+    ->Args({0, 30, 0, 0})
+    ->Args({0, 50, 0, 0})
+    ->Args({0, 20, 1, 0})
+    ->Args({0, 12, 0, 1})
+    ->Args({0, 16, 0, 1})
+    ->Args({0, 20, 0, 1})
+    ->Args({1, 20, 0, 0})
     ->UseRealTime()
     ->MinTime(1.0);
 // The shipped configuration, one thread and one world per thread on two threads.

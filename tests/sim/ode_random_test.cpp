@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdint>
+#include <utility>
 
 namespace capstep::sim {
 namespace {
@@ -105,6 +106,24 @@ TEST(OdeRandom, SameNumbersAsOdesOwnGenerator) {
     EXPECT_EQ(ours.state, theirs.state);
   }
   ode.set_seed(saved);
+}
+
+TEST(OdeRandom, FixedOrderMakesQuickStepsShuffleTheIdentity) {
+  // QuickStep's shuffle: for i = 1..m-1 swap(order[i], order[dRandInt(i + 1)]).
+  OdeRandomStream s;
+  s.fixed_order = true;
+  seed_ode_random(s, 9);
+  const OdeRandomScope scope(s);
+  int order[50];
+  for (int i = 0; i < 50; ++i) order[i] = i;
+  for (int i = 1; i < 50; ++i) std::swap(order[i], order[dRandInt(i + 1)]);
+  for (int i = 0; i < 50; ++i) EXPECT_EQ(order[i], i);
+  EXPECT_EQ(s.state, 9u);  // nothing drawn
+  s.fixed_order = false;
+  for (int i = 1; i < 50; ++i) std::swap(order[i], order[dRandInt(i + 1)]);
+  int moved = 0;
+  for (int i = 0; i < 50; ++i) moved += order[i] != i ? 1 : 0;
+  EXPECT_GT(moved, 10);
 }
 
 TEST(OdeRandom, ScopesNestAndRestore) {

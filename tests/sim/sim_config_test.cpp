@@ -45,7 +45,11 @@ TEST(SimConfig, ErrorsNameFileLineAndKey) {
             std::string::npos);
   EXPECT_NE(error_of("servo:\n  position_p_gain: 20000\n").find("0..16383"), std::string::npos);
   EXPECT_NE(error_of("seeed: 3\n").find("test.yaml:1: sim.seeed: unknown key"), std::string::npos);
+  EXPECT_NE(error_of("physics:\n  constraint_order: sorted\n")
+                .find("test.yaml:2: physics.constraint_order: 'sorted': use random or fixed"),
+            std::string::npos);
   EXPECT_EQ(error_of("physics:\n  iterations: 30\n"), "");
+  EXPECT_EQ(error_of("physics:\n  constraint_order: fixed\n"), "");
   EXPECT_EQ(error_of("contact:\nimu: {}\n"), "");  // empty sections keep the defaults
   EXPECT_EQ(error_of(""), "");
 }

@@ -89,9 +89,12 @@ std::vector<double> run_for(Simulation& sim, std::uint64_t seed, double t, Senso
   return world_state(sim.world());
 }
 
-TEST(Simulation, SameSeedGivesBitIdenticalRunsDifferentSeedsDiffer) {
-  Simulation a(shipped_robot(), shipped_sim_config());
-  Simulation b(shipped_robot(), shipped_sim_config());
+void same_seed_same_bits_other_seed_other_noise(ConstraintOrder order) {
+  SCOPED_TRACE(to_string(order));
+  SimConfig config = shipped_sim_config();
+  config.physics.constraint_order = order;
+  Simulation a(shipped_robot(), config);
+  Simulation b(shipped_robot(), config);
   SensorFrame fa{}, fb{}, fc{};
   const auto sa = run_for(a, 7, 2.0, fa);
   const auto sb = run_for(b, 7, 2.0, fb);
@@ -103,11 +106,19 @@ TEST(Simulation, SameSeedGivesBitIdenticalRunsDifferentSeedsDiffer) {
   // The same object again (reset, not rebuilt) reproduces the run too.
   const auto sa2 = run_for(a, 7, 2.0, fc);
   EXPECT_EQ(std::memcmp(sa.data(), sa2.data(), sa.size() * sizeof(double)), 0);
-  // Another seed: other sensor noise (and another QuickStep row order).
+  // Another seed: other sensor noise. Standing without feedback, the seed reaches the physics
+  // only through QuickStep's row order: another trajectory when it is random, the same one
+  // when it is fixed.
   const auto sd = run_for(b, 8, 2.0, fc);
   EXPECT_NE(fa.imu.gyro_in_imu_rad_s, fc.imu.gyro_in_imu_rad_s);
   EXPECT_NE(fa.imu.mag_in_imu, fc.imu.mag_in_imu);
-  EXPECT_NE(std::memcmp(sa.data(), sd.data(), sa.size() * sizeof(double)), 0);
+  const bool same_physics = std::memcmp(sa.data(), sd.data(), sa.size() * sizeof(double)) == 0;
+  EXPECT_EQ(same_physics, order == ConstraintOrder::fixed);
+}
+
+TEST(Simulation, SameSeedGivesBitIdenticalRunsDifferentSeedsDiffer) {
+  same_seed_same_bits_other_seed_other_noise(ConstraintOrder::random);
+  same_seed_same_bits_other_seed_other_noise(ConstraintOrder::fixed);
 }
 
 TEST(Simulation, ImpulseChangesMomentumByExactlyJ) {
