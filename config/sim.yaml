@@ -5,13 +5,13 @@
 physics:
   step_s: 0.001            # physics step; the control period must be a whole number of steps
   solver: quickstep        # quickstep | dworldstep (exact, ~4-8x slower, no reordering noise)
-  iterations: 20           # QuickStep iterations
+  iterations: 16           # QuickStep iterations (with constraint_order fixed; docs)
   sor: 1.0                 # QuickStep over-relaxation (1.3 lets yaw creep more, docs)
   gravity_m_s2: 9.81
   erp: 0.2
   cfm: 1.0e-10
   actuation: explicit_torque  # explicit_torque | implicit_motor (see docs/simulation.md)
-  constraint_order: random # random (ODE's reshuffle) | fixed (natural row order, less foot creep)
+  constraint_order: fixed  # fixed (natural row order: 5x less foot creep) | random (ODE default)
 
 contact:                   # soft contacts: ERP/CFM from a spring and damper per contact point
   surface_layer_m: 0.001

@@ -61,7 +61,7 @@ TEST(Simulation, RobotStandsThirtySecondsUnderPositionControl) {
   EXPECT_GE(s.foot_points_end, 6);
   EXPECT_EQ(s.other_points_end, 0);
   // Standing still, the feet carry the robot's weight (ground truth from dJointFeedback; one
-  // QuickStep solve at 20 iterations gets the contact forces within a few per cent).
+  // QuickStep solve at the shipped iterations gets the contact forces within a few per cent).
   const GroundTruth g = sim.ground_truth();
   const double fz = g.contacts.force_on_foot[0].z() + g.contacts.force_on_foot[1].z();
   EXPECT_NEAR(fz, sim.world().total_mass() * 9.81, 0.05 * sim.world().total_mass() * 9.81);
