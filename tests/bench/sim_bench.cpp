@@ -169,7 +169,10 @@ double median(std::vector<double> v) {
 // `periods`, then (B) worlds 1 and 2 on two threads for `periods` each. Counters are medians over
 // rounds: rtf_1w and rtf_2w (total simulated s per wall s), ratio = rtf_2w / rtf_1w,
 // cpu_us_1w / cpu_us_2w = CPU time per 1 ms step (per thread), which shows whether the worlds
-// contend inside ODE (it would grow) or only for the cores (wall time grows, CPU time does not).
+// contend inside ODE (it would grow) or only for the cores (wall time grows, CPU time does not);
+// cpu_ratio = 2 cpu_us_1w / cpu_us_2w is the speed-up two free cores would give. Linux's
+// autogroup scheduling gives a busy machine's CPU to sessions, not threads: with other sessions
+// keeping both cores busy, the second thread adds no share and `ratio` stays near 1.
 void sim_parallel_scaling(benchmark::State& state) {
   const bool stepping = state.range(0) != 0;
   constexpr int kRounds = 9;
@@ -207,6 +210,8 @@ void sim_parallel_scaling(benchmark::State& state) {
   state.counters["ratio"] = median(rtf2) / median(rtf1);
   state.counters["cpu_us_1w"] = median(cpu1);
   state.counters["cpu_us_2w"] = median(cpu2);
+  // The speed-up two free cores would give: 2 worlds at the 2-thread CPU cost per step.
+  state.counters["cpu_ratio"] = 2.0 * median(cpu1) / median(cpu2);
   state.counters["falls"] = static_cast<double>(a.falls() + b.falls());
 }
 
