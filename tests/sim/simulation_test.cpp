@@ -58,6 +58,9 @@ TEST(Simulation, RobotStandsThirtySecondsUnderPositionControl) {
   EXPECT_FALSE(s.fell);
   EXPECT_LT(s.max_tilt_rad, 2.0 * std::numbers::pi / 180.0);
   EXPECT_LT(s.tilt_drift_rad, 0.3 * std::numbers::pi / 180.0);  // 0.1 deg per 10 s
+  EXPECT_LT(s.yaw_drift_rad, 0.3 * std::numbers::pi / 180.0);
+  // The feet stay put: QuickStep's random row order let them creep 1.6-2 mm/s (docs).
+  EXPECT_LT(s.com_drift_m, 0.015);
   EXPECT_GE(s.foot_points_end, 6);
   EXPECT_EQ(s.other_points_end, 0);
   // Standing still, the feet carry the robot's weight (ground truth from dJointFeedback; one
