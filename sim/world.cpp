@@ -48,6 +48,21 @@ double lowest_z(const CollisionShape& s, const Eigen::Isometry3d& X_world_shape)
   return cz;
 }
 
+/// Radius of a sphere about the shape's origin that contains the shape.
+double bounding_radius(const CollisionShape& s) {
+  switch (s.type) {
+    case CollisionShape::Type::box:
+      return 0.5 * s.size.norm();
+    case CollisionShape::Type::sphere:
+      return s.size(0);
+    case CollisionShape::Type::capsule:
+      return 0.5 * s.size(1) + s.size(0);
+    case CollisionShape::Type::cylinder:
+      return std::hypot(s.size(0), 0.5 * s.size(1));
+  }
+  return 0.0;
+}
+
 }  // namespace
 
 World::World(const RobotDescription& robot, const PhysicsConfig& physics,
@@ -66,6 +81,7 @@ World::World(const RobotDescription& robot, const PhysicsConfig& physics,
   dWorldSetQuickStepNumIterations(world_, physics_.iterations);
   dWorldSetQuickStepW(world_, physics_.sor);
   dWorldSetAutoDisableFlag(world_, 0);
+  random_.fixed_order = physics_.constraint_order == ConstraintOrder::fixed;
   // Each world its own threading implementation: the shared default one crashes ODE 0.16.2 in
   // WaitWakeup() when two worlds step in two threads.
   threading_ = dThreadingAllocateSelfThreadedImplementation();
@@ -127,6 +143,7 @@ World::World(const RobotDescription& robot, const PhysicsConfig& physics,
       dGeomSetOffsetRotation(g, R);
       geoms_.push_back(g);
       geom_body_.push_back(static_cast<int>(b));
+      geom_reach_.push_back(off.norm() + bounding_radius(s));
     }
   }
   place(nullptr, Eigen::Isometry3d::Identity());
@@ -156,6 +173,10 @@ World::World(const RobotDescription& robot, const PhysicsConfig& physics,
                              " rad at the zero pose (hinge frame set-up is wrong)");
     }
   }
+
+  q_rad_.assign(joints_.size(), 0.0);
+  dq_rad_s_.assign(joints_.size(), 0.0);
+  read_joints();
 
   if (robot_.fixed_root) {
     root_weld_ = dJointCreateFixed(world_, nullptr);
@@ -207,6 +228,14 @@ void World::place(const double* q_rad, const Eigen::Isometry3d& X_world_root) {
   dJointGroupEmpty(contact_group_);
   contacts_ = ContactSummary{};
   if (root_weld_ != nullptr) dJointSetFixed(root_weld_);
+  read_joints();
+}
+
+void World::read_joints() noexcept {
+  for (std::size_t j = 0; j < joints_.size(); ++j) {
+    q_rad_[j] = dJointGetHingeAngle(joints_[j]);
+    dq_rad_s_[j] = dJointGetHingeAngleRate(joints_[j]);
+  }
 }
 
 void World::place_on_ground(const double* q_rad) {
@@ -259,6 +288,10 @@ void World::collide() noexcept {
   feedback_used_ = 0;
   const int max_per_geom = contact_cfg_.max_per_geom;
   for (std::size_t g = 0; g < geoms_.size(); ++g) {
+    // A geom whose bounding sphere is wholly above the plane z = 0 cannot touch it: skipping
+    // it skips no contact (most of the robot, most of the time).
+    const dReal* origin = dBodyGetPosition(bodies_[static_cast<std::size_t>(geom_body_[g])]);
+    if (origin[2] - geom_reach_[g] > 1e-9) continue;
     const int n =
         dCollide(geoms_[g], ground_, max_per_geom, contact_scratch_.data(), sizeof(dContactGeom));
     const auto b = static_cast<std::size_t>(geom_body_[g]);
@@ -286,6 +319,7 @@ void World::collide() noexcept {
 
 void World::step() noexcept {
   if (!ensure_ode_ready_noexcept()) return;  // ODE refused this thread: nothing can step
+  const OdeRandomScope random_scope(random_);  // QuickStep's reordering draws from this world
   collide();
   if (physics_.solver == Solver::quickstep) {
     dWorldQuickStep(world_, physics_.step_s);
@@ -297,6 +331,7 @@ void World::step() noexcept {
     const int foot = feedback_foot_[i];
     if (foot >= 0) contacts_.force_on_foot[static_cast<std::size_t>(foot)] += vec(feedback_[i].f1);
   }
+  read_joints();
   time_s_ += physics_.step_s;
 }
 

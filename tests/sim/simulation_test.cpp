@@ -58,10 +58,13 @@ TEST(Simulation, RobotStandsThirtySecondsUnderPositionControl) {
   EXPECT_FALSE(s.fell);
   EXPECT_LT(s.max_tilt_rad, 2.0 * std::numbers::pi / 180.0);
   EXPECT_LT(s.tilt_drift_rad, 0.3 * std::numbers::pi / 180.0);  // 0.1 deg per 10 s
+  EXPECT_LT(s.yaw_drift_rad, 0.3 * std::numbers::pi / 180.0);
+  // The feet stay put: QuickStep's random row order let them creep 1.6-2 mm/s (docs).
+  EXPECT_LT(s.com_drift_m, 0.015);
   EXPECT_GE(s.foot_points_end, 6);
   EXPECT_EQ(s.other_points_end, 0);
   // Standing still, the feet carry the robot's weight (ground truth from dJointFeedback; one
-  // QuickStep solve at 20 iterations gets the contact forces within a few per cent).
+  // QuickStep solve at the shipped iterations gets the contact forces within a few per cent).
   const GroundTruth g = sim.ground_truth();
   const double fz = g.contacts.force_on_foot[0].z() + g.contacts.force_on_foot[1].z();
   EXPECT_NEAR(fz, sim.world().total_mass() * 9.81, 0.05 * sim.world().total_mass() * 9.81);
@@ -89,9 +92,12 @@ std::vector<double> run_for(Simulation& sim, std::uint64_t seed, double t, Senso
   return world_state(sim.world());
 }
 
-TEST(Simulation, SameSeedGivesBitIdenticalRunsDifferentSeedsDiffer) {
-  Simulation a(shipped_robot(), shipped_sim_config());
-  Simulation b(shipped_robot(), shipped_sim_config());
+void same_seed_same_bits_other_seed_other_noise(ConstraintOrder order) {
+  SCOPED_TRACE(to_string(order));
+  SimConfig config = shipped_sim_config();
+  config.physics.constraint_order = order;
+  Simulation a(shipped_robot(), config);
+  Simulation b(shipped_robot(), config);
   SensorFrame fa{}, fb{}, fc{};
   const auto sa = run_for(a, 7, 2.0, fa);
   const auto sb = run_for(b, 7, 2.0, fb);
@@ -103,11 +109,19 @@ TEST(Simulation, SameSeedGivesBitIdenticalRunsDifferentSeedsDiffer) {
   // The same object again (reset, not rebuilt) reproduces the run too.
   const auto sa2 = run_for(a, 7, 2.0, fc);
   EXPECT_EQ(std::memcmp(sa.data(), sa2.data(), sa.size() * sizeof(double)), 0);
-  // Another seed: other sensor noise (and another QuickStep row order).
+  // Another seed: other sensor noise. Standing without feedback, the seed reaches the physics
+  // only through QuickStep's row order: another trajectory when it is random, the same one
+  // when it is fixed.
   const auto sd = run_for(b, 8, 2.0, fc);
   EXPECT_NE(fa.imu.gyro_in_imu_rad_s, fc.imu.gyro_in_imu_rad_s);
   EXPECT_NE(fa.imu.mag_in_imu, fc.imu.mag_in_imu);
-  EXPECT_NE(std::memcmp(sa.data(), sd.data(), sa.size() * sizeof(double)), 0);
+  const bool same_physics = std::memcmp(sa.data(), sd.data(), sa.size() * sizeof(double)) == 0;
+  EXPECT_EQ(same_physics, order == ConstraintOrder::fixed);
+}
+
+TEST(Simulation, SameSeedGivesBitIdenticalRunsDifferentSeedsDiffer) {
+  same_seed_same_bits_other_seed_other_noise(ConstraintOrder::random);
+  same_seed_same_bits_other_seed_other_noise(ConstraintOrder::fixed);
 }
 
 TEST(Simulation, ImpulseChangesMomentumByExactlyJ) {
