@@ -124,7 +124,7 @@ class PushRig {
       const double J = impulse(rng_);
       const double t = static_cast<double>(frame_.stamp_ns) * 1e-9 + cycle_.period_s();
       sim_.push_impulse(Eigen::Vector3d(0.0, J, 0.0));
-      segmenter_.on_push(t, J, double{cycle_.record().phase}, spec_.controller, spec_.run, k);
+      segmenter_.on_push(t, J, static_cast<double>(cycle_.record().phase), spec_.controller, spec_.run, k);
       bool fell = !run_for(protocol_.recovery_s + 2 * cycle_.period_s());
       if (fell) segmenter_.on_fall(static_cast<double>(frame_.stamp_ns) * 1e-9);
       auto r = segmenter_.take_finished();
