@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
+#include <cstdint>
 
 #include "control/model/robot_model.hpp"
 #include "control/model/robot_state.hpp"
@@ -22,12 +23,11 @@ namespace capstep::control {
 
 /// Per-link results of forward kinematics, sized from a model. Fixed capacity (no heap).
 struct KinematicsData {
+  /// Sizes everything and compiles the model's links into the step list the FK pass runs.
   explicit KinematicsData(const RobotModel& model) noexcept;
 
   std::size_t link_count = 0;
   std::size_t dof = 0;
-  alignas(64) std::array<double, kMaxDof> sin_q{};
-  alignas(64) std::array<double, kMaxDof> cos_q{};
   std::array<Transform, kMaxLinks> X_trunk_link{};  ///< pose of every link in the trunk frame
   /// Angular and linear (link origin) velocity of every link relative to the trunk, in trunk
   /// coordinates; filled by the q, dq overload of forward_kinematics.
@@ -37,11 +37,45 @@ struct KinematicsData {
   Eigen::Vector3d com_in_trunk = Eigen::Vector3d::Zero();      ///< from center_of_mass
   Eigen::Vector3d com_vel_in_trunk = Eigen::Vector3d::Zero();  ///< from center_of_mass_velocity
 
-  /// Working copies with columns padded to four doubles (internal to the FK pass).
-  struct alignas(32) Frame4 {
-    Eigen::Vector4d c0, c1, c2, p;
+  // ---- Internal to the FK pass (built by the constructor; not part of the results). ----
+
+  /// Slot of sin_q/cos_q/dq_pad used by fixed joints: sin 0, cos 1, velocity 0.
+  static constexpr std::size_t kFixedSlot = kMaxDof;
+  /// One link of the pass, in evaluation order (parents first, limbs interleaved).
+  struct alignas(32) Step {
+    double t[4] = {0, 0, 0, 0};         ///< joint origin in the parent frame (padded)
+    double mass_com[4] = {0, 0, 0, 0};  ///< mass * com_in_link (padded)
+    double axis[4] = {0, 0, 0, 0};      ///< joint axis in the link frame (general steps)
+    double mass = 0.0;
+    double axis_sign = 1.0;  ///< fast steps: the axis is axis_sign * e_w
+    std::int32_t parent = 0;  ///< frame slot of the parent (0 = trunk; step k has slot k + 1)
+    std::int32_t q = static_cast<std::int32_t>(kFixedSlot);  ///< joint slot in sin_q/cos_q/dq_pad
+    std::int32_t link = 0;   ///< output index into X_trunk_link etc.
+    std::int32_t joint = -1;
+    /// Fast steps (origin rotation identity, axis +-e_w): the rotation mixes parent columns u, v
+    /// and keeps column w. General steps (any origin rotation or axis) take a slower path.
+    std::uint8_t u = 1, v = 2, w = 0;
+    bool general = false;
   };
-  std::array<Frame4, kMaxLinks> frame4{};
+  /// A link frame with columns padded to four doubles (lane 3 is zero).
+  struct alignas(32) Frame4 {
+    double c[3][4];
+    double p[4];
+  };
+  /// Angular and linear velocity, padded.
+  struct alignas(32) Vel4 {
+    double w[4];
+    double v[4];
+  };
+  double inv_total_mass = 0.0;
+  std::size_t step_count = 0;
+  std::array<Step, kMaxLinks> steps{};
+  alignas(32) double trunk_mass_com[4] = {0, 0, 0, 0};
+  std::array<Frame4, kMaxLinks> frame4{};  ///< slot 0: the trunk (identity)
+  std::array<Vel4, kMaxLinks> vel4{};      ///< slot 0: the trunk (at rest)
+  alignas(64) std::array<double, kMaxDof + 1> sin_q{};
+  alignas(64) std::array<double, kMaxDof + 1> cos_q{};
+  alignas(64) std::array<double, kMaxDof + 1> dq_pad{};
 };
 
 /// Poses of all links in the trunk frame for joint angles q (size model.dof()).
