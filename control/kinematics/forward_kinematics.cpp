@@ -19,8 +19,6 @@ namespace capstep::control {
 namespace {
 
 using Step = KinematicsData::Step;
-using Frame4 = KinematicsData::Frame4;
-using Vel4 = KinematicsData::Vel4;
 
 // Internal to this file and always inlined, so the ABI of 32-byte vectors in the baseline build
 // never matters (GCC still notes it where the functions are inlined into the baseline clone).
@@ -33,8 +31,22 @@ typedef double V4 __attribute__((vector_size(32)));
   return v;
 }
 [[gnu::always_inline]] inline void store(double* p, V4 v) noexcept { std::memcpy(p, &v, sizeof v); }
+typedef double V2 __attribute__((vector_size(16)));
+// Three doubles: a 16-byte store of lanes 0, 1 and an 8-byte store of lane 2 (a 24-byte memcpy
+// would go through the stack).
 [[gnu::always_inline]] inline void store3(double* p, V4 v) noexcept {
-  std::memcpy(p, &v, 3 * sizeof(double));
+  const V2 lo = __builtin_shufflevector(v, v, 0, 1);
+  std::memcpy(p, &lo, sizeof lo);
+  p[2] = v[2];
+}
+// The frame-slot column at a byte offset into frame4 (offsets precomputed per step).
+[[gnu::always_inline]] inline V4 load_at(const char* base, std::int32_t offset) noexcept {
+  V4 v;
+  std::memcpy(&v, base + offset, sizeof v);
+  return v;
+}
+[[gnu::always_inline]] inline void store_at(char* base, std::int32_t offset, V4 v) noexcept {
+  std::memcpy(base + offset, &v, sizeof v);
 }
 [[gnu::always_inline]] inline V4 splat(double x) noexcept { return V4{x, x, x, x}; }
 [[gnu::always_inline]] inline V4 yzx(V4 a) noexcept { return __builtin_shufflevector(a, a, 1, 2, 0, 3); }
@@ -43,8 +55,8 @@ typedef double V4 __attribute__((vector_size(32)));
 
 // General step: F.c_k = sum_j P.c_j R_local(j, k) with R_local = R0 Rot(axis, q) (Rodrigues:
 // I + s K + (1 - c) K^2). Not on the shipped robot's path.
-[[gnu::noinline]] void rotate_general(const RobotModel& model, const Step& st, const Frame4& P, double s,
-                                      double c, Frame4& F) noexcept {
+[[gnu::noinline]] void rotate_general(const RobotModel& model, const Step& st, const char* base, double s,
+                                      double c, FrameSlot& F) noexcept {
   const Joint& j = model.joint(static_cast<std::size_t>(st.joint));
   Eigen::Matrix3d R = j.X_parent_child_zero.R;
   if (j.type == JointType::revolute) {
@@ -53,8 +65,8 @@ typedef double V4 __attribute__((vector_size(32)));
     K << 0.0, -a.z(), a.y(), a.z(), 0.0, -a.x(), -a.y(), a.x(), 0.0;
     R = R * (Eigen::Matrix3d::Identity() + s * K + (1.0 - c) * (K * K));
   }
-  const V4 P0 = load(P.c[0]), P1 = load(P.c[1]), P2 = load(P.c[2]);
-  for (int k = 0; k < 3; ++k) store(F.c[k], P0 * R(0, k) + P1 * R(1, k) + P2 * R(2, k));
+  const V4 P0 = load_at(base, st.off_pu), P1 = load_at(base, st.off_pv), P2 = load_at(base, st.off_pw);
+  for (int k = 0; k < 3; ++k) store(F.c[k].v, P0 * R(0, k) + P1 * R(1, k) + P2 * R(2, k));
 }
 
 // One link: pose, CoM contribution and (kVelocity) velocities.
@@ -62,22 +74,21 @@ template <bool kVelocity>
 [[gnu::always_inline]] inline void fk_step(const RobotModel& model, KinematicsData& d, std::size_t k,
                                            V4& sum, V4& sum_v) noexcept {
   const Step& st = d.steps[k];
-  const Frame4& P = d.frame4[static_cast<std::size_t>(st.parent)];
-  Frame4& F = d.frame4[k + 1];
   const std::size_t qi = static_cast<std::size_t>(st.q);
-  const std::size_t link = static_cast<std::size_t>(st.link);
+  char* const base = reinterpret_cast<char*>(d.X_trunk_link.slots.data());
   // Loads first: the stores below may alias anything holding doubles.
   const double s = d.sin_q[qi], c = d.cos_q[qi];
-  const V4 Pu = load(P.c[st.u]), Pv = load(P.c[st.v]), Pw = load(P.c[st.w]), Pp = load(P.p);
+  const V4 Pu = load_at(base, st.off_pu), Pv = load_at(base, st.off_pv),
+           Pw = load_at(base, st.off_pw), Pp = load_at(base, st.off_pp);
   const V4 dp = Pu * st.t[0] + Pv * st.t[1] + Pw * st.t[2];  // R_trunk_parent t
   const V4 p = Pp + dp;
   const double mu = st.mass_com[0], mv = st.mass_com[1], mw = st.mass_com[2], m = st.mass;
   V4 wp{}, vp{};
   double dqi = 0.0, sign = 1.0;
   if constexpr (kVelocity) {
-    const Vel4& Vp = d.vel4[static_cast<std::size_t>(st.parent)];
-    wp = load(Vp.w);
-    vp = load(Vp.v);
+    const std::size_t parent = static_cast<std::size_t>(st.parent);
+    wp = load(d.omega_link_in_trunk.slots[parent].v);
+    vp = load(d.v_link_in_trunk.slots[parent].v);
     dqi = d.dq_pad[qi];
     sign = st.axis_sign;
   }
@@ -85,37 +96,27 @@ template <bool kVelocity>
   if (!st.general) [[likely]] {
     Fu = c * Pu + s * Pv;
     Fv = c * Pv - s * Pu;
-    Fw = Pw;
-    store(F.c[st.u], Fu);
-    store(F.c[st.v], Fv);
-    store(F.c[st.w], Fw);
+    Fw = Pw;  // stays where the parent's column is
+    store_at(base, st.off_fu, Fu);
+    store_at(base, st.off_fv, Fv);
     if constexpr (kVelocity) axis = Fw * sign;
   } else {
-    rotate_general(model, st, P, s, c, F);  // u, v, w = 0, 1, 2 for general steps
-    Fu = load(F.c[0]);
-    Fv = load(F.c[1]);
-    Fw = load(F.c[2]);
+    FrameSlot& F = d.X_trunk_link.slots[k + 1];
+    rotate_general(model, st, base, s, c, F);
+    Fu = load(F.c[0].v);
+    Fv = load(F.c[1].v);
+    Fw = load(F.c[2].v);
     if constexpr (kVelocity) axis = Fu * st.axis[0] + Fv * st.axis[1] + Fw * st.axis[2];
   }
-  store(F.p, p);
+  store_at(base, st.off_fp, p);
   const V4 r = Fu * mu + Fv * mv + Fw * mw;  // R_trunk_link (m com)
   sum += p * m + r;
-  // Results in the public layout: columns 0 and 1 as four doubles each (the spare lane lands in
-  // the next column, written right after), column 2 and p as three.
-  Transform& X = d.X_trunk_link[link];
-  store(X.R.data(), load(F.c[0]));
-  store(X.R.data() + 3, load(F.c[1]));
-  store3(X.R.data() + 6, load(F.c[2]));
-  store3(X.p.data(), p);
   if constexpr (kVelocity) {
     const V4 w = wp + axis * dqi;
     const V4 v = vp + cross(wp, dp);
     sum_v += v * m + cross(w, r);
-    Vel4& V = d.vel4[k + 1];
-    store(V.w, w);
-    store(V.v, v);
-    store3(d.omega_link_in_trunk[link].data(), w);
-    store3(d.v_link_in_trunk[link].data(), v);
+    store(d.omega_link_in_trunk.slots[k + 1].v, w);
+    store(d.v_link_in_trunk.slots[k + 1].v, v);
   }
 }
 
@@ -155,41 +156,43 @@ bool is_unit_axis(const Eigen::Vector3d& a, int& axis, double& sign) noexcept {
 
 KinematicsData::KinematicsData(const RobotModel& model) noexcept
     : link_count(model.link_count()), dof(model.dof()), total_mass(model.total_mass()) {
-  static_assert(sizeof(Transform) == 12 * sizeof(double), "FK stores assume a packed Transform");
   inv_total_mass = total_mass > 0.0 ? 1.0 / total_mass : 0.0;
-  for (auto& w : omega_link_in_trunk) w.setZero();
-  for (auto& v : v_link_in_trunk) v.setZero();
+  X_trunk_link.count = omega_link_in_trunk.count = v_link_in_trunk.count = link_count;
   sin_q[kFixedSlot] = 0.0;
   cos_q[kFixedSlot] = 1.0;
   dq_pad[kFixedSlot] = 0.0;
-  Frame4& trunk = frame4[0];
-  for (int c = 0; c < 3; ++c) {
-    for (int r = 0; r < 4; ++r) trunk.c[c][r] = r == c ? 1.0 : 0.0;
-  }
-  for (double& x : trunk.p) x = 0.0;
+  FrameSlot& trunk = X_trunk_link.slots[0];
+  for (std::size_t c = 0; c < 3; ++c) trunk.c[c].v[c] = 1.0;
   const Link& root = model.link(0);
   for (int r = 0; r < 3; ++r) trunk_mass_com[r] = root.mass * root.com_in_link[r];
-  X_trunk_link[0] = Transform{};
+
+  // Byte offset of column `col` (3: the origin) of a frame slot, and where each slot's columns are.
+  const auto at = [](std::size_t slot, int col) {
+    return static_cast<std::int32_t>(slot * sizeof(FrameSlot) + static_cast<std::size_t>(col) * sizeof(Padded4));
+  };
+  std::array<std::array<std::int32_t, 4>, kMaxLinks> source{};
+  for (int col = 0; col < 4; ++col) source[0][static_cast<std::size_t>(col)] = at(0, col);
+  X_trunk_link.source[0] = source[0];
 
   // Evaluation order: by depth (parents first), so consecutive steps belong to different limbs.
-  std::array<int, kMaxLinks> depth{}, slot{};
-  std::array<std::int32_t, kMaxLinks> order{};
+  std::array<int, kMaxLinks> depth{}, slot_of{};
+  std::array<std::size_t, kMaxLinks> order{};
   std::size_t n = 0;
-  for (int dd = 1; n + 1 < link_count; ++dd) {
+  for (int level = 1; n + 1 < link_count; ++level) {
     for (std::size_t i = 1; i < link_count; ++i) {
       depth[i] = depth[static_cast<std::size_t>(model.link(i).parent)] + 1;
-      if (depth[i] == dd) order[n++] = static_cast<std::int32_t>(i);
+      if (depth[i] == level) order[n++] = i;
     }
   }
   step_count = n;
   for (std::size_t k = 0; k < n; ++k) {
-    const std::size_t i = static_cast<std::size_t>(order[k]);
-    slot[i] = static_cast<int>(k + 1);
+    const std::size_t i = order[k], self = k + 1;
+    slot_of[i] = static_cast<int>(self);
     const Link& l = model.link(i);
     const Joint& j = model.joint(static_cast<std::size_t>(l.parent_joint));
     Step& st = steps[k];
-    st.parent = slot[static_cast<std::size_t>(l.parent)];
-    st.link = static_cast<std::int32_t>(i);
+    const std::size_t parent = static_cast<std::size_t>(slot_of[static_cast<std::size_t>(l.parent)]);
+    st.parent = static_cast<std::int32_t>(parent);
     st.joint = l.parent_joint;
     st.mass = l.mass;
     const bool revolute = j.type == JointType::revolute;
@@ -198,7 +201,7 @@ KinematicsData::KinematicsData(const RobotModel& model) noexcept
     double sign = 1.0;
     const bool translation_only = j.X_parent_child_zero.R.isIdentity(1e-15);
     st.general = !translation_only || (revolute && !is_unit_axis(j.axis_in_child, w, sign));
-    // Fast step: rotation about +-e_w mixes columns u, v; a negative axis swaps u and v.
+    // Rotation about +-e_w mixes columns u, v; a negative axis swaps them.
     int u = 0, v = 1;
     if (st.general) {
       w = 2;
@@ -208,16 +211,27 @@ KinematicsData::KinematicsData(const RobotModel& model) noexcept
       v = (w + 2) % 3;
       if (sign < 0.0) std::swap(u, v);
     }
-    st.u = static_cast<std::uint8_t>(u);
-    st.v = static_cast<std::uint8_t>(v);
-    st.w = static_cast<std::uint8_t>(w);
     st.axis_sign = sign;
-    // t and m com in the step's column order (u, v, w).
     const int col[3] = {u, v, w};
     for (int r = 0; r < 3; ++r) {
       st.t[r] = j.X_parent_child_zero.p[col[r]];
       st.mass_com[r] = l.mass * l.com_in_link[col[r]];
     }
+    const auto& ps = source[parent];
+    st.off_pu = ps[static_cast<std::size_t>(u)];
+    st.off_pv = ps[static_cast<std::size_t>(v)];
+    st.off_pw = ps[static_cast<std::size_t>(w)];
+    st.off_pp = ps[3];
+    st.off_fu = at(self, u);
+    st.off_fv = at(self, v);
+    st.off_fp = at(self, 3);
+    auto& own = source[self];
+    own[static_cast<std::size_t>(u)] = st.off_fu;
+    own[static_cast<std::size_t>(v)] = st.off_fv;
+    own[static_cast<std::size_t>(w)] = st.general ? at(self, w) : st.off_pw;
+    own[3] = st.off_fp;
+    X_trunk_link.source[i] = own;
+    omega_link_in_trunk.slot_of_link[i] = v_link_in_trunk.slot_of_link[i] = static_cast<std::int32_t>(self);
   }
 }
 

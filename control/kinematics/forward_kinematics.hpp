@@ -16,6 +16,7 @@
 #include <array>
 #include <cstdint>
 
+#include "control/kinematics/link_frames.hpp"
 #include "control/model/robot_model.hpp"
 #include "control/model/robot_state.hpp"
 
@@ -28,11 +29,12 @@ struct KinematicsData {
 
   std::size_t link_count = 0;
   std::size_t dof = 0;
-  std::array<Transform, kMaxLinks> X_trunk_link{};  ///< pose of every link in the trunk frame
+  /// Pose of every link in the trunk frame: `X_trunk_link[i]` is a Transform.
+  LinkPoses X_trunk_link;
   /// Angular and linear (link origin) velocity of every link relative to the trunk, in trunk
-  /// coordinates; filled by the q, dq overload of forward_kinematics.
-  std::array<Eigen::Vector3d, kMaxLinks> omega_link_in_trunk{};
-  std::array<Eigen::Vector3d, kMaxLinks> v_link_in_trunk{};
+  /// coordinates (`[i]` is an Eigen::Vector3d); filled by the q, dq overload of forward_kinematics.
+  LinkVectors omega_link_in_trunk;
+  LinkVectors v_link_in_trunk;
   double total_mass = 0.0;
   Eigen::Vector3d com_in_trunk = Eigen::Vector3d::Zero();      ///< from center_of_mass
   Eigen::Vector3d com_vel_in_trunk = Eigen::Vector3d::Zero();  ///< from center_of_mass_velocity
@@ -41,38 +43,29 @@ struct KinematicsData {
 
   /// Slot of sin_q/cos_q/dq_pad used by fixed joints: sin 0, cos 1, velocity 0.
   static constexpr std::size_t kFixedSlot = kMaxDof;
-  /// One link of the pass, in evaluation order (parents first, limbs interleaved).
+  /// One link of the pass, in evaluation order (parents first, limbs interleaved); step k writes
+  /// frame slot k + 1. Fast steps (origin rotation identity, axis +-e_w; fixed joints with a
+  /// pure-translation origin as w = 0, sin 0, cos 1) mix the parent's columns u, v and keep its
+  /// column w where it is. General steps (any origin rotation or axis) take a slower path with
+  /// u, v, w = 0, 1, 2 and store all three columns.
   struct alignas(32) Step {
-    double t[4] = {0, 0, 0, 0};         ///< joint origin in the parent frame (padded)
-    double mass_com[4] = {0, 0, 0, 0};  ///< mass * com_in_link (padded)
+    double t[4] = {0, 0, 0, 0};         ///< joint origin in the parent frame, order u, v, w
+    double mass_com[4] = {0, 0, 0, 0};  ///< mass * com_in_link, order u, v, w
     double axis[4] = {0, 0, 0, 0};      ///< joint axis in the link frame (general steps)
     double mass = 0.0;
     double axis_sign = 1.0;  ///< fast steps: the axis is axis_sign * e_w
-    std::int32_t parent = 0;  ///< frame slot of the parent (0 = trunk; step k has slot k + 1)
+    std::int32_t parent = 0;  ///< frame slot of the parent (0 = trunk)
     std::int32_t q = static_cast<std::int32_t>(kFixedSlot);  ///< joint slot in sin_q/cos_q/dq_pad
-    std::int32_t link = 0;   ///< output index into X_trunk_link etc.
     std::int32_t joint = -1;
-    /// Fast steps (origin rotation identity, axis +-e_w): the rotation mixes parent columns u, v
-    /// and keeps column w. General steps (any origin rotation or axis) take a slower path.
-    std::uint8_t u = 1, v = 2, w = 0;
+    /// Byte offsets into X_trunk_link.slots: the parent's columns u, v, w and origin (where they
+    /// are stored), this link's columns u, v and origin.
+    std::int32_t off_pu = 0, off_pv = 0, off_pw = 0, off_pp = 0, off_fu = 0, off_fv = 0, off_fp = 0;
     bool general = false;
-  };
-  /// A link frame with columns padded to four doubles (lane 3 is zero).
-  struct alignas(32) Frame4 {
-    double c[3][4];
-    double p[4];
-  };
-  /// Angular and linear velocity, padded.
-  struct alignas(32) Vel4 {
-    double w[4];
-    double v[4];
   };
   double inv_total_mass = 0.0;
   std::size_t step_count = 0;
   std::array<Step, kMaxLinks> steps{};
   alignas(32) double trunk_mass_com[4] = {0, 0, 0, 0};
-  std::array<Frame4, kMaxLinks> frame4{};  ///< slot 0: the trunk (identity)
-  std::array<Vel4, kMaxLinks> vel4{};      ///< slot 0: the trunk (at rest)
   alignas(64) std::array<double, kMaxDof + 1> sin_q{};
   alignas(64) std::array<double, kMaxDof + 1> cos_q{};
   alignas(64) std::array<double, kMaxDof + 1> dq_pad{};

@@ -5,7 +5,7 @@
 namespace capstep::control {
 namespace {
 
-inline const Transform& sole(const RobotModel& model, const KinematicsData& kin, Foot f) noexcept {
+inline Transform sole(const RobotModel& model, const KinematicsData& kin, Foot f) noexcept {
   return kin.X_trunk_link[static_cast<std::size_t>(model.sole_link(f))];
 }
 
