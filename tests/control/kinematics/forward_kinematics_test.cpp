@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -32,20 +33,25 @@ JointVector random_q(const RobotModel& m, std::mt19937_64& rng, double margin) {
   return q;
 }
 
-TEST(ForwardKinematics, MatchesKdlOn1000RandomConfigurations) {
-  const RobotModel m = RobotModel::load(kUrdf, kConfig);
-  test::KdlReference kdl(slurp(kUrdf), m);
-  ASSERT_EQ(kdl.items.size(), m.link_count());
+struct WorstErrors {
+  double p = 0.0, R = 0.0, com = 0.0, com_vel = 0.0, omega = 0.0, v = 0.0;
+};
+
+// FK of every link, link velocities, CoM and CoM velocity of `m` against KDL on the same URDF text.
+WorstErrors compare_with_kdl(const RobotModel& m, const std::string& urdf_xml, int trials, std::uint64_t seed) {
+  test::KdlReference kdl(urdf_xml, m);
+  EXPECT_EQ(kdl.items.size(), m.link_count());
   EXPECT_NEAR(kdl.total_mass, m.total_mass(), 1e-12);
-  std::vector<int> kdl_index(m.link_count());
+  std::vector<std::size_t> kdl_index(m.link_count());
   for (std::size_t i = 0; i < m.link_count(); ++i) {
-    kdl_index[i] = kdl.index_of(m.link(i).name);
-    ASSERT_GE(kdl_index[i], 0) << m.link(i).name;
+    const int k = kdl.index_of(m.link(i).name);
+    EXPECT_GE(k, 0) << m.link(i).name;
+    kdl_index[i] = static_cast<std::size_t>(std::max(k, 0));
   }
   KinematicsData d(m);
-  std::mt19937_64 rng(42);
-  double worst_p = 0.0, worst_R = 0.0, worst_com = 0.0, worst_vel = 0.0;
-  for (int trial = 0; trial < 1000; ++trial) {
+  std::mt19937_64 rng(seed);
+  WorstErrors e;
+  for (int trial = 0; trial < trials; ++trial) {
     const JointVector q = random_q(m, rng, 0.5);  // a little beyond the limits too
     JointVector dq(q.size());
     std::uniform_real_distribution<double> u(-5.0, 5.0);
@@ -60,31 +66,73 @@ TEST(ForwardKinematics, MatchesKdlOn1000RandomConfigurations) {
     kdl.to_kdl_order(q.data(), q_kdl);
     const KDL::Vector kcom3 = kdl.fk_com_tree_recursive(q_kdl);
     for (std::size_t i = 0; i < m.link_count(); ++i) {
-      const KDL::Frame& f = kdl.frames[static_cast<std::size_t>(kdl_index[i])];
-      const Transform& X = d.X_trunk_link[i];
+      const KDL::Frame& f = kdl.frames[kdl_index[i]];
+      const KDL::FrameVel& fv = kdl.frame_vels[kdl_index[i]];
+      const Transform X = d.X_trunk_link[i];
+      const Eigen::Vector3d w = d.omega_link_in_trunk[i], v = d.v_link_in_trunk[i];
       for (int r = 0; r < 3; ++r) {
-        worst_p = std::max(worst_p, std::abs(X.p[r] - f.p(r)));
-        for (int c = 0; c < 3; ++c) worst_R = std::max(worst_R, std::abs(X.R(r, c) - f.M(r, c)));
+        e.p = std::max(e.p, std::abs(X.p[r] - f.p(r)));
+        for (int c = 0; c < 3; ++c) e.R = std::max(e.R, std::abs(X.R(r, c) - f.M(r, c)));
+        e.omega = std::max(e.omega, std::abs(w[r] - fv.M.w(r)));
+        e.v = std::max(e.v, std::abs(v[r] - fv.p.v(r)));
       }
     }
     for (int r = 0; r < 3; ++r) {
-      worst_com = std::max(worst_com, std::abs(d.com_in_trunk[r] - kcom(r)));
-      worst_com = std::max(worst_com, std::abs(d.com_in_trunk[r] - kcom2(r)));
-      worst_com = std::max(worst_com, std::abs(d.com_in_trunk[r] - kcom3(r)));
-      worst_vel = std::max(worst_vel, std::abs(d.com_vel_in_trunk[r] - kvel(r)));
+      e.com = std::max(e.com, std::abs(d.com_in_trunk[r] - kcom(r)));
+      e.com = std::max(e.com, std::abs(d.com_in_trunk[r] - kcom2(r)));
+      e.com = std::max(e.com, std::abs(d.com_in_trunk[r] - kcom3(r)));
+      e.com_vel = std::max(e.com_vel, std::abs(d.com_vel_in_trunk[r] - kvel(r)));
     }
     // The position-only overload and center_of_mass agree with the velocity pass.
     KinematicsData d2(m);
     forward_kinematics(m, d2, q);
     const Eigen::Vector3d c2 = center_of_mass(m, d2);
-    worst_com = std::max(worst_com, (c2 - d.com_in_trunk).cwiseAbs().maxCoeff());
+    e.com = std::max(e.com, (c2 - d.com_in_trunk).cwiseAbs().maxCoeff());
+    for (std::size_t i = 0; i < m.link_count(); ++i) {
+      e.p = std::max(e.p, (d2.X_trunk_link[i].p - d.X_trunk_link[i].p).cwiseAbs().maxCoeff());
+    }
   }
-  EXPECT_LT(worst_p, 1e-9);
-  EXPECT_LT(worst_R, 1e-9);
-  EXPECT_LT(worst_com, 1e-9);
-  EXPECT_LT(worst_vel, 1e-9);
-  RecordProperty("worst_link_position_error_m", std::to_string(worst_p));
-  RecordProperty("worst_com_error_m", std::to_string(worst_com));
+  return e;
+}
+
+TEST(ForwardKinematics, MatchesKdlOn1000RandomConfigurations) {
+  const RobotModel m = RobotModel::load(kUrdf, kConfig);
+  const WorstErrors e = compare_with_kdl(m, slurp(kUrdf), 1000, 42);
+  EXPECT_LT(e.p, 1e-9);
+  EXPECT_LT(e.R, 1e-9);
+  EXPECT_LT(e.com, 1e-9);
+  EXPECT_LT(e.com_vel, 1e-9);
+  EXPECT_LT(e.omega, 1e-9);
+  EXPECT_LT(e.v, 1e-9);
+  RecordProperty("worst_link_position_error_m", std::to_string(e.p));
+  RecordProperty("worst_com_error_m", std::to_string(e.com));
+}
+
+// The shipped robot only has joints about +x/+y/+z with unrotated origins; this variant has a
+// rotated revolute origin, a skew axis, negative axes and a rotated fixed joint (the general and
+// the swapped-column steps of the pass).
+TEST(ForwardKinematics, GeneralJointsMatchKdl) {
+  std::string urdf = slurp(kUrdf);
+  const auto joint = [&](const std::string& name, const std::string& from, const std::string& to) {
+    const auto at = urdf.find("<joint name=\"" + name + "\"");
+    ASSERT_NE(at, std::string::npos) << name;
+    const auto pos = urdf.find(from, at);
+    ASSERT_NE(pos, std::string::npos) << name << ": " << from;
+    urdf.replace(pos, from.size(), to);
+  };
+  joint("left_shoulder_pitch", "rpy=\"0 0 0\"", "rpy=\"0.3 -0.2 0.5\"");
+  joint("left_elbow", "<axis xyz=\"0 1 0\"/>", "<axis xyz=\"0 -1 0\"/>");
+  joint("right_elbow", "<axis xyz=\"0 1 0\"/>", "<axis xyz=\"0.6 0.8 0\"/>");
+  joint("imu_joint", "rpy=\"0 0 0\"", "rpy=\"0.1 0.2 0.3\"");
+  joint("neck_yaw", "<axis xyz=\"0 0 1\"/>", "<axis xyz=\"0 0 -1\"/>");
+  const RobotModel m = RobotModel::from_strings(urdf, slurp(kConfig), "general.urdf", "robot.yaml");
+  const WorstErrors e = compare_with_kdl(m, urdf, 200, 3);
+  EXPECT_LT(e.p, 1e-9);
+  EXPECT_LT(e.R, 1e-9);
+  EXPECT_LT(e.com, 1e-9);
+  EXPECT_LT(e.com_vel, 1e-9);
+  EXPECT_LT(e.omega, 1e-9);
+  EXPECT_LT(e.v, 1e-9);
 }
 
 TEST(ForwardKinematics, ComVelocityMatchesFiniteDifference) {
