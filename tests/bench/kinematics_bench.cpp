@@ -12,6 +12,8 @@
 #include <fstream>
 #include <random>
 #include <sstream>
+#include <utility>
+#include <vector>
 
 #include "control/kinematics/forward_kinematics.hpp"
 #include "control/kinematics/leg_ik.hpp"
@@ -112,6 +114,72 @@ void BM_fk_com_vel_kdl(benchmark::State& st) {
   }
 }
 BENCHMARK(BM_fk_com_vel_kdl);
+
+// Every joint changes every iteration, as on the robot: both sides walk through the same 256
+// random configurations. (In the benchmarks above only q[0] changes; KDL's Joint::pose keeps the
+// rotation of the last angle it saw and skips sin/cos and Rot2 when the angle repeats, which
+// favours KDL there.)
+const std::vector<std::pair<JointVector, JointVector>>& configurations() {
+  static const auto c = [] {
+    std::vector<std::pair<JointVector, JointVector>> v;
+    for (std::uint64_t i = 0; i < 256; ++i) v.emplace_back(random_q(100 + i), random_q(1000 + i));
+    return v;
+  }();
+  return c;
+}
+
+void BM_fk_com_capstep_varying(benchmark::State& st) {
+  const RobotModel& m = model();
+  KinematicsData d(m);
+  const auto& c = configurations();
+  std::size_t i = 0;
+  for (auto _ : st) {
+    forward_kinematics(m, d, c[i++ & 255u].first);
+    benchmark::DoNotOptimize(center_of_mass(m, d));
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_fk_com_capstep_varying);
+
+void BM_fk_com_kdl_varying(benchmark::State& st) {
+  test::KdlReference kdl(slurp(kUrdf), model());
+  const auto& c = configurations();
+  std::size_t i = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(kdl.fk_com(c[i++ & 255u].first.data()));
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_fk_com_kdl_varying);
+
+void BM_fk_com_vel_capstep_varying(benchmark::State& st) {
+  const RobotModel& m = model();
+  KinematicsData d(m);
+  const auto& c = configurations();
+  std::size_t i = 0;
+  for (auto _ : st) {
+    const auto& [q, dq] = c[i++ & 255u];
+    forward_kinematics(m, d, q, dq);
+    benchmark::DoNotOptimize(center_of_mass_velocity(m, d));
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_fk_com_vel_capstep_varying);
+
+void BM_fk_com_vel_kdl_varying(benchmark::State& st) {
+  test::KdlReference kdl(slurp(kUrdf), model());
+  const auto& c = configurations();
+  std::size_t i = 0;
+  KDL::Vector com, vel;
+  for (auto _ : st) {
+    const auto& [q, dq] = c[i++ & 255u];
+    kdl.fk_com_vel(q.data(), dq.data(), com, vel);
+    benchmark::DoNotOptimize(com);
+    benchmark::DoNotOptimize(vel);
+    benchmark::ClobberMemory();
+  }
+}
+BENCHMARK(BM_fk_com_vel_kdl_varying);
 
 void BM_sincos_batch_20(benchmark::State& st) {
   JointVector q = random_q(1);
