@@ -2,12 +2,13 @@
 // dependency chains overlap), compiled from the model by KinematicsData's constructor:
 // - every joint on the shipped robot is a revolute about +-x, +-y or +-z of its link with an origin
 //   that is a pure translation, so its rotation mixes two columns of the parent frame (u, v) and
-//   keeps the third (w): 4 vector multiplies instead of a 3x3 product; fixed joints are the same
-//   step with sin 0, cos 1 (exact copies), so the pass has no per-link branch on the joint kind;
-// - frames are four padded columns of four doubles (one AVX or two SSE2 registers each), held in
-//   GCC/Clang vector types so the x86-64-v3 clone uses 256-bit registers;
+//   keeps the third (w): 4 vector multiplies instead of a 3x3 product, and the kept column is not
+//   copied (the link refers to it where the parent stored it). Fixed joints are the same step with
+//   sin 0, cos 1 (exact copies), so the pass has no per-link branch on the joint kind;
+// - frames are padded columns of four doubles (link_frames.hpp) in GCC/Clang vector types, so the
+//   x86-64-v3 clone uses 256-bit registers; a step loads 4 columns and stores 3;
 // - the CoM and CoM-velocity sums are accumulated in the same pass (two accumulators each, to
-//   halve the loop-carried add chain), all sines/cosines come from one batched call.
+//   halve the loop-carried add chain); all sines/cosines come from one batched call.
 // Joints with a rotated origin or a skew axis take a slower general step (Rodrigues).
 #include "control/kinematics/forward_kinematics.hpp"
 
@@ -48,7 +49,6 @@ typedef double V2 __attribute__((vector_size(16)));
 [[gnu::always_inline]] inline void store_at(char* base, std::int32_t offset, V4 v) noexcept {
   std::memcpy(base + offset, &v, sizeof v);
 }
-[[gnu::always_inline]] inline V4 splat(double x) noexcept { return V4{x, x, x, x}; }
 [[gnu::always_inline]] inline V4 yzx(V4 a) noexcept { return __builtin_shufflevector(a, a, 1, 2, 0, 3); }
 // a x b = (a * b.yzx - a.yzx * b).yzx; lane 3 stays 0.
 [[gnu::always_inline]] inline V4 cross(V4 a, V4 b) noexcept { return yzx(a * yzx(b) - yzx(a) * b); }
