@@ -36,8 +36,9 @@ inline double from_bits(std::uint64_t u) noexcept {
 
 // Built twice on x86-64 with GCC: an x86-64-v3 (AVX2) clone and the baseline, chosen at load time
 // by the CPU (GNU ifunc), so the default build stays portable yet uses 4-wide vectors where the
-// robot's computer has them. No FMA contraction in either (ISO C++ mode), so both give identical
-// results.
+// robot's computer has them. The x86-64-v3 clone contracts multiply-adds into FMAs (GCC's default
+// -ffp-contract=fast), so the clones may differ in the last bit; both stay within the tested
+// 1e-15 of libm.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__AVX2__)
 __attribute__((target_clones("arch=x86-64-v3", "default")))
 #endif
