@@ -74,14 +74,16 @@ void BM_fk_com_kdl(benchmark::State& st) {
 }
 BENCHMARK(BM_fk_com_kdl);
 
-// The textbook KDL recursion over the tree (children pointers, q_nr), for reference.
+// The textbook KDL recursion over the tree (children pointers, q_nr), for reference. Its joint
+// vector is kept in KDL's order, so no reordering is timed.
 void BM_fk_com_kdl_tree_recursive(benchmark::State& st) {
   test::KdlReference kdl(slurp(kUrdf), model());
-  JointVector q = random_q(1);
+  const JointVector q = random_q(1);
   KDL::JntArray q_kdl(kdl.tree.getNrOfJoints());
+  kdl.to_kdl_order(q.data(), q_kdl);
+  const unsigned first = kdl.kdl_q_nr[0];
   for (auto _ : st) {
-    q[0] += 1e-9;
-    kdl.to_kdl_order(q.data(), q_kdl);
+    q_kdl(first) += 1e-9;
     benchmark::DoNotOptimize(kdl.fk_com_tree_recursive(q_kdl));
     benchmark::ClobberMemory();
   }
