@@ -237,7 +237,9 @@ KinematicsData::KinematicsData(const RobotModel& model) noexcept
 
 // Built twice on x86-64 with GCC (x86-64-v3 clone + baseline, chosen by the CPU at load time, as
 // sincos_batch): the default build stays portable and uses AVX2/FMA where present.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__AVX2__)
+// -DCAPSTEP_NO_TARGET_CLONES builds the baseline only (to measure what a CPU without AVX2 runs).
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__AVX2__) && \
+    !defined(CAPSTEP_NO_TARGET_CLONES)
 #define CAPSTEP_FK_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
 #else
 #define CAPSTEP_FK_CLONES

@@ -39,7 +39,8 @@ inline double from_bits(std::uint64_t u) noexcept {
 // robot's computer has them. The x86-64-v3 clone contracts multiply-adds into FMAs (GCC's default
 // -ffp-contract=fast), so the clones may differ in the last bit; both stay within the tested
 // 1e-15 of libm.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__AVX2__)
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__AVX2__) && \
+    !defined(CAPSTEP_NO_TARGET_CLONES)
 __attribute__((target_clones("arch=x86-64-v3", "default")))
 #endif
 void sincos_batch(const double* x, double* s, double* c, std::size_t n) noexcept {
