@@ -13,6 +13,7 @@
 #include "control/kinematics/forward_kinematics.hpp"
 
 #include <cstring>
+#include <utility>
 
 #include "control/kinematics/sincos.hpp"
 
@@ -21,42 +22,74 @@ namespace {
 
 using Step = KinematicsData::Step;
 
-// Internal to this file and always inlined, so the ABI of 32-byte vectors in the baseline build
-// never matters (GCC still notes it where the functions are inlined into the baseline clone).
+// Four doubles as one value: V4 (a GCC/Clang vector, one AVX register) for AVX2 code, V2x2 (two
+// SSE2 registers) for the baseline, where GCC would lower a 32-byte vector through the stack. Both
+// are internal to this file and always inlined, so the ABI of 32-byte vectors in baseline code
+// never matters (GCC still notes it).
 #pragma GCC diagnostic ignored "-Wpsabi"
+// maybe_unused: each build uses one of the two vector types.
+#define CAPSTEP_AI [[gnu::always_inline, maybe_unused]] inline
+typedef double V2 __attribute__((vector_size(16)));
 typedef double V4 __attribute__((vector_size(32)));
+struct V2x2 {
+  V2 lo, hi;
+};
+CAPSTEP_AI V2x2 operator+(V2x2 a, V2x2 b) noexcept { return {a.lo + b.lo, a.hi + b.hi}; }
+CAPSTEP_AI V2x2 operator-(V2x2 a, V2x2 b) noexcept { return {a.lo - b.lo, a.hi - b.hi}; }
+CAPSTEP_AI V2x2 operator*(V2x2 a, V2x2 b) noexcept { return {a.lo * b.lo, a.hi * b.hi}; }
+CAPSTEP_AI V2x2 operator*(V2x2 a, double x) noexcept {
+  const V2 t = {x, x};
+  return {a.lo * t, a.hi * t};
+}
+CAPSTEP_AI V2x2 operator*(double x, V2x2 a) noexcept { return a * x; }
+CAPSTEP_AI V2x2& operator+=(V2x2& a, V2x2 b) noexcept { return a = a + b; }
 
-[[gnu::always_inline]] inline V4 load(const double* p) noexcept {
-  V4 v;
+template <class V>
+CAPSTEP_AI V load(const void* p) noexcept {
+  V v;
   std::memcpy(&v, p, sizeof v);
   return v;
 }
-[[gnu::always_inline]] inline void store(double* p, V4 v) noexcept { std::memcpy(p, &v, sizeof v); }
-typedef double V2 __attribute__((vector_size(16)));
+template <class V>
+CAPSTEP_AI void store(void* p, V v) noexcept {
+  std::memcpy(p, &v, sizeof v);
+}
+// V2x2 half by half, so its halves stay in registers (a memcpy of the struct goes through the
+// stack).
+template <>
+CAPSTEP_AI V2x2 load<V2x2>(const void* p) noexcept {
+  return {load<V2>(p), load<V2>(static_cast<const char*>(p) + sizeof(V2))};
+}
+template <>
+CAPSTEP_AI void store<V2x2>(void* p, V2x2 v) noexcept {
+  store(p, v.lo);
+  store(static_cast<char*>(p) + sizeof(V2), v.hi);
+}
 // Three doubles: a 16-byte store of lanes 0, 1 and an 8-byte store of lane 2 (a 24-byte memcpy
 // would go through the stack).
-[[gnu::always_inline]] inline void store3(double* p, V4 v) noexcept {
+CAPSTEP_AI void store3(double* p, V4 v) noexcept {
   const V2 lo = __builtin_shufflevector(v, v, 0, 1);
   std::memcpy(p, &lo, sizeof lo);
   p[2] = v[2];
 }
-// The frame-slot column at a byte offset into frame4 (offsets precomputed per step).
-[[gnu::always_inline]] inline V4 load_at(const char* base, std::int32_t offset) noexcept {
-  V4 v;
-  std::memcpy(&v, base + offset, sizeof v);
-  return v;
+CAPSTEP_AI void store3(double* p, V2x2 v) noexcept {
+  std::memcpy(p, &v.lo, sizeof v.lo);
+  p[2] = v.hi[0];
 }
-[[gnu::always_inline]] inline void store_at(char* base, std::int32_t offset, V4 v) noexcept {
-  std::memcpy(base + offset, &v, sizeof v);
+CAPSTEP_AI V4 yzx(V4 a) noexcept { return __builtin_shufflevector(a, a, 1, 2, 0, 3); }
+CAPSTEP_AI V2x2 yzx(V2x2 a) noexcept {
+  return {__builtin_shufflevector(a.lo, a.hi, 1, 2), __builtin_shufflevector(a.lo, a.hi, 0, 3)};
 }
-[[gnu::always_inline]] inline V4 yzx(V4 a) noexcept { return __builtin_shufflevector(a, a, 1, 2, 0, 3); }
 // a x b = (a * b.yzx - a.yzx * b).yzx; lane 3 stays 0.
-[[gnu::always_inline]] inline V4 cross(V4 a, V4 b) noexcept { return yzx(a * yzx(b) - yzx(a) * b); }
+template <class V>
+CAPSTEP_AI V cross(V a, V b) noexcept {
+  return yzx(a * yzx(b) - yzx(a) * b);
+}
 
 // General step: F.c_k = sum_j P.c_j R_local(j, k) with R_local = R0 Rot(axis, q) (Rodrigues:
-// I + s K + (1 - c) K^2). Not on the shipped robot's path.
-[[gnu::noinline]] void rotate_general(const RobotModel& model, const Step& st, const char* base, double s,
-                                      double c, FrameSlot& F) noexcept {
+// I + s K + (1 - c) K^2). Not on the shipped robot's path (scalar code).
+[[gnu::noinline]] void rotate_general(const RobotModel& model, const Step& st, const char* base,
+                                      double s, double c, FrameSlot& F) noexcept {
   const Joint& j = model.joint(static_cast<std::size_t>(st.joint));
   Eigen::Matrix3d R = j.X_parent_child_zero.R;
   if (j.type == JointType::revolute) {
@@ -65,76 +98,83 @@ typedef double V2 __attribute__((vector_size(16)));
     K << 0.0, -a.z(), a.y(), a.z(), 0.0, -a.x(), -a.y(), a.x(), 0.0;
     R = R * (Eigen::Matrix3d::Identity() + s * K + (1.0 - c) * (K * K));
   }
-  const V4 P0 = load_at(base, st.off_pu), P1 = load_at(base, st.off_pv), P2 = load_at(base, st.off_pw);
-  for (int k = 0; k < 3; ++k) store(F.c[k].v, P0 * R(0, k) + P1 * R(1, k) + P2 * R(2, k));
+  Padded4 P[3];
+  std::memcpy(P[0].v, base + st.off_pu, sizeof P[0].v);
+  std::memcpy(P[1].v, base + st.off_pv, sizeof P[1].v);
+  std::memcpy(P[2].v, base + st.off_pw, sizeof P[2].v);
+  for (int k = 0; k < 3; ++k) {
+    for (int r = 0; r < 4; ++r) {
+      F.c[k].v[r] = P[0].v[r] * R(0, k) + P[1].v[r] * R(1, k) + P[2].v[r] * R(2, k);
+    }
+  }
 }
 
 // One link: pose, CoM contribution and (kVelocity) velocities.
-template <bool kVelocity>
-[[gnu::always_inline]] inline void fk_step(const RobotModel& model, KinematicsData& d, std::size_t k,
-                                           V4& sum, V4& sum_v) noexcept {
+template <class V, bool kVelocity>
+CAPSTEP_AI void fk_step(const RobotModel& model, KinematicsData& d, std::size_t k, V& sum,
+                        V& sum_v) noexcept {
   const Step& st = d.steps[k];
   const std::size_t qi = static_cast<std::size_t>(st.q);
   char* const base = reinterpret_cast<char*>(d.X_trunk_link.slots.data());
   // Loads first: the stores below may alias anything holding doubles.
   const double s = d.sin_q[qi], c = d.cos_q[qi];
-  const V4 Pu = load_at(base, st.off_pu), Pv = load_at(base, st.off_pv),
-           Pw = load_at(base, st.off_pw), Pp = load_at(base, st.off_pp);
-  const V4 dp = Pu * st.t[0] + Pv * st.t[1] + Pw * st.t[2];  // R_trunk_parent t
-  const V4 p = Pp + dp;
+  const V Pu = load<V>(base + st.off_pu), Pv = load<V>(base + st.off_pv),
+          Pw = load<V>(base + st.off_pw), Pp = load<V>(base + st.off_pp);
+  const V dp = Pu * st.t[0] + Pv * st.t[1] + Pw * st.t[2];  // R_trunk_parent t
+  const V p = Pp + dp;
   const double mu = st.mass_com[0], mv = st.mass_com[1], mw = st.mass_com[2], m = st.mass;
-  V4 wp{}, vp{};
+  V wp{}, vp{};
   double dqi = 0.0, sign = 1.0;
   if constexpr (kVelocity) {
     const std::size_t parent = static_cast<std::size_t>(st.parent);
-    wp = load(d.omega_link_in_trunk.slots[parent].v);
-    vp = load(d.v_link_in_trunk.slots[parent].v);
+    wp = load<V>(d.omega_link_in_trunk.slots[parent].v);
+    vp = load<V>(d.v_link_in_trunk.slots[parent].v);
     dqi = d.dq_pad[qi];
     sign = st.axis_sign;
   }
-  V4 Fu, Fv, Fw, axis{};
+  V Fu, Fv, Fw, axis{};
   if (!st.general) [[likely]] {
     Fu = c * Pu + s * Pv;
     Fv = c * Pv - s * Pu;
     Fw = Pw;  // stays where the parent's column is
-    store_at(base, st.off_fu, Fu);
-    store_at(base, st.off_fv, Fv);
+    store(base + st.off_fu, Fu);
+    store(base + st.off_fv, Fv);
     if constexpr (kVelocity) axis = Fw * sign;
   } else {
     FrameSlot& F = d.X_trunk_link.slots[k + 1];
     rotate_general(model, st, base, s, c, F);
-    Fu = load(F.c[0].v);
-    Fv = load(F.c[1].v);
-    Fw = load(F.c[2].v);
+    Fu = load<V>(F.c[0].v);
+    Fv = load<V>(F.c[1].v);
+    Fw = load<V>(F.c[2].v);
     if constexpr (kVelocity) axis = Fu * st.axis[0] + Fv * st.axis[1] + Fw * st.axis[2];
   }
-  store_at(base, st.off_fp, p);
-  const V4 r = Fu * mu + Fv * mv + Fw * mw;  // R_trunk_link (m com)
+  store(base + st.off_fp, p);
+  const V r = Fu * mu + Fv * mv + Fw * mw;  // R_trunk_link (m com)
   sum += p * m + r;
   if constexpr (kVelocity) {
-    const V4 w = wp + axis * dqi;
-    const V4 v = vp + cross(wp, dp);
+    const V w = wp + axis * dqi;
+    const V v = vp + cross(wp, dp);
     sum_v += v * m + cross(w, r);
     store(d.omega_link_in_trunk.slots[k + 1].v, w);
     store(d.v_link_in_trunk.slots[k + 1].v, v);
   }
 }
 
-template <bool kVelocity>
-[[gnu::always_inline]] inline void fk_pass(const RobotModel& model, KinematicsData& d, const JointVector& q,
-                                           const JointVector* dq) noexcept {
+template <class V, bool kVelocity>
+CAPSTEP_AI void fk_pass(const RobotModel& model, KinematicsData& d, const JointVector& q,
+                        const JointVector* dq) noexcept {
   sincos_batch(q.data(), d.sin_q.data(), d.cos_q.data(), d.dof);
   if constexpr (kVelocity) {
     for (std::size_t j = 0; j < d.dof; ++j) d.dq_pad[j] = dq->data()[j];
   }
-  V4 sum0 = load(d.trunk_mass_com), sum1{}, sum_v0{}, sum_v1{};
+  V sum0 = load<V>(d.trunk_mass_com), sum1{}, sum_v0{}, sum_v1{};
   const std::size_t n = d.step_count;
   std::size_t k = 0;
   for (; k + 1 < n; k += 2) {
-    fk_step<kVelocity>(model, d, k, sum0, sum_v0);
-    fk_step<kVelocity>(model, d, k + 1, sum1, sum_v1);
+    fk_step<V, kVelocity>(model, d, k, sum0, sum_v0);
+    fk_step<V, kVelocity>(model, d, k + 1, sum1, sum_v1);
   }
-  if (k < n) fk_step<kVelocity>(model, d, k, sum0, sum_v0);
+  if (k < n) fk_step<V, kVelocity>(model, d, k, sum0, sum_v0);
   store3(d.com_in_trunk.data(), (sum0 + sum1) * d.inv_total_mass);
   if constexpr (kVelocity) store3(d.com_vel_in_trunk.data(), (sum_v0 + sum_v1) * d.inv_total_mass);
 }
@@ -168,7 +208,8 @@ KinematicsData::KinematicsData(const RobotModel& model) noexcept
 
   // Byte offset of column `col` (3: the origin) of a frame slot, and where each slot's columns are.
   const auto at = [](std::size_t slot, int col) {
-    return static_cast<std::int32_t>(slot * sizeof(FrameSlot) + static_cast<std::size_t>(col) * sizeof(Padded4));
+    return static_cast<std::int32_t>(slot * sizeof(FrameSlot) +
+                                     static_cast<std::size_t>(col) * sizeof(Padded4));
   };
   std::array<std::array<std::int32_t, 4>, kMaxLinks> source{};
   for (int col = 0; col < 4; ++col) source[0][static_cast<std::size_t>(col)] = at(0, col);
@@ -191,7 +232,8 @@ KinematicsData::KinematicsData(const RobotModel& model) noexcept
     const Link& l = model.link(i);
     const Joint& j = model.joint(static_cast<std::size_t>(l.parent_joint));
     Step& st = steps[k];
-    const std::size_t parent = static_cast<std::size_t>(slot_of[static_cast<std::size_t>(l.parent)]);
+    const std::size_t parent =
+        static_cast<std::size_t>(slot_of[static_cast<std::size_t>(l.parent)]);
     st.parent = static_cast<std::int32_t>(parent);
     st.joint = l.parent_joint;
     st.mass = l.mass;
@@ -231,29 +273,52 @@ KinematicsData::KinematicsData(const RobotModel& model) noexcept
     own[static_cast<std::size_t>(w)] = st.general ? at(self, w) : st.off_pw;
     own[3] = st.off_fp;
     X_trunk_link.source[i] = own;
-    omega_link_in_trunk.slot_of_link[i] = v_link_in_trunk.slot_of_link[i] = static_cast<std::int32_t>(self);
+    omega_link_in_trunk.slot_of_link[i] = v_link_in_trunk.slot_of_link[i] =
+        static_cast<std::int32_t>(self);
   }
 }
 
-// Built twice on x86-64 with GCC (x86-64-v3 clone + baseline, chosen by the CPU at load time, as
-// sincos_batch): the default build stays portable and uses AVX2/FMA where present.
-// -DCAPSTEP_NO_TARGET_CLONES builds the baseline only (to measure what a CPU without AVX2 runs).
+namespace {
+
+// The default build stays portable: on x86-64 with GCC the pass is also compiled for x86-64-v3
+// (AVX2, FMA) and picked at run time when the CPU has it (as sincos_batch's target_clones).
+// -DCAPSTEP_NO_TARGET_CLONES builds the baseline only (to measure what a CPU without AVX2 runs);
+// a -march build with AVX uses V4 directly.
+#if defined(__AVX__)
+using NativeV = V4;
+#else
+using NativeV = V2x2;
+#endif
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__AVX2__) && \
     !defined(CAPSTEP_NO_TARGET_CLONES)
-#define CAPSTEP_FK_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
-#else
-#define CAPSTEP_FK_CLONES
+#define CAPSTEP_FK_DISPATCH 1
+template <bool kVelocity>
+[[gnu::target("arch=x86-64-v3")]] void fk_pass_v3(const RobotModel& model, KinematicsData& d,
+                                                  const JointVector& q,
+                                                  const JointVector* dq) noexcept {
+  fk_pass<V4, kVelocity>(model, d, q, dq);
+}
 #endif
 
-CAPSTEP_FK_CLONES
-void forward_kinematics(const RobotModel& model, KinematicsData& data, const JointVector& q) noexcept {
-  fk_pass<false>(model, data, q, nullptr);
+template <bool kVelocity>
+inline void fk_dispatch(const RobotModel& model, KinematicsData& d, const JointVector& q,
+                        const JointVector* dq) noexcept {
+#ifdef CAPSTEP_FK_DISPATCH
+  if (__builtin_cpu_supports("x86-64-v3")) return fk_pass_v3<kVelocity>(model, d, q, dq);
+#endif
+  fk_pass<NativeV, kVelocity>(model, d, q, dq);
 }
 
-CAPSTEP_FK_CLONES
+}  // namespace
+
+void forward_kinematics(const RobotModel& model, KinematicsData& data,
+                        const JointVector& q) noexcept {
+  fk_dispatch<false>(model, data, q, nullptr);
+}
+
 void forward_kinematics(const RobotModel& model, KinematicsData& data, const JointVector& q,
                         const JointVector& dq) noexcept {
-  fk_pass<true>(model, data, q, &dq);
+  fk_dispatch<true>(model, data, q, &dq);
 }
 
 const Eigen::Vector3d& center_of_mass(const RobotModel&, KinematicsData& data) noexcept {

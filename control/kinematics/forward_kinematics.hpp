@@ -53,7 +53,7 @@ struct KinematicsData {
     double mass_com[4] = {0, 0, 0, 0};  ///< mass * com_in_link, order u, v, w
     double axis[4] = {0, 0, 0, 0};      ///< joint axis in the link frame (general steps)
     double mass = 0.0;
-    double axis_sign = 1.0;  ///< fast steps: the axis is axis_sign * e_w
+    double axis_sign = 1.0;   ///< fast steps: the axis is axis_sign * e_w
     std::int32_t parent = 0;  ///< frame slot of the parent (0 = trunk)
     std::int32_t q = static_cast<std::int32_t>(kFixedSlot);  ///< joint slot in sin_q/cos_q/dq_pad
     std::int32_t joint = -1;
@@ -72,7 +72,8 @@ struct KinematicsData {
 };
 
 /// Poses of all links in the trunk frame for joint angles q (size model.dof()).
-void forward_kinematics(const RobotModel& model, KinematicsData& data, const JointVector& q) noexcept;
+void forward_kinematics(const RobotModel& model, KinematicsData& data,
+                        const JointVector& q) noexcept;
 
 /// Poses plus link velocities relative to the trunk for joint angles q and velocities dq.
 void forward_kinematics(const RobotModel& model, KinematicsData& data, const JointVector& q,
@@ -84,6 +85,7 @@ const Eigen::Vector3d& center_of_mass(const RobotModel& model, KinematicsData& d
 
 /// Whole-body CoM velocity relative to the trunk, in trunk coordinates (m/s); also refreshes
 /// com_in_trunk. Precondition: the q, dq overload of forward_kinematics ran on `data`.
-const Eigen::Vector3d& center_of_mass_velocity(const RobotModel& model, KinematicsData& data) noexcept;
+const Eigen::Vector3d& center_of_mass_velocity(const RobotModel& model,
+                                               KinematicsData& data) noexcept;
 
 }  // namespace capstep::control

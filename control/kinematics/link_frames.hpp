@@ -32,7 +32,8 @@ struct LinkPoses {
     Transform X;
     const char* base = reinterpret_cast<const char*>(slots.data());
     for (int k = 0; k < 3; ++k) {
-      std::memcpy(X.R.col(k).data(), base + source[link][static_cast<std::size_t>(k)], 3 * sizeof(double));
+      std::memcpy(X.R.col(k).data(), base + source[link][static_cast<std::size_t>(k)],
+                  3 * sizeof(double));
     }
     std::memcpy(X.p.data(), base + source[link][3], 3 * sizeof(double));
     return X;

@@ -1,8 +1,9 @@
 // Whole-body forward kinematics + CoM (+ CoM velocity) on the shipped URDF: capstep side by side
-// with orocos-kdl doing the same work in its fastest way (tests/control/kinematics/kdl_reference.hpp:
-// one pass over the KDL tree's segments in a precomputed parent-first order with Segment::pose and
-// KDL::Frame products, FrameVel/Segment::twist for velocities -- no solver call per link, no map
-// lookups). Plus the batched sincos against libm, and the analytic leg IK.
+// with orocos-kdl doing the same work in its fastest way
+// (tests/control/kinematics/kdl_reference.hpp: one pass over the KDL tree's segments in a
+// precomputed parent-first order with Segment::pose and KDL::Frame products,
+// FrameVel/Segment::twist for velocities -- no solver call per link, no map lookups). Plus the
+// batched sincos against libm, and the analytic leg IK.
 //
 // Run: build/tests/bench/kinematics_bench --benchmark_repetitions=5
 //        --benchmark_report_aggregates_only=true

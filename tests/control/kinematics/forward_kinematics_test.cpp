@@ -27,7 +27,8 @@ std::string slurp(const std::string& path) {
 JointVector random_q(const RobotModel& m, std::mt19937_64& rng, double margin) {
   JointVector q(static_cast<Eigen::Index>(m.dof()));
   for (std::size_t j = 0; j < m.dof(); ++j) {
-    std::uniform_real_distribution<double> u(m.joint(j).lower_rad - margin, m.joint(j).upper_rad + margin);
+    std::uniform_real_distribution<double> u(m.joint(j).lower_rad - margin,
+                                             m.joint(j).upper_rad + margin);
     q[static_cast<Eigen::Index>(j)] = u(rng);
   }
   return q;
@@ -38,7 +39,8 @@ struct WorstErrors {
 };
 
 // FK of every link, link velocities, CoM and CoM velocity of `m` against KDL on the same URDF text.
-WorstErrors compare_with_kdl(const RobotModel& m, const std::string& urdf_xml, int trials, std::uint64_t seed) {
+WorstErrors compare_with_kdl(const RobotModel& m, const std::string& urdf_xml, int trials,
+                             std::uint64_t seed) {
   test::KdlReference kdl(urdf_xml, m);
   EXPECT_EQ(kdl.items.size(), m.link_count());
   EXPECT_NEAR(kdl.total_mass, m.total_mass(), 1e-12);
