@@ -2,9 +2,11 @@
 /// Runs independent jobs in forked worker processes, at most `workers` at a time, with a live
 /// progress bar and ETA on stderr.
 ///
-/// Why processes and not threads: ODE's QuickStep reorders constraints with one process-wide
-/// random generator (dRandInt), so two worlds stepping in one process interleave it and runs stop
-/// being reproducible. One job per process keeps every job bit-identical to a serial run.
+/// Why processes and not threads: libode's QuickStep draws its constraint reordering from one
+/// process-wide generator (dRandInt). sim/ode_random.hpp gives each world its own stream, so
+/// threads would now reproduce too, but only while libode resolves dRand* to ours (a shared
+/// libode without -Bsymbolic); one job per process keeps every job bit-identical to a serial run
+/// whatever libode does, and a crashing job cannot take the campaign down.
 /// A job reports progress by calling `report(done_units)`; its return value is its exit status.
 #include <cstdint>
 #include <functional>
