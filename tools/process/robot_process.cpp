@@ -233,6 +233,8 @@ class Logger {
     return n;
   }
   std::uint64_t records() const noexcept { return records_; }
+  /// Support exchanges in the logged records of the whole run (across falls and restarts).
+  std::uint64_t steps() const noexcept { return steps_; }
   std::vector<sim::PushRecord>& pushes() { return finished_; }
   std::vector<double> t, y, ydot, push_t, push_j, fall_t;
 
@@ -258,6 +260,7 @@ class Logger {
     if (r.flags & control::kCycleWalking)
       segmenter_.on_cycle({r.t_s, double{r.y_m}, double{r.ydot_m_s}, r.support_sign, prev_exchanged_});
     prev_exchanged_ = (r.flags & control::kCycleExchanged) != 0;
+    if (prev_exchanged_) ++steps_;
     if (r.flags & control::kCycleFell) {
       segmenter_.on_fall(r.t_s);
       segmenter_.on_reset();
@@ -273,6 +276,7 @@ class Logger {
   int push_index_ = 0;
   bool prev_exchanged_ = false;
   std::uint64_t records_ = 0;
+  std::uint64_t steps_ = 0;
   std::vector<sim::PushRecord> finished_;
 };
 
@@ -373,7 +377,7 @@ RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle
   s.log_dropped = ctx->log.dropped();
   s.pushes = ctx->pushes;
   s.falls = ctx->falls;
-  s.steps = static_cast<int>(cycle.record().steps);
+  s.steps = static_cast<int>(logger.steps());
   const auto& rep = loop.realtime_report();
   s.realtime_ok = rep.sched_fifo && rep.memory_locked;
   const auto eff = sim::step_efficiency(logger.pushes(), sim::kCaptureStep);
