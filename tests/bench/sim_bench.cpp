@@ -175,8 +175,10 @@ double median(std::vector<double> v) {
 // keeping both cores busy, the second thread adds no share and `ratio` stays near 1.
 void sim_parallel_scaling(benchmark::State& state) {
   const bool stepping = state.range(0) != 0;
-  constexpr int kRounds = 9;
-  constexpr int kPeriods = 1500;
+  // Rounds of ~0.2 s per phase: long enough that a thread's late start or one preemption costs
+  // a few per cent of a phase, not a tenth of it.
+  constexpr int kRounds = 11;
+  constexpr int kPeriods = 6000;
   const sim::SimConfig c =
       sim::load_sim_config(std::string(CAPSTEP_SOURCE_DIR) + "/config/sim.yaml");
   Driven a(c, 1, stepping);
