@@ -162,8 +162,8 @@ void run_identify(const IdentifyArgs& a) {
   if (!consistent) {
     std::fprintf(
         stderr,
-        "capstep identify: the identified nominal step 2 delta = %.3f m lies outside "
-        "[min_step_size, max_step_size] = [%.3f, %.3f] m of %s: the feet do not land "
+        "capstep identify: the identified nominal step 2 delta = %.4f m lies outside "
+        "[min_step_size, max_step_size] = [%.4f, %.4f] m of %s: the feet do not land "
         "where the gait puts them (compare --trace swing_sole_y with step_size).%s\n",
         2 * e.delta, cp.min_step_size, cp.max_step_size, a.balance_config.c_str(),
         a.force ? " Writing anyway (--force)." : " Nothing written (--force writes anyway).");
