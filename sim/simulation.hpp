@@ -56,6 +56,9 @@ class Simulation {
   /// Steps until `duration_s` more simulated time has passed (rounded to whole steps).
   void advance(double duration_s) noexcept;
   /// Sensor readings as the devices give them (quantised, noisy) into `frame`. Loop function.
+  /// The IMU part is the latest sample; `imu.stale` and `imu.age_cycles` are the caller's to set
+  /// from `imu().latest().sample_count` (SimulatedHardware does): a frame left stale keeps the
+  /// attitude estimator from ever starting. Drive a controller through SimulatedHardware.
   void read_sensors(SensorFrame& frame) const noexcept;
 
   /// Adds a horizontal (or any) impulse J (N*s) at the CoM: every body's velocity changes by
