@@ -72,35 +72,7 @@ class RobotModelBuilder {
     for (std::size_t i = 0; i < m_.link_count_; ++i) {
       const Link& l = m_.links_[i];
       m_.total_mass_ += l.mass;
-      FkEntry& e = m_.fk_[i];
-      e.mass = l.mass;
-      e.mass_com.head<3>() = l.mass * l.com_in_link;
-      e.parent = l.parent;
-      e.joint = l.parent_joint;
-      e.kind = l.fk_kind;
-      if (l.parent_joint >= 0) {
-        const Joint& j = m_.joints_[static_cast<std::size_t>(l.parent_joint)];
-        e.t.head<3>() = j.X_parent_child_zero.p;
-        e.axis.head<3>() = j.axis_in_child;
-        e.q_index = j.q_index;
-        if (e.kind == FkKind::fixed && j.X_parent_child_zero.R.isIdentity(0.0)) {
-          e.kind = FkKind::fixed_translation;
-        }
-      }
-      auto kind_of = [](const Eigen::Vector4d& v) {
-        if (v.head<3>().isZero(0.0)) return VecKind::zero;
-        return v.head<2>().isZero(0.0) ? VecKind::z_only : VecKind::general;
-      };
-      e.t_kind = kind_of(e.t);
-      e.mass_com_kind = kind_of(e.mass_com);
     }
-    std::array<int, kMaxLinks> depth{};
-    for (std::size_t i = 1; i < m_.link_count_; ++i) {
-      depth[i] = depth[static_cast<std::size_t>(m_.links_[i].parent)] + 1;
-    }
-    for (std::size_t i = 0; i < m_.link_count_; ++i) m_.fk_order_[i] = static_cast<std::int32_t>(i);
-    std::stable_sort(m_.fk_order_.begin(), m_.fk_order_.begin() + static_cast<long>(m_.link_count_),
-                     [&](int a, int b) { return depth[static_cast<std::size_t>(a)] < depth[static_cast<std::size_t>(b)]; });
     return std::move(m_);
   }
 
@@ -245,7 +217,6 @@ class RobotModelBuilder {
       add_link(urdf, urdf.getLink(uj->child_link_name), index, joint_index);
       Joint& j = m_.joints_[static_cast<std::size_t>(joint_index)];
       j.child_link = child;
-      set_fk_kind(m_.links_[static_cast<std::size_t>(child)], j);
       add_subtree(urdf, urdf.getLink(uj->child_link_name), child);
     }
   }
@@ -318,21 +289,6 @@ class RobotModelBuilder {
       fail(line, w.str(), f.str());
     }
     return index;
-  }
-
-  static void set_fk_kind(Link& l, const Joint& j) {
-    if (j.type == JointType::fixed) {
-      l.fk_kind = FkKind::fixed;
-      return;
-    }
-    const bool pure_translation = j.X_parent_child_zero.R.isIdentity(1e-15);
-    const Eigen::Vector3d& a = j.axis_in_child;
-    l.fk_kind = FkKind::general;
-    if (pure_translation) {
-      if (a.isApprox(Eigen::Vector3d::UnitX(), 1e-15)) l.fk_kind = FkKind::axis_x;
-      if (a.isApprox(Eigen::Vector3d::UnitY(), 1e-15)) l.fk_kind = FkKind::axis_y;
-      if (a.isApprox(Eigen::Vector3d::UnitZ(), 1e-15)) l.fk_kind = FkKind::axis_z;
-    }
   }
 
   void resolve_frames() {

@@ -40,20 +40,6 @@ struct CollisionShape {
   Transform X_link_shape;
 };
 
-/// How forward kinematics evaluates a link's parent joint (chosen at load time, for speed).
-enum class FkKind : std::uint8_t {
-  root,       ///< the trunk: identity
-  fixed,      ///< constant X_parent_link
-  axis_x,     ///< revolute about the child's +x with an origin that is a pure translation
-  axis_y,     ///< ... +y
-  axis_z,     ///< ... +z
-  general,    ///< revolute about any axis with any origin rotation (Rodrigues)
-  fixed_translation  ///< fixed joint whose origin is a pure translation (FkEntry only)
-};
-
-/// Which components of a padded vector in an FkEntry are non-zero (lets the FK pass skip work).
-enum class VecKind : std::uint8_t { zero, z_only, general };
-
 struct Link {
   std::string name;
   int parent = -1;        ///< parent link index (< this link's index); -1 for the root
@@ -64,22 +50,6 @@ struct Link {
   std::uint32_t shape_count = 0;
   std::array<CollisionShape, kMaxShapesPerLink> shapes{};
   bool is_frame = false;  ///< massless frame on a fixed joint (sole, IMU)
-  FkKind fk_kind = FkKind::root;
-};
-
-/// Compact per-link data for the forward-kinematics pass, filled at load time from Link and Joint
-/// (columns padded to four doubles so the products stay in vector registers).
-struct alignas(32) FkEntry {
-  Eigen::Vector4d t = Eigen::Vector4d::Zero();         ///< parent-to-link origin translation
-  Eigen::Vector4d mass_com = Eigen::Vector4d::Zero();  ///< mass * com_in_link
-  Eigen::Vector4d axis = Eigen::Vector4d::Zero();      ///< joint axis in the link frame
-  double mass = 0.0;
-  std::int32_t parent = -1;
-  std::int32_t q_index = -1;  ///< -1 for fixed joints and the root
-  std::int32_t joint = -1;    ///< parent joint index (-1 for the root)
-  FkKind kind = FkKind::root;
-  VecKind t_kind = VecKind::zero;         ///< pattern of t
-  VecKind mass_com_kind = VecKind::zero;  ///< pattern of mass_com
 };
 
 /// The servo(s) driving one joint. Two servos on one joint act in parallel.
@@ -154,11 +124,6 @@ class RobotModel {
   const RobotConfig& config() const noexcept { return config_; }
   /// Standing pose (rad), indexed like q; joints not given in the config are 0.
   const std::array<double, kMaxDof>& standing_pose() const noexcept { return standing_pose_; }
-  /// Per-link forward-kinematics table (index = link index), see FkEntry.
-  const std::array<FkEntry, kMaxLinks>& fk_table() const noexcept { return fk_; }
-  /// Link indices ordered by depth in the tree (parents still first): consecutive entries belong
-  /// to different limbs, so a forward pass in this order overlaps the limbs' dependency chains.
-  const std::array<std::int32_t, kMaxLinks>& fk_order() const noexcept { return fk_order_; }
 
  private:
   friend class RobotModelBuilder;
@@ -172,8 +137,6 @@ class RobotModel {
   SensorMount imu_, compass_;
   RobotConfig config_;
   std::array<double, kMaxDof> standing_pose_{};
-  std::array<FkEntry, kMaxLinks> fk_{};
-  std::array<std::int32_t, kMaxLinks> fk_order_{};
 };
 
 }  // namespace capstep::control
