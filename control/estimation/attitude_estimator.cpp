@@ -11,6 +11,10 @@ namespace {
 // The bias integrators run only while the error is below this (rad, ~6 deg): far from the truth
 // (start-up, after a fall) the proportional terms converge and the integrators do not wind up.
 constexpr double kBiasWindow = 0.1;
+// Longest time one fresh sample's corrections are integrated over (s): 20 samples of a 400 Hz IMU.
+constexpr double kMaxCorrectionDt = 0.05;
+// Consecutive resting accelerometer samples averaged for the initial tilt (50 ms at 400 Hz).
+constexpr int kInitSamples = 20;
 
 Eigen::Matrix3d rigid_rotation_to_trunk(const RobotModel& model, const SensorMount& mount,
                                         const char* what) {
@@ -61,7 +65,11 @@ AttitudeEstimatorModel make_attitude_estimator_model(const RobotModel& model) {
   return m;
 }
 
-void reset_attitude(AttitudeEstimatorData& data) noexcept { data.initialised = false; }
+void reset_attitude(AttitudeEstimatorData& data) noexcept {
+  data.initialised = false;
+  data.init_acc_sum.setZero();
+  data.init_samples = 0;
+}
 
 void reset_attitude(AttitudeEstimatorData& data, const Eigen::Matrix3d& R_world_trunk) noexcept {
   data.q_world_trunk = Eigen::Quaterniond(R_world_trunk).normalized();
@@ -87,6 +95,7 @@ void update_attitude(const AttitudeEstimatorModel& model, AttitudeEstimatorData&
                        std::isfinite(s.gyro_in_imu_rad_s[2]) && dt_s > 0.0 && dt_s < 1.0;
   if (s.stale || !gyro_ok) {  // hold the last rate, no corrections (a NaN must not poison R)
     if (!(dt_s > 0.0 && dt_s < 1.0)) return;
+    d.since_fresh_s += dt_s;
     if (d.initialised) {
       const Eigen::Vector3d wdt = d.omega_trunk_in_trunk * dt_s;
       const double angle = wdt.norm();
@@ -102,9 +111,25 @@ void update_attitude(const AttitudeEstimatorModel& model, AttitudeEstimatorData&
       model.R_trunk_compass * (Eigen::Vector3d(s.mag_in_imu.data()) - p.hard_iron);
   const double acc_norm = acc.norm();
   const double mag_norm = mag.norm();
+  // Corrections cover the time since the previous fresh sample (capped: after a long gap the
+  // gyro alone carried the attitude and one sample must not jump it).
+  const double dt_corr = std::min(d.since_fresh_s + dt_s, kMaxCorrectionDt);
+  d.since_fresh_s = 0.0;
   if (!d.initialised) {
-    if (!(acc_norm > 0.1 * kStandardGravity) || !std::isfinite(acc_norm)) return;
-    d.q_world_trunk = from_acc_mag(acc, mag, model.use_magnetometer, p.declination_rad);
+    // Only from a robot at rest: in free fall or at an impact the accelerometer's direction is
+    // not "up".
+    if (!(std::abs(acc_norm - kStandardGravity) < p.acc_gate_m_s2) || !std::isfinite(acc_norm)) {
+      d.init_acc_sum.setZero();
+      d.init_samples = 0;
+      return;
+    }
+    // The mean of a few resting samples: a landing robot still bounces for tens of ms.
+    d.init_acc_sum += acc;
+    if (++d.init_samples < kInitSamples) return;
+    d.q_world_trunk = from_acc_mag(d.init_acc_sum / d.init_samples, mag, model.use_magnetometer,
+                                   p.declination_rad);
+    d.init_acc_sum.setZero();
+    d.init_samples = 0;
     d.mag_norm_mean = mag_norm;
     d.initialised = true;
   }
@@ -115,7 +140,7 @@ void update_attitude(const AttitudeEstimatorModel& model, AttitudeEstimatorData&
     const Eigen::Vector3d v = R.row(2).transpose();  // R^T e_z
     const Eigen::Vector3d e = (acc / acc_norm).cross(v);
     if (e.squaredNorm() < kBiasWindow * kBiasWindow) {  // no wind-up while converging from far
-      d.gyro_bias_in_trunk -= p.ki_acc * e * dt_s;
+      d.gyro_bias_in_trunk -= p.ki_acc * e * dt_corr;
       d.gyro_bias_in_trunk =
           d.gyro_bias_in_trunk.cwiseMax(-p.bias_limit_rad_s).cwiseMin(p.bias_limit_rad_s);
     }
@@ -135,7 +160,7 @@ void update_attitude(const AttitudeEstimatorModel& model, AttitudeEstimatorData&
       d.mag_heading_rad = std::remainder(yaw_of(R) + e_psi, 2.0 * std::numbers::pi);
       const Eigen::Vector3d e_mag = R.row(2).transpose() * e_psi;  // about world z, trunk frame
       if (std::abs(e_psi) < kBiasWindow) {
-        d.gyro_bias_in_trunk -= p.ki_mag * e_mag * dt_s;
+        d.gyro_bias_in_trunk -= p.ki_mag * e_mag * dt_corr;
         d.gyro_bias_in_trunk =
             d.gyro_bias_in_trunk.cwiseMax(-p.bias_limit_rad_s).cwiseMin(p.bias_limit_rad_s);
       }
@@ -146,7 +171,7 @@ void update_attitude(const AttitudeEstimatorModel& model, AttitudeEstimatorData&
     }
   }
   d.omega_trunk_in_trunk = gyro - d.gyro_bias_in_trunk;
-  const Eigen::Vector3d wdt = (d.omega_trunk_in_trunk + correction) * dt_s;
+  const Eigen::Vector3d wdt = d.omega_trunk_in_trunk * dt_s + correction * dt_corr;
   const double angle = wdt.norm();
   if (angle > 0.0) {
     d.q_world_trunk = d.q_world_trunk * Eigen::Quaterniond(Eigen::AngleAxisd(angle, wdt / angle));

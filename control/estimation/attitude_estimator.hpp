@@ -18,7 +18,12 @@
 ///           is within mag_gate of its running mean
 ///   w    = gyro - b + kp e + R^T e_z kp_mag psi_e
 ///   R   <- R Exp(w dt)                 (unit quaternion, exact exponential, renormalised)
-/// The first valid sample initialises R from the accelerometer (tilt) and magnetometer (yaw).
+/// The mean of the first 20 consecutive fresh samples that read like a robot at rest
+/// (| |acc| - g | < acc_gate) initialises R from the accelerometer (tilt), the magnetometer gives yaw: a robot set down or dropped onto its feet
+/// reads near 0 g for a few milliseconds, and a tilt taken from that is wrong by up to 0.2 rad.
+/// The IMU may run slower than the loop (400 Hz against 1 kHz): stale cycles propagate the gyro
+/// rate only, and a fresh sample's corrections (kp e, bias) are integrated over the time since the
+/// previous fresh sample, so the gains are per second whatever the two rates are.
 /// All update functions are loop functions: noexcept, allocation-free.
 #include "control/physical_constants.hpp"
 #include <Eigen/Core>
@@ -58,6 +63,9 @@ struct AttitudeEstimatorData {
   std::uint64_t updates = 0;
   std::uint64_t acc_rejected = 0;  ///< samples whose accelerometer failed the gate
   std::uint64_t mag_rejected = 0;
+  double since_fresh_s = 0.0;      ///< time since the last fresh sample (corrections' dt)
+  Eigen::Vector3d init_acc_sum = Eigen::Vector3d::Zero();  ///< resting samples before init
+  int init_samples = 0;
 };
 
 /// Restarts the estimator: the next valid sample initialises it.

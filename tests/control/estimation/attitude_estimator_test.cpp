@@ -90,13 +90,64 @@ TEST(AttitudeEstimator, HeadingWithTiltedCompassMount) {
   EXPECT_LT(yaw_error(sim.d.heading_rad, -100 * kDeg), 2.0 * kDeg);
 }
 
-TEST(AttitudeEstimator, FirstSampleInitialisesFromAccelerometerAndCompass) {
+TEST(AttitudeEstimator, RestingSamplesInitialiseFromAccelerometerAndCompass) {
   Sim sim;
   const Eigen::Matrix3d truth = rpy(-10 * kDeg, 25 * kDeg, -70 * kDeg);
-  update_attitude(sim.em, sim.d, sim.sample(truth, Eigen::Vector3d::Zero(), 0.0), 0.001);
+  for (int i = 0; i < 20; ++i) {
+    update_attitude(sim.em, sim.d, sim.sample(truth, Eigen::Vector3d::Zero(), 0.0), 0.001);
+  }
   EXPECT_TRUE(sim.d.initialised);
   EXPECT_LT(tilt_error(sim.d.R_world_trunk, truth), 0.5 * kDeg);
   EXPECT_LT(yaw_error(sim.d.heading_rad, -70 * kDeg), 2.0 * kDeg);
+}
+
+TEST(AttitudeEstimator, InitialisesOnlyFromARestingSample) {
+  // A robot dropped onto its feet: free fall (0 g), then the landing's specific force ramps up
+  // with a sideways component. None of it is "up"; the first sample near 1 g is.
+  Sim sim;
+  const Eigen::Matrix3d truth = rpy(4 * kDeg, -3 * kDeg, 20 * kDeg);
+  for (const double g_fraction : {0.0, 0.1, 0.18, 0.5, 0.8}) {
+    ImuSample s = sim.sample(truth, Eigen::Vector3d::Zero(), 0.0,
+                             Eigen::Vector3d(0.4, 0.0, (g_fraction - 1.0) * kStandardGravity));
+    update_attitude(sim.em, sim.d, s, 0.001);
+    EXPECT_FALSE(sim.d.initialised) << "initialised from a " << g_fraction << " g sample";
+  }
+  // Then resting samples: initialised from their mean once there are 20 in a row.
+  for (int i = 0; i < 19; ++i) {
+    update_attitude(sim.em, sim.d, sim.sample(truth, Eigen::Vector3d::Zero()), 0.001);
+  }
+  EXPECT_FALSE(sim.d.initialised);
+  update_attitude(sim.em, sim.d, sim.sample(truth, Eigen::Vector3d::Zero()), 0.001);
+  ASSERT_TRUE(sim.d.initialised);
+  EXPECT_LT(tilt_error(sim.d.R_world_trunk, truth), 0.5 * kDeg);
+}
+
+TEST(AttitudeEstimator, TiltConvergenceRateDoesNotDependOnTheImuRate) {
+  // Loop at 1 kHz, IMU fresh every cycle or every 2.5 cycles (400 Hz): from the same 10 deg
+  // error, the tilt error after 1 s must be the same (the gains are per second). Before the
+  // corrections were integrated over the time since the previous fresh sample, a 400 Hz IMU
+  // converged 2.5 times slower (time constant 2.5 s for kp = 1).
+  const Eigen::Matrix3d truth = rpy(0.0, 0.0, 0.0);
+  const double kp = Sim{}.em.params.kp_acc;
+  double err[2] = {0.0, 0.0};
+  for (int k = 0; k < 2; ++k) {
+    Sim sim;
+    sim.em.params.ki_acc = 0.0;
+    sim.em.use_magnetometer = false;
+    reset_attitude(sim.d, rpy(10 * kDeg, 0.0, 0.0));
+    double next_fresh = 0.0;
+    for (int i = 0; i < 1000; ++i) {
+      const double t = i * 0.001;
+      ImuSample s = sim.sample(truth, Eigen::Vector3d::Zero(), 0.0);
+      s.stale = k == 1 && t + 1e-9 < next_fresh;
+      if (!s.stale) next_fresh += k == 1 ? 0.0025 : 0.001;
+      update_attitude(sim.em, sim.d, s, 0.001);
+    }
+    err[k] = tilt_error(sim.d.R_world_trunk, truth);
+  }
+  // 10 deg * exp(-kp * 1 s) after 1 s (small-angle, first order).
+  EXPECT_NEAR(err[0], 10 * kDeg * std::exp(-kp), 0.3 * kDeg);
+  EXPECT_NEAR(err[1], err[0], 0.1 * kDeg);
 }
 
 TEST(AttitudeEstimator, TiltCompensatedHeadingClosedForm) {
