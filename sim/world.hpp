@@ -48,7 +48,8 @@ class World {
   double time_s() const noexcept { return time_s_; }
 
   /// Puts every body at the link poses for `q_rad` (one per joint) with the root at
-  /// `X_world_root`, all velocities zero. Allocates (kinematics); not a loop function.
+  /// `X_world_root`, all velocities zero. Allocation-free (preallocated scratch): a reset after a
+  /// fall happens inside the control loop (tests/sim/lockstep_rig_test.cpp).
   void place(const double* q_rad, const Eigen::Isometry3d& X_world_root);
   /// As place(), with the root upright and shifted so the lowest collision point is at z = 0
   /// (resting on the ground) and the root above the origin.

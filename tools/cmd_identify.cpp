@@ -18,9 +18,8 @@
 #include "control/balance/balance_config.hpp"
 #include "control/cycle/robot_cycle.hpp"
 #include "control/model/robot_model.hpp"
-#include "sim/model_adapter.hpp"
+#include "sim/lockstep_rig.hpp"
 #include "sim/sim_config.hpp"
-#include "sim/simulated_hardware.hpp"
 #include "sim/simulation.hpp"
 #include "tools/command_registry.hpp"
 #include "tools/data_files.hpp"
@@ -50,25 +49,17 @@ void run_identify(const IdentifyArgs& a) {
   if (a.seed >= 0) sim_cfg.seed = static_cast<std::uint64_t>(a.seed);
   sim_cfg.validate();
   const RobotModel model = RobotModel::load(a.urdf, a.robot_config);
-  const sim::RobotDescription robot = sim::describe_robot(model);
-  sim::Simulation sim(robot, sim_cfg);
-  sim.reset(sim_cfg.seed);
-  // Through the simulated hardware, as `capstep run` and `capstep push` see the robot: IMU
-  // samples at the IMU's rate, flagged fresh or stale, servo readings in device units.
-  const double dt = 1.0 / model.config().servo_rate_hz;
-  sim::SimulatedHardware hw(sim, {sim::Pacing::lockstep, dt});
-  hw.configure();
-  hw.activate();
-
   BalanceConfig bc = load_balance_config(a.balance_config);
   bc.mode = BalanceMode::open_loop;
-  // The robot's own cycle: the CoM is measured exactly as the controller measures it (IMU
-  // attitude, kinematics rotated about the support foot).
-  RobotCycle cycle(model, bc);
+  // The robot's own cycle through the simulated hardware, as `capstep run` and `capstep push`
+  // see the robot (IMU samples at the IMU's rate, flagged fresh or stale, servo readings in
+  // device units): the CoM is measured exactly as the controller measures it (IMU attitude,
+  // kinematics rotated about the support foot).
+  sim::LockstepRig rig(model, bc, sim_cfg, sim_cfg.seed);
+  const sim::Simulation& sim = rig.simulation();
+  const RobotCycle& cycle = rig.cycle();
   const ModelLegIk& ik = cycle.leg_ik();
   AlphaDeltaIdentifier id(a.skip_steps);
-  SensorFrame frame;
-  ActuatorCommand cmd;
 
   std::FILE* trace = nullptr;
   if (!a.trace.empty()) {
@@ -80,18 +71,14 @@ void run_identify(const IdentifyArgs& a) {
   }
   // Stand (the estimator converges), then step open-loop.
   const double t_walk = sim.time_s() + a.settle_s;
-  while (sim.time_s() < t_walk) {
-    hw.read(frame, 0);
-    cycle.update(frame, cmd);
-    hw.write(cmd, 0);
-  }
-  cycle.set_walking(true);
+  while (sim.time_s() < t_walk) rig.step();
+  rig.cycle().set_walking(true);
   const double t_end = sim.time_s() + a.duration_s;
   while (sim.time_s() < t_end) {
-    hw.read(frame, 0);
     const SteppingGait& gait = cycle.balance().gait();
     const std::array<FootTarget, 2> target{gait.foot(GaitLeg::left), gait.foot(GaitLeg::right)};
-    const CycleRecord& r = cycle.update(frame, cmd);
+    // The two halves of the period: the trace reads ground truth at the frame's time.
+    const CycleRecord& r = rig.sense();
     const int l = r.support_sign;
     id.observe(l * double{r.y_m}, l * double{r.ydot_m_s}, r.t_s);
     if (r.flags & kCycleExchanged) id.support_exchanged();
@@ -117,8 +104,8 @@ void run_identify(const IdentifyArgs& a) {
           gt.com_in_world.y(), gt.trunk_tilt_rad, static_cast<int>(sim.fall()), swing.y(),
           swing.z(), err[0].y(), err[0].z(), err[1].y(), err[1].z());
     }
-    hw.write(cmd, 0);
-    if (sim.fall() != sim::FallReason::none) {
+    rig.actuate();
+    if (rig.fell()) {
       if (trace) std::fclose(trace);
       std::fprintf(stderr,
                    "capstep identify: the robot fell after %.2f s of open-loop stepping (%llu "
