@@ -6,8 +6,11 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
+#include <optional>
 #include <random>
 #include <thread>
+#include <type_traits>
 
 #include "rt/allocation_counter.hpp"
 #include "rt/clock.hpp"
@@ -18,6 +21,7 @@
 #include "sim/experiment/push_analysis.hpp"
 #include "sim/experiment/push_report.hpp"
 #include "sim/experiment/push_segmenter.hpp"
+#include "sim/lockstep_rig.hpp"
 #include "sim/simulation.hpp"
 #include "tools/process/run_report.hpp"
 
@@ -35,6 +39,16 @@ struct OperatorCommand {
 struct PushRequest {
   double impulse_n_s = 0.0;
 };
+
+/// Loop -> logger: one cycle's record and, on the embedded simulation, the ground truth of the
+/// lateral CoM state in the frame of that cycle's support sole (sim::SupportSoleTruth), read in
+/// the loop thread, where the simulation is stepped. NaN without a simulation (hil, real).
+struct LogRecord {
+  control::CycleRecord cycle;
+  double true_y_m = std::numeric_limits<double>::quiet_NaN();
+  double true_ydot_m_s = std::numeric_limits<double>::quiet_NaN();
+};
+static_assert(std::is_trivially_copyable_v<LogRecord>, "LogRecord travels through an SPSC ring");
 
 /// Loop -> status: the latest state.
 struct StateSnapshot {
@@ -72,11 +86,12 @@ struct LoopContext {
   HardwareInterface& hw;
   control::RobotCycle& cycle;
   sim::Simulation* sim;
+  const sim::SupportSoleTruth* truth;  ///< with `sim`: ground truth for the logger
   const RobotProcessOptions& options;
   std::int64_t period_ns;
   rt::Mailbox<OperatorCommand> commands;
   rt::SpscRing<PushRequest> push_requests{64};
-  rt::SpscRing<control::CycleRecord> log;
+  rt::SpscRing<LogRecord> log;
   rt::Mailbox<StateSnapshot> state;
   rt::LatencyHistogram compute{10000, 256};  // 1 us bins up to 10 ms
   // Read end -> cycle end (compute + write) and read overshoot past its deadline: their p99.9
@@ -93,8 +108,8 @@ struct LoopContext {
   bool operator_walk = false;
 
   LoopContext(HardwareInterface& h, control::RobotCycle& c, sim::Simulation* s,
-              const RobotProcessOptions& o, std::int64_t period)
-      : hw(h), cycle(c), sim(s), options(o), period_ns(period), log(o.log_capacity),
+              const sim::SupportSoleTruth* t, const RobotProcessOptions& o, std::int64_t period)
+      : hw(h), cycle(c), sim(s), truth(t), options(o), period_ns(period), log(o.log_capacity),
         reserve_ns(period / 4),
         world_falls_seen(o.world_falls ? o.world_falls->load(std::memory_order_relaxed) : 0) {}
 
@@ -140,6 +155,14 @@ struct LoopContext {
     const std::int64_t write_start_ns = rt::monotonic_now_ns();
     hw.write(command, deadline_ns);
     const std::int64_t write_end_ns = rt::monotonic_now_ns();
+    // The simulation is at this frame's time (real-time pacing steps it in read()); the truth is
+    // read before a fall reset moves the robot.
+    LogRecord entry;
+    if (truth != nullptr) {
+      const sim::LateralState s = (*truth)(*sim, record.support_sign);
+      entry.true_y_m = s.y_m;
+      entry.true_ydot_m_s = s.ydot_m_s;
+    }
 
     if (sim != nullptr && sim->fall() != sim::FallReason::none) {
       // The paper's protocol: reset to standing, then walk again.
@@ -168,7 +191,8 @@ struct LoopContext {
     record.latency_us = static_cast<float>(static_cast<double>(info.latency_ns) * 1e-3);
     record.compute_us = static_cast<float>(static_cast<double>(end_ns - start_ns) * 1e-3);
     compute.record(end_ns - start_ns, info.cycle);
-    log.try_push(record);
+    entry.cycle = record;
+    log.try_push(entry);
     StateSnapshot snap;
     snap.record = record;
     snap.pushes = pushes;
@@ -201,19 +225,23 @@ struct LoopContext {
   }
 };
 
-/// Drains the log ring into run_log.csv and the push segmenter (lowest priority).
+/// Drains the log ring into run_log.csv and the push segmenter (lowest priority). The segmenter
+/// reads the ground truth when the run has it (the embedded simulation), as the push experiment
+/// does, else the controller's estimate.
 class Logger {
  public:
-  Logger(LoopContext& ctx, const fs::path& csv, const control::BalanceConfig& bc)
+  Logger(LoopContext& ctx, const fs::path& csv, const control::BalanceConfig& bc,
+         bool ground_truth)
       : ctx_(ctx),
         file_(std::fopen(csv.c_str(), "w")),
         segmenter_({bc.controller.omega, bc.controller.alpha, 3.0, 0.01, 0.005}),
-        mode_(control::to_string(bc.mode)) {
+        mode_(control::to_string(bc.mode)),
+        ground_truth_(ground_truth) {
     if (!file_) throw std::runtime_error(csv.string() + ": cannot create the run log");
     std::fprintf(file_,
                  "cycle,t_s,y_m,ydot_m_s,com_z_m,roll_rad,pitch_rad,support_sign,phase,T_s,"
                  "F_model_m,step_size_m,correction_m,apex_error_m,case,flags,steps,push_n_s,"
-                 "latency_us,compute_us\n");
+                 "latency_us,compute_us,true_y_m,true_ydot_m_s\n");
   }
   ~Logger() {
     if (file_) std::fclose(file_);
@@ -224,7 +252,7 @@ class Logger {
   /// Writes everything queued; returns the number of records written.
   std::size_t drain() {
     std::size_t n = 0;
-    control::CycleRecord r;
+    LogRecord r;
     while (ctx_.log.try_pop(r)) {
       write(r);
       ++n;
@@ -239,14 +267,16 @@ class Logger {
   std::vector<double> t, y, ydot, push_t, push_j, fall_t;
 
  private:
-  void write(const control::CycleRecord& r) {
+  void write(const LogRecord& e) {
+    const control::CycleRecord& r = e.cycle;
     std::fprintf(file_,
                  "%llu,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,%d,%.4f,%.4f,%.5f,%.5f,%.5f,%.5f,%u,%u,%u,"
-                 "%.3f,%.2f,%.2f\n",
+                 "%.3f,%.2f,%.2f,%.9f,%.9f\n",
                  static_cast<unsigned long long>(r.cycle), r.t_s, double{r.y_m}, double{r.ydot_m_s}, double{r.com_z_m},
                  double{r.roll_rad}, double{r.pitch_rad}, r.support_sign, double{r.phase}, double{r.T_s}, double{r.F_model_m},
                  double{r.step_size_m}, double{r.correction_m}, double{r.apex_error_m}, r.controller_case, r.flags,
-                 r.steps, double{r.push_n_s}, double{r.latency_us}, double{r.compute_us});
+                 r.steps, double{r.push_n_s}, double{r.latency_us}, double{r.compute_us},
+                 e.true_y_m, e.true_ydot_m_s);
     if (r.cycle % 10 == 0) {  // 100 Hz for the plots
       t.push_back(r.t_s);
       y.push_back(double{r.y_m});
@@ -257,8 +287,13 @@ class Logger {
       push_t.push_back(r.t_s);
       push_j.push_back(double{r.push_n_s});
     }
-    if (r.flags & control::kCycleWalking)
-      segmenter_.on_cycle({r.t_s, double{r.y_m}, double{r.ydot_m_s}, r.support_sign, prev_exchanged_});
+    if (r.flags & control::kCycleWalking) {
+      if (ground_truth_)
+        segmenter_.on_cycle({r.t_s, e.true_y_m, e.true_ydot_m_s, r.support_sign, prev_exchanged_});
+      else
+        segmenter_.on_cycle(
+            {r.t_s, double{r.y_m}, double{r.ydot_m_s}, r.support_sign, prev_exchanged_});
+    }
     prev_exchanged_ = (r.flags & control::kCycleExchanged) != 0;
     if (prev_exchanged_) ++steps_;
     if (r.flags & control::kCycleFell) {
@@ -273,6 +308,7 @@ class Logger {
   std::FILE* file_;
   sim::PushSegmenter segmenter_;
   std::string mode_;
+  bool ground_truth_;
   int push_index_ = 0;
   bool prev_exchanged_ = false;
   std::uint64_t records_ = 0;
@@ -304,8 +340,12 @@ RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle
   }
   rt::LoopOptions loop_options = o.loop;
   rt::validate_loop_options(loop_options);
-  auto ctx = std::make_unique<LoopContext>(hw, cycle, sim, o, loop_options.period_ns);
-  Logger logger(*ctx, out / "run_log.csv", cycle.balance().config());
+  // Ground truth exists only on the embedded simulation; it feeds the step efficiency there.
+  std::optional<sim::SupportSoleTruth> truth;
+  if (sim != nullptr) truth.emplace(cycle.model(), *sim);
+  auto ctx = std::make_unique<LoopContext>(hw, cycle, sim, truth ? &*truth : nullptr, o,
+                                           loop_options.period_ns);
+  Logger logger(*ctx, out / "run_log.csv", cycle.balance().config(), truth.has_value());
   rt::PeriodicLoop loop(loop_options);
   rt::install_stop_signal_handlers();
 
@@ -382,6 +422,7 @@ RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle
   s.realtime_ok = rep.sched_fifo && rep.memory_locked;
   const auto eff = sim::step_efficiency(logger.pushes(), sim::kCaptureStep);
   s.efficiency_pushes = eff.pushes;
+  s.efficiency_on_ground_truth = truth.has_value();
   s.step_efficiency = eff.mean;
   s.step_efficiency_ci_lo = eff.ci_lo;
   s.step_efficiency_ci_hi = eff.ci_hi;
@@ -400,12 +441,14 @@ void print_summary(const RobotProcessSummary& s, const std::string& hw_name) {
   std::printf("  steps               %d\n", s.steps);
   std::printf("  pushes              %d\n", s.pushes);
   std::printf("  falls               %d\n", s.falls);
+  const char* source = s.efficiency_on_ground_truth ? "ground truth" : "estimate";
   if (s.efficiency_pushes > 0)
-    std::printf("  step efficiency     %.1f %% (95 %% interval %.1f .. %.1f %%, %d pushes)\n",
-                100 * s.step_efficiency, 100 * s.step_efficiency_ci_lo,
-                100 * s.step_efficiency_ci_hi, s.efficiency_pushes);
+    std::printf(
+        "  step efficiency     %.1f %% (95 %% interval %.1f .. %.1f %%, %d pushes; on the %s)\n",
+        100 * s.step_efficiency, 100 * s.step_efficiency_ci_lo,
+        100 * s.step_efficiency_ci_hi, s.efficiency_pushes, source);
   else
-    std::printf("  step efficiency     n/a (no recovered push)\n");
+    std::printf("  step efficiency     n/a (no recovered push; on the %s)\n", source);
   std::printf("  loop latency        p50 %.1f us, p99 %.1f us, max %.1f us\n", s.latency_p50_us,
               s.latency_p99_us, s.latency_max_us);
   std::printf("  cycle compute       p50 %.1f us, p99 %.1f us, p99.9 %.1f us, max %.1f us\n",

@@ -3,7 +3,8 @@
 /// read -> estimate -> balance -> gait -> write on preallocated data, and lower-priority threads
 /// that reach it only through lock-free channels:
 ///   behaviour  -> commands mailbox (walk/stop) and push ring (demo disturbances) -> loop
-///   loop       -> log ring (one CycleRecord per cycle)  -> logger thread -> run_log.csv
+///   loop       -> log ring (one CycleRecord per cycle, with the simulation's ground truth of the
+///                 lateral CoM state when there is one) -> logger thread -> run_log.csv
 ///   loop       -> state mailbox (latest snapshot)        -> status thread (one line a second)
 /// The loop never blocks on them: a full ring drops (and counts) a record, a mailbox write is
 /// wait-free.
@@ -60,11 +61,15 @@ struct RobotProcessSummary {
   int pushes = 0, falls = 0, steps = 0;
   double step_efficiency = 0.0, step_efficiency_ci_lo = 0.0, step_efficiency_ci_hi = 0.0;
   int efficiency_pushes = 0;
+  /// The pushes were segmented on the simulation's ground truth of the lateral CoM state in the
+  /// support-sole frame (as `capstep push`); false: on the controller's estimate (hil, real).
+  bool efficiency_on_ground_truth = false;
   bool realtime_ok = false;      ///< SCHED_FIFO and memory locking were granted
 };
 
 /// Runs the process on `hw` (configured and activated by the caller). `sim`, when given, is the
-/// simulation behind `hw`: demo pushes and fall resets act on it. Writes run_log.csv, plots and
+/// simulation behind `hw`, stepped by `hw` in the loop thread: demo pushes and fall resets act on
+/// it, and the step efficiency is measured on its ground truth. Writes run_log.csv, plots and
 /// summary.json into options.out_dir and returns the summary. Throws on set-up errors only.
 RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle& cycle,
                                       sim::Simulation* sim, const RobotProcessOptions& options);

@@ -106,6 +106,9 @@ void write_run_report(const fs::path& out, const RobotProcessSummary& s, const R
      << ",\n"
      << "  \"step_efficiency_ci\": [" << json_num(s.step_efficiency_ci_lo) << ", "
      << json_num(s.step_efficiency_ci_hi) << "],\n"
+     << "  \"step_efficiency_pushes\": " << s.efficiency_pushes << ",\n"
+     << "  \"step_efficiency_source\": \""
+     << (s.efficiency_on_ground_truth ? "ground_truth" : "estimate") << "\",\n"
      << "  \"latency_us\": {\"p50\": " << json_num(s.latency_p50_us)
      << ", \"p99\": " << json_num(s.latency_p99_us) << ", \"max\": " << json_num(s.latency_max_us)
      << "},\n"
