@@ -54,3 +54,11 @@ gait:
   touchdown_hysteresis: 0.005   # m
   early_touchdown_phase: 0.6
   lift_start_phase: 0.0    # double support [0, lift_start_phase) of each step before the lift
+  # Sagittal foot placement, in every mode: nothing in the lateral controllers balances pitch, and
+  # a robot stepping in place drifts forward or backward until it falls. The swing foot lands
+  # sagittal_gain x the LIP capture point (x + xdot/omega, relative to the standing CoM) ahead of
+  # the support foot, at most sagittal_max_step; 0 turns it off (docs/capture_steps.md).
+  sagittal_gain: 0.5
+  sagittal_max_step: 0.06  # m
+  # Pull back to the spot where stepping started (leg odometry), as a fraction of the distance.
+  sagittal_position_gain: 0.1

@@ -158,6 +158,9 @@ BalanceConfig parse_balance_config(const std::string& yaml_text, const std::stri
   g.touchdown_hysteresis = gait.number("touchdown_hysteresis");
   g.early_touchdown_phase = gait.number("early_touchdown_phase");
   g.lift_start_phase = gait.number("lift_start_phase");
+  g.sagittal_gain = gait.number("sagittal_gain");
+  g.sagittal_max_step = gait.number("sagittal_max_step");
+  g.sagittal_position_gain = gait.number("sagittal_position_gain");
   gait.finish();
   check(name, root["gait"], "gait", validate(g));
 

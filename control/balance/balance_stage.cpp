@@ -63,7 +63,19 @@ const BalanceOutput& BalanceStage::update(const BalanceInput& in, double* q_targ
   out_.mode_used = mode;
   out_.learned_correction = mode == BalanceMode::timing_step_learning ? f : 0.0;
 
-  out_.exchanged = gait_.update(dt, {out_.command.T, out_.command.step_size}, in.swing_sole_height);
+  // Sagittal: nothing in the paper's lateral controllers balances pitch, and a robot stepping in
+  // place drifts forward or backward until it falls. The swing foot lands on (a fraction of) the
+  // sagittal capture point x + xdot / omega of the LIP, in every mode, so the four controllers
+  // differ in their lateral control only.
+  // A small pull back to the spot where stepping started keeps a biased CoM estimate from walking
+  // the robot away.
+  const double xi = in.com_x_in_support + in.com_xdot_in_support / config_.controller.omega;
+  const double x_from_spot = gait_.sagittal_odometry() + in.com_x_in_support;
+  const double x_step = std::isfinite(xi) ? config_.gait.sagittal_gain * xi -
+                                                config_.gait.sagittal_position_gain * x_from_spot
+                                          : 0.0;
+  out_.exchanged = gait_.update(dt, {out_.command.T, out_.command.step_size, x_step},
+                                in.swing_sole_height);
   if (out_.exchanged) {
     ++steps_since_reset_;
     if (learning) learner_.support_exchanged();

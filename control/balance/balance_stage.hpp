@@ -31,6 +31,10 @@ struct BalanceInput {
   double com_y_in_support = 0.0;     ///< [m] lateral CoM position, support-foot frame (+y left)
   double com_ydot_in_support = 0.0;  ///< [m/s]
   double swing_sole_height = std::numeric_limits<double>::quiet_NaN();  ///< [m], NaN: unknown
+  /// [m], [m/s] sagittal CoM position (+x forward) in the support-foot frame relative to where it
+  /// stands in the standing pose, and its velocity: the sagittal foot placement's input.
+  double com_x_in_support = 0.0;
+  double com_xdot_in_support = 0.0;
 };
 
 struct BalanceOutput {

@@ -17,6 +17,21 @@ RobotCycle::RobotCycle(const RobotModel& model, const BalanceConfig& balance)
       state_(model),
       kin_(model),
       period_s_(1.0 / model.config().servo_rate_hz) {
+  // The sagittal reference: where the CoM stands over the sole in the standing pose (the model's
+  // CoM is not above the sole frame's origin). Computed once, with an upright trunk.
+  RobotState standing(model);
+  for (std::size_t j = 0; j < model.dof(); ++j) {
+    standing.q[static_cast<Eigen::Index>(j)] = model.standing_pose()[j];
+  }
+  KinematicsData kin(model);
+  forward_kinematics(model, kin, standing.q, standing.dq);
+  center_of_mass_velocity(model, kin);
+  SupportFrameData support;
+  support.support = Foot::right;
+  support.initialised = true;
+  com_in_support_frame(model, kin, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), period_s_,
+                       0.0, support);
+  com_x_standing_ = support.com_in_support.x();
   reset();
 }
 
@@ -90,8 +105,13 @@ const CycleRecord& RobotCycle::update(const SensorFrame& frame, ActuatorCommand&
   r = CycleRecord{};
   if (walking_) {
     const int l_before = stage_.support_sign();
-    const BalanceOutput& b = stage_.update({t, y, ydot, support_.swing_sole_in_support.z()},
-                                           out.q_goal_rad.data(), dof);
+    const BalanceInput in{t,
+                          y,
+                          ydot,
+                          support_.swing_sole_in_support.z(),
+                          support_.com_in_support.x() - com_x_standing_,
+                          support_.com_vel_in_support.x()};
+    const BalanceOutput& b = stage_.update(in, out.q_goal_rad.data(), dof);
     flags |= kCycleWalking;
     if (b.exchanged) flags |= kCycleExchanged;
     if (b.command.clamped) flags |= kCycleClamped;

@@ -102,6 +102,7 @@ class RobotCycle {
   SupportFrameData support_;
   CycleRecord record_;
   double period_s_ = 0.001;
+  double com_x_standing_ = 0.0;  // [m] CoM x over the support sole, standing pose, upright trunk
   std::int64_t last_stamp_ns_ = 0;
   std::uint64_t cycles_ = 0;
   bool walking_ = false;

@@ -26,6 +26,15 @@ std::string validate(const SteppingGaitParams& p) {
   if (!(p.early_touchdown_phase > 0.0 && p.early_touchdown_phase <= 1.0)) {
     err << "early_touchdown_phase must be in (0, 1]; ";
   }
+  if (!(p.sagittal_gain >= 0.0 && p.sagittal_gain <= 2.0)) {
+    err << "sagittal_gain must be in [0, 2] (1: the swing foot lands on the capture point); ";
+  }
+  if (!(p.sagittal_max_step >= 0.0 && p.sagittal_max_step < p.leg_height)) {
+    err << "sagittal_max_step must be in [0, leg_height); ";
+  }
+  if (!(p.sagittal_position_gain >= 0.0 && p.sagittal_position_gain <= 1.0)) {
+    err << "sagittal_position_gain must be in [0, 1]; ";
+  }
   return err.str();
 }
 
@@ -43,6 +52,7 @@ void SteppingGait::reset(int support_sign) noexcept {
   y_support0_ = -l * 0.5 * params_.hip_width;
   offset0_ = l * params_.hip_width;
   step_size_ = offset0_;
+  x_support0_ = x_offset0_ = x_step_ = x_odometry_ = 0.0;
   write_feet();
 }
 
@@ -55,11 +65,17 @@ void SteppingGait::exchange() noexcept {
   time_in_step_ = 0.0;
   y_support0_ = new_support;
   offset0_ = old_support - new_support;
+  x_odometry_ += x_swing_ - x_support_;  // the new support foot, relative to the old one
+  x_support0_ = x_swing_;
+  x_offset0_ = x_support_ - x_swing_;
 }
 
 bool SteppingGait::update(double dt, const GaitCommand& cmd, double swing_sole_height) noexcept {
   if (!(dt > 0.0) || !std::isfinite(dt)) dt = 0.0;
   if (std::isfinite(cmd.step_size)) step_size_ = cmd.step_size;
+  if (std::isfinite(cmd.sagittal_step)) {
+    x_step_ = std::clamp(cmd.sagittal_step, -params_.sagittal_max_step, params_.sagittal_max_step);
+  }
   const double t = std::isfinite(cmd.T) ? std::max(cmd.T, 0.0) : 1.0;
   const double max_rate = 1.0 / params_.min_step_time;
   double rate = t > dt ? (1.0 - phase_) / t : (dt > 0.0 ? (1.0 - phase_) / dt : 0.0);
@@ -91,6 +107,8 @@ void SteppingGait::write_feet() noexcept {
   y_support_ = y_support0_ + (-l * 0.5 * params_.hip_width - y_support0_) * b +
                l * params_.sway_amplitude * bump;
   y_swing_ = y_support_ + offset0_ + (step_size_ - offset0_) * b;
+  x_support_ = x_support0_ * (1.0 - b);
+  x_swing_ = x_support_ + x_offset0_ + (x_step_ - x_offset0_) * b;
   const double a = params_.lift_start_phase;
   const double u = s > a ? (s - a) / (1.0 - a) : 0.0;
   z_swing_ = -params_.leg_height + params_.step_height * std::sin(M_PI * u);
@@ -100,8 +118,8 @@ void SteppingGait::write_feet() noexcept {
   FootTarget& swing =
       feet_[static_cast<std::size_t>(support_sign_ > 0 ? GaitLeg::left : GaitLeg::right)];
   const double support_hip_y = support_sign_ > 0 ? -half : half;
-  support.p_hip_sole = {0.0, y_support_ - support_hip_y, -params_.leg_height};
-  swing.p_hip_sole = {0.0, y_swing_ + support_hip_y, z_swing_};
+  support.p_hip_sole = {x_support_, y_support_ - support_hip_y, -params_.leg_height};
+  swing.p_hip_sole = {x_swing_, y_swing_ + support_hip_y, z_swing_};
 }
 
 }  // namespace capstep::control

@@ -40,6 +40,13 @@ struct SteppingGaitParams {
   /// Phase at which the swing foot leaves the ground: [0, lift_start_phase) is double support,
   /// during which the sway moves the weight onto the stance foot before the other foot lifts.
   double lift_start_phase = 0.0;
+  /// Sagittal foot placement (see BalanceStage): the swing foot lands sagittal_gain times the
+  /// sagittal capture point offset from the support foot, at most sagittal_max_step. 0 disables.
+  double sagittal_gain = 0.0;
+  double sagittal_max_step = 0.0;  ///< [m]
+  /// Stepping on the spot: the sagittal step also pulls the CoM back to where the robot started
+  /// stepping (leg odometry, sagittal_odometry()) by this fraction of its distance. 0 disables.
+  double sagittal_position_gain = 0.0;
 };
 
 /// Empty if usable, else a message naming the field.
@@ -50,6 +57,9 @@ struct GaitCommand {
   double T = 0.3;           ///< [s] time until the support exchange
   double step_size = 0.11;  ///< [m] signed lateral position of the swing foot's touchdown relative
                             ///< to the support foot, support frame (+y left)
+  /// [m] sagittal position of the swing foot's touchdown relative to the support foot (+x
+  /// forward), clamped to +-sagittal_max_step by the gait.
+  double sagittal_step = 0.0;
 };
 
 class SteppingGait {
@@ -76,6 +86,9 @@ class SteppingGait {
   }
   double phase() const noexcept { return phase_; }  ///< s in [0, 1)
   double time_in_step() const noexcept { return time_in_step_; }
+  /// [m] sagittal position of the support foot relative to where it stood at reset(), summed over
+  /// the commanded touchdowns (leg odometry, +x forward).
+  double sagittal_odometry() const noexcept { return x_odometry_; }
   const SteppingGaitParams& params() const noexcept { return params_; }
 
  private:
@@ -90,6 +103,11 @@ class SteppingGait {
   double offset0_ = 0.0;     // swing foot minus support foot at step start
   double step_size_ = 0.0;   // latest commanded step size
   double y_support_ = 0.0, y_swing_ = 0.0, z_swing_ = 0.0;
+  // Sagittal: the support foot returns under its hip over the step (the trunk moves over it),
+  // the swing foot blends from where it was to sagittal_step ahead of the support foot.
+  double x_support0_ = 0.0, x_offset0_ = 0.0, x_step_ = 0.0;
+  double x_support_ = 0.0, x_swing_ = 0.0;
+  double x_odometry_ = 0.0;
   std::array<FootTarget, 2> feet_{};
 };
 

@@ -156,6 +156,45 @@ TEST(BalanceStage, WritesLegTargetsAtTheModelIndices) {
   EXPECT_GT(q[13], 0.1) << "bent knee";
 }
 
+// Sagittal placement: a CoM drifting forward (or back) makes the swing foot land ahead of (or
+// behind) the support foot by sagittal_gain times the LIP capture point x + xdot / omega.
+TEST(BalanceStage, SwingFootLandsOnTheScaledSagittalCapturePoint) {
+  for (const double xdot : {0.1, -0.1}) {
+    BalanceConfig c = config(BalanceMode::timing_step);
+    c.gait.sagittal_gain = 0.5;
+    c.gait.sagittal_max_step = 0.06;
+    const SimpleLegIk ik(0.28, 0.28, 0.045);
+    BalanceStage stage(c, ik, kLegJoints);
+    const CaptureStepParams& p = c.controller;
+    const double v = p.omega * std::sqrt(p.delta * p.delta - p.alpha * p.alpha);
+    test::LipPlant plant{p.omega, 0.0, {p.delta, -v}, 1};
+    std::array<double, 20> q{};
+    stage.reset(0.0, plant.support_sign);
+    const double x = 0.01 * (xdot > 0 ? 1 : -1);
+    const double want = 0.5 * (x + xdot / c.controller.omega);
+    double t = 0.0;
+    int exchanges = 0;
+    for (int i = 0; i < 3000 && exchanges < 2; ++i) {
+      const GaitLeg swing =
+          stage.gait().support_leg() == GaitLeg::left ? GaitLeg::right : GaitLeg::left;
+      const double dx = stage.gait().foot(swing).p_hip_sole[0] -
+                        stage.gait().foot(stage.gait().support_leg()).p_hip_sole[0];
+      BalanceInput in{t, plant.s.y, plant.s.ydot};
+      in.com_x_in_support = x;
+      in.com_xdot_in_support = xdot;
+      const BalanceOutput& out = stage.update(in, q.data(), q.size());
+      plant.propagate(0.001);
+      t += 0.001;
+      if (out.exchanged) {
+        plant.exchange(out.command.step_size);
+        EXPECT_NEAR(dx, want, 1e-3) << "xdot " << xdot << " step " << exchanges;
+        ++exchanges;
+      }
+    }
+    EXPECT_EQ(exchanges, 2);
+  }
+}
+
 TEST(BalanceStage, StartupStepsRunOpenLoop) {
   BalanceConfig c = config(BalanceMode::timing_step_learning);
   c.startup_open_loop_steps = 2;

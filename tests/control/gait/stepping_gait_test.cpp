@@ -56,6 +56,54 @@ TEST(SteppingGait, ExchangeLandsWhenTheCommandedTimeRunsOut) {
   EXPECT_EQ(exchanges, 3);
 }
 
+// Sagittal placement: the swing foot lands sagittal_step ahead of the support foot (clamped to
+// sagittal_max_step), the support foot returns under its hip over the next step, and neither foot
+// jumps at the exchange.
+TEST(SteppingGait, SwingFootLandsTheSagittalStepAheadOfTheSupportFoot) {
+  SteppingGaitParams p = params();
+  p.sagittal_gain = 0.5;
+  p.sagittal_max_step = 0.05;
+  SteppingGait g(p);
+  const double dt = 0.001;
+  const double x_cmd[3] = {0.03, -0.08, 0.0};  // the second is clamped to -0.05
+  const double x_want[3] = {0.03, -0.05, 0.0};
+  double x_prev[2] = {0.0, 0.0};
+  int step = 0;
+  for (int i = 0; i < 2000 && step < 3; ++i) {
+    const GaitLeg swing = swing_leg(g);
+    const GaitLeg support = g.support_leg();
+    const double x_swing_before = g.foot(swing).p_hip_sole[0];
+    const double x_support_before = g.foot(support).p_hip_sole[0];
+    const bool exchanged =
+        g.update(dt, {0.3 - g.time_in_step(), 0.12 * g.support_sign(), x_cmd[step]}, kNaN);
+    for (const GaitLeg leg : {GaitLeg::left, GaitLeg::right}) {
+      const double x = g.foot(leg).p_hip_sole[0];
+      EXPECT_LT(std::abs(x - x_prev[static_cast<std::size_t>(leg)]), 0.002) << "foot jumped";
+      x_prev[static_cast<std::size_t>(leg)] = x;
+    }
+    if (exchanged) {
+      // At touchdown (the cycle before the exchange), swing minus support = the step.
+      EXPECT_NEAR(x_swing_before - x_support_before, x_want[step], 2e-4) << "step " << step;
+      ++step;
+    }
+  }
+  EXPECT_EQ(step, 3);
+  // After a step with sagittal_step 0 the new support foot is back under its hip.
+  for (int i = 0; i < 300 && !g.update(dt, {0.3 - g.time_in_step(), 0.12 * g.support_sign(), 0.0}, kNaN); ++i) {
+  }
+  EXPECT_NEAR(g.foot(GaitLeg::left).p_hip_sole[0], 0.0, 1e-3);
+  EXPECT_NEAR(g.foot(GaitLeg::right).p_hip_sole[0], 0.0, 1e-3);
+}
+
+TEST(SteppingGait, RejectsBadSagittalParameters) {
+  SteppingGaitParams p = params();
+  p.sagittal_gain = -0.1;
+  EXPECT_THROW(SteppingGait{p}, std::invalid_argument);
+  p = params();
+  p.sagittal_max_step = -0.01;
+  EXPECT_THROW(SteppingGait{p}, std::invalid_argument);
+}
+
 TEST(SteppingGait, PhaseRateIsLimitedByTheFastestStep) {
   SteppingGait g(params());
   const double dt = 0.001;
