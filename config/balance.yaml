@@ -42,6 +42,10 @@ learner:
   max_correction: 0.05     # m, bound on |f|
   max_error: 0.05          # m, bound on one update's |y_apex - alpha|
   update_mode: per_cell    # per_cell (paper's rule, default) | per_sample
+  # A jump of the measured orbital energy within 40 ms of a step is a push: the states visited
+  # before it and the update waiting for that step's apex are dropped (docs/capture_steps.md).
+  # Undisturbed stepping changes E by at most 0.022 J/kg in 40 ms (p99 0.012); a 2 N*s push ~0.03.
+  disturbance_energy: 0.025   # J/kg; 0: off
   table: learned_steps.txt # saved on exit, loaded on start; relative to the run's output folder
 
 gait:

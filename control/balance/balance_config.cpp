@@ -134,6 +134,7 @@ BalanceConfig parse_balance_config(const std::string& yaml_text, const std::stri
   l.eta = lrn.number("eta");
   l.max_correction = lrn.number("max_correction");
   l.max_error = lrn.number("max_error");
+  l.disturbance_energy = lrn.number("disturbance_energy");
   const std::string mode_text = lrn.text("update_mode");
   if (mode_text == "per_cell") {
     l.update_mode = LearnerUpdateMode::per_cell;

@@ -25,12 +25,39 @@ BalanceStage::BalanceStage(const BalanceConfig& config, const LegIk& ik,
   have_time_ = false;
 }
 
+// A push changes the CoM velocity within a few cycles (40 ms through the estimate's low-pass); an
+// undisturbed step changes its LIP orbital energy slowly. Compare each sample's energy with the
+// one 40 ms earlier in the same step.
+void BalanceStage::watch_disturbance(double time, double ym, double ydm) noexcept {
+  const double threshold = config_.learner.disturbance_energy;
+  if (!(threshold > 0.0) || !std::isfinite(ym) || !std::isfinite(ydm)) return;
+  const double w = config_.controller.omega;
+  const double e = 0.5 * ydm * ydm - 0.5 * w * w * ym * ym;
+  constexpr double kWindow = 0.04;
+  const std::size_t n = std::min(energy_count_, kEnergyHistory);
+  for (std::size_t k = 1; k <= n; ++k) {
+    const std::size_t i = (energy_count_ - k) % kEnergyHistory;
+    if (time - energy_t_[i] >= kWindow) {
+      if (std::abs(e - energy_e_[i]) > threshold) {
+        learner_.disturbed();
+        energy_count_ = 0;  // one push, one call: start the comparison again after it
+        return;
+      }
+      break;
+    }
+  }
+  energy_t_[energy_count_ % kEnergyHistory] = time;
+  energy_e_[energy_count_ % kEnergyHistory] = e;
+  ++energy_count_;
+}
+
 void BalanceStage::reset(double time, int support_sign) noexcept {
   gait_.reset(support_sign);
   learner_.reset_step();
   last_time_ = time;
   have_time_ = true;
   steps_since_reset_ = 0;
+  energy_count_ = 0;
   out_ = BalanceOutput{};
   out_.support_sign = gait_.support_sign();
 }
@@ -54,6 +81,7 @@ const BalanceOutput& BalanceStage::update(const BalanceInput& in, double* q_targ
   const bool learning = mode == BalanceMode::timing_step_learning;
   double f = 0.0;
   if (learning) {
+    watch_disturbance(in.time, ym, ydm);
     learner_.record(ym, ydm);
     f = learner_.correction(ym, ydm);
   }
@@ -79,6 +107,7 @@ const BalanceOutput& BalanceStage::update(const BalanceInput& in, double* q_targ
   if (out_.exchanged) {
     ++steps_since_reset_;
     if (learning) learner_.support_exchanged();
+    energy_count_ = 0;  // the energy is about the new support foot from here
   }
   out_.support_sign = gait_.support_sign();
   out_.phase = gait_.phase();

@@ -83,6 +83,11 @@ class BalanceStage {
   double last_time_ = 0.0;
   bool have_time_ = false;
   std::uint64_t steps_since_reset_ = 0;
+  // Orbital energy of the current step's samples (time, E), for the learner's disturbance test.
+  static constexpr std::size_t kEnergyHistory = 256;
+  std::array<double, kEnergyHistory> energy_t_{}, energy_e_{};
+  std::size_t energy_count_ = 0;
+  void watch_disturbance(double time, double ym, double ydm) noexcept;
 };
 
 }  // namespace capstep::control

@@ -33,6 +33,7 @@ std::string validate(const StepLearnerParams& p) {
   if (!(p.eta > 0.0 && p.eta <= 1.0)) err << "eta = " << p.eta << " must be in (0, 1]; ";
   if (!(p.max_correction > 0.0)) err << "max_correction must be > 0; ";
   if (!(p.max_error > 0.0)) err << "max_error must be > 0; ";
+  if (!(p.disturbance_energy >= 0.0)) err << "disturbance_energy must be >= 0 (0: off); ";
   return err.str();
 }
 
@@ -133,6 +134,15 @@ void StepLearner::support_exchanged() noexcept {
   current_ ^= 1;
   awaiting_ = visited_[current_ ^ 1].count > 0;
   drop(visited_[current_]);
+  have_sample_ = false;
+  crossed_ = false;
+}
+
+void StepLearner::disturbed() noexcept {
+  ++stats_.disturbances;
+  drop(visited_[current_]);
+  drop(visited_[current_ ^ 1]);
+  awaiting_ = false;
   have_sample_ = false;
   crossed_ = false;
 }

@@ -42,6 +42,9 @@ struct StepLearnerParams {
   double max_correction = 0.05;  ///< [m] bound on |f|
   double max_error = 0.05;       ///< [m] bound on |y_apex - alpha| used in one update
   LearnerUpdateMode update_mode = LearnerUpdateMode::per_cell;
+  /// [J/kg] a change of the measured orbital energy larger than this within 40 ms of one step is
+  /// taken as an external disturbance (a push): see StepLearner::disturbed(). 0 disables.
+  double disturbance_energy = 0.0;
 };
 
 /// Empty if usable, else a message naming the field and the fix.
@@ -51,6 +54,7 @@ struct StepLearnerStats {
   std::uint64_t updates = 0;          ///< steps whose states were updated
   std::uint64_t skipped_no_apex = 0;  ///< steps dropped because the next step showed no apex
   std::uint64_t out_of_range = 0;     ///< samples outside the grid (not recorded)
+  std::uint64_t disturbances = 0;     ///< disturbed() calls
   double last_apex = 0.0;             ///< [m] last measured apex distance (mirrored)
   double last_error = 0.0;            ///< [m] last y_apex - alpha
 };
@@ -71,6 +75,12 @@ class StepLearner {
   /// End of the current step (support exchange): the previous step's states are updated with
   /// this step's apex (or dropped if it had none); this step's states then await the next apex.
   void support_exchanged() noexcept;
+
+  /// An external disturbance hit during the current step: the states visited so far did not lead
+  /// to the apex that follows, and the apex this step shows is the push's, not the last foot
+  /// placement's. Both the current step's states and the update waiting for this step's apex are
+  /// dropped; states recorded after the call are learned as usual (the capture step's own error).
+  void disturbed() noexcept;
 
   /// Discard everything pending (fall, reset to standing): never learn across a reset. f is kept.
   void reset_step() noexcept;

@@ -163,6 +163,7 @@ TEST(BalanceStage, SwingFootLandsOnTheScaledSagittalCapturePoint) {
     BalanceConfig c = config(BalanceMode::timing_step);
     c.gait.sagittal_gain = 0.5;
     c.gait.sagittal_max_step = 0.06;
+    c.gait.sagittal_position_gain = 0.0;  // the pull back to the spot is checked below
     const SimpleLegIk ik(0.28, 0.28, 0.045);
     BalanceStage stage(c, ik, kLegJoints);
     const CaptureStepParams& p = c.controller;
@@ -192,6 +193,66 @@ TEST(BalanceStage, SwingFootLandsOnTheScaledSagittalCapturePoint) {
       }
     }
     EXPECT_EQ(exchanges, 2);
+  }
+}
+
+// The pull back to the spot: with the CoM at rest over a support foot that the odometry says is
+// 0.1 m ahead of the start, the next step lands behind the support foot.
+TEST(BalanceStage, SagittalStepPullsBackToTheSpot) {
+  BalanceConfig c = config(BalanceMode::timing_step);
+  c.gait.sagittal_gain = 0.5;
+  c.gait.sagittal_max_step = 0.06;
+  c.gait.sagittal_position_gain = 0.2;
+  const SimpleLegIk ik(0.28, 0.28, 0.045);
+  BalanceStage stage(c, ik, kLegJoints);
+  const CaptureStepParams& p = c.controller;
+  const double v = p.omega * std::sqrt(p.delta * p.delta - p.alpha * p.alpha);
+  test::LipPlant plant{p.omega, 0.0, {p.delta, -v}, 1};
+  std::array<double, 20> q{};
+  stage.reset(0.0, plant.support_sign);
+  double t = 0.0;
+  std::vector<double> odometry;
+  for (int i = 0; i < 6000 && odometry.size() < 8; ++i) {
+    BalanceInput in{t, plant.s.y, plant.s.ydot};
+    // A CoM pushed 5 cm ahead at the start, then at rest over the support foot, as if the feet
+    // had walked under it: the pull back must walk the feet (and CoM) back towards the spot.
+    in.com_x_in_support = odometry.empty() ? 0.05 : 0.0;
+    const BalanceOutput& out = stage.update(in, q.data(), q.size());
+    plant.propagate(0.001);
+    t += 0.001;
+    if (out.exchanged) {
+      plant.exchange(out.command.step_size);
+      odometry.push_back(stage.gait().sagittal_odometry());
+    }
+  }
+  ASSERT_EQ(odometry.size(), 8u);
+  EXPECT_GT(odometry[0], 0.01) << "the first step goes towards the CoM";
+  EXPECT_LT(std::abs(odometry.back()), 0.5 * odometry[0]) << "and the next ones walk back";
+}
+
+// The learner's disturbance test: on an ideal LIP (constant orbital energy within a step) no
+// step is taken as disturbed; every 0.5 m/s push is. (The energy test is blind to a push that
+// turns ydot into about -ydot: E depends on ydot^2. The pushes here hit the inward-moving CoM
+// outward, -0.2 -> +0.3 m/s, which raises E by 0.025 J/kg.)
+TEST(BalanceStage, PushesAreDetectedAsDisturbancesUndisturbedStepsAreNot) {
+  BalanceConfig c = config(BalanceMode::timing_step_learning);
+  c.learner.disturbance_energy = 0.025;
+  const SimpleLegIk ik(0.28, 0.28, 0.045);
+  const CaptureStepParams& p = c.controller;
+  const double v = p.omega * std::sqrt(p.delta * p.delta - p.alpha * p.alpha);
+  {
+    BalanceStage stage(c, ik, kLegJoints);
+    test::LipPlant plant{p.omega, 0.0, {p.delta, -v}, 1};
+    run(stage, plant, 5.0);
+    EXPECT_EQ(stage.learner().stats().disturbances, 0u);
+    EXPECT_GT(stage.learner().stats().updates, 8u);
+  }
+  {
+    BalanceStage stage(c, ik, kLegJoints);
+    test::LipPlant plant{p.omega, 0.0, {p.delta, -v}, 1};
+    const Trace r = run(stage, plant, 10.0, 4, 0.5);
+    ASSERT_GT(r.push_apex.size(), 3u);
+    EXPECT_EQ(stage.learner().stats().disturbances, r.push_apex.size());
   }
 }
 

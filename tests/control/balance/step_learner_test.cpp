@@ -129,6 +129,27 @@ TEST(StepLearner, ApexIsTheClosestApproachOfTheStep) {
   EXPECT_NEAR(l.stats().last_apex, 0.045, 1e-15);
 }
 
+// A push in step k+1: step k's update (waiting for step k+1's apex) and the states of step k+1
+// before the push are dropped; the states after the push are learned from step k+2's apex.
+TEST(StepLearner, DisturbanceDropsThePendingUpdateAndTheStatesBeforeIt) {
+  StepLearner l(grid(), kAlpha);
+  l.record(0.05, 0.1);  // step k
+  l.support_exchanged();
+  l.record(0.07, -0.1);  // step k+1, before the push
+  l.disturbed();
+  l.record(0.03, 0.4);  // after the push
+  l.support_exchanged();
+  EXPECT_EQ(l.stats().updates, 0u) << "step k's update used the pushed apex";
+  EXPECT_EQ(l.stats().disturbances, 1u);
+  l.record(0.03, 0.0);  // step k+2: apex 0.03
+  l.support_exchanged();
+  EXPECT_EQ(l.stats().updates, 1u);
+  const double v = 0.2 * (0.03 - kAlpha);
+  EXPECT_NEAR(l.correction(0.03, 0.4), v, 1e-12) << "the post-push state is learned";
+  EXPECT_EQ(l.correction(0.07, -0.1), 0.0) << "the pre-push state is not";
+  EXPECT_EQ(l.correction(0.05, 0.1), 0.0);
+}
+
 TEST(StepLearner, ResetDiscardsPendingStates) {
   StepLearner l(grid(), kAlpha);
   l.record(0.05, 0.1);
