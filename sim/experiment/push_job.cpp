@@ -23,9 +23,12 @@ class PushJob {
         model_(control::RobotModel::load(f.urdf, f.robot_config)),
         balance_(load_balance(f.balance_config, spec.controller)),
         rig_(model_, balance_, load_sim_config(f.sim_config), spec.seed),
-        segmenter_({balance_.controller.omega, balance_.controller.alpha, protocol.recovery_s,
-                    0.01, 0.005}),
+        // The job ends each window itself (close() or a fall): recovery_s plus up to one step.
+        segmenter_({balance_.controller.omega, balance_.controller.alpha,
+                    protocol.recovery_s + 2.0 * step_period() + 1.0, 0.01, 0.005}),
         rng_(spec.seed) {}
+
+  double step_period() const { return 2.0 * control::nominal_half_step_time(balance_.controller); }
 
   static control::BalanceConfig load_balance(const std::string& path, const std::string& mode) {
     control::BalanceConfig c = control::load_balance_config(path);
@@ -65,33 +68,54 @@ class PushJob {
                              "): check config/balance.yaml or run `capstep identify`");
   }
 
+  /// restart(), then step a uniform fraction of a step so the first push lands at a random gait
+  /// phase (a fall in that time counts as a settling fall).
+  void restart_at_random_phase() {
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    for (int attempt = 0; attempt < 20; ++attempt) {
+      restart();
+      if (run_for(unit(rng_) * step_period())) return;
+      ++settle_falls_;
+      rig_.reset_after_fall();
+    }
+    throw std::runtime_error("the robot falls while stepping undisturbed (" + spec_.controller +
+                             "): check config/balance.yaml or run `capstep identify`");
+  }
+
   std::vector<PushRecord> run(const std::function<void(std::uint64_t)>& progress,
                               PushJobStats* stats) {
     const auto t0 = std::chrono::steady_clock::now();
     std::uniform_real_distribution<double> impulse(-protocol_.max_impulse_n_s,
                                                    protocol_.max_impulse_n_s);
     std::uniform_real_distribution<double> unit(0.0, 1.0);
-    const double step_period = 2.0 * control::nominal_half_step_time(balance_.controller);
     std::vector<PushRecord> records;
-    restart();
+    restart_at_random_phase();
     int falls = 0;
     for (int k = 0; k < spec_.pushes; ++k) {
-      // A random gait phase: wait a uniform fraction of one step.
-      run_for(unit(rng_) * step_period);
       const double J = impulse(rng_);
       const double t = static_cast<double>(rig_.frame().stamp_ns) * 1e-9 + rig_.period_s();
       rig_.simulation().push_impulse(Eigen::Vector3d(0.0, J, 0.0));
       segmenter_.on_push(t, J, static_cast<double>(rig_.cycle().record().phase),
                          spec_.controller, spec_.run, k);
-      bool fell = !run_for(protocol_.recovery_s + 2 * rig_.period_s());
-      if (fell) segmenter_.on_fall(static_cast<double>(rig_.frame().stamp_ns) * 1e-9);
+      // The window runs until the next push, which comes a uniform fraction of a step after the
+      // recovery time (a random gait phase): a fall before the next push is this push's. (Before,
+      // the robot stepped that fraction outside any window, and a fall there was charged to the
+      // next push, however small.)
+      const double to_next_push = protocol_.recovery_s + unit(rng_) * step_period();
+      const bool fell = !run_for(to_next_push + 2 * rig_.period_s());
+      const double t_end = static_cast<double>(rig_.frame().stamp_ns) * 1e-9;
+      if (fell) {
+        segmenter_.on_fall(t_end);
+      } else {
+        segmenter_.close(t_end);
+      }
       auto r = segmenter_.take_finished();
       if (!r) throw std::logic_error("push segmenter lost a push");
       records.push_back(std::move(*r));
       if (fell) {
         ++falls;
         rig_.reset_after_fall();
-        restart();
+        restart_at_random_phase();
       }
       if (progress) progress(static_cast<std::uint64_t>(k + 1));
     }

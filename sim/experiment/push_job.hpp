@@ -17,7 +17,9 @@ struct PushProtocol {
   double max_impulse_n_s = 9.0;  ///< pushes are uniform in [-max, max]
   double stand_s = 0.5;          ///< standing after a (re)set before stepping starts
   double settle_s = 3.0;         ///< undisturbed stepping before the first push after a reset
-  double recovery_s = 3.0;       ///< recovery window after each push (recorded)
+  /// Recovery window after each push (recorded): recovery_s, then a uniform fraction of a step
+  /// that puts the next push at a random gait phase; a fall anywhere in it is this push's.
+  double recovery_s = 3.0;
 };
 
 /// Files the job reads (the same the robot process reads).

@@ -65,6 +65,10 @@ void PushSegmenter::on_fall(double t_s) {
   if (active_) finish(true, t_s);
 }
 
+void PushSegmenter::close(double t_s) {
+  if (active_) finish(false, t_s);
+}
+
 void PushSegmenter::on_reset() {
   step_sum_ = 0.0;
   step_n_ = 0;

@@ -40,6 +40,8 @@ class PushSegmenter {
                int run, int push);
   /// The robot fell at `t_s`: the push being recorded (if any) ends as a fall.
   void on_fall(double t_s);
+  /// The recovery window of the push being recorded (if any) ends at `t_s` without a fall.
+  void close(double t_s);
   /// Reset to standing: forget the step history (energies never span a reset).
   void on_reset();
 

@@ -69,5 +69,24 @@ TEST(PushSegmenter, AVelocityKickShowsAsExcessEnergyOfThePushedStep) {
   EXPECT_LT(r->step_excess_energy[kPrePushStep], 1e-4);
 }
 
+// The push job ends each window itself when the next push is due: close() finishes the record
+// as recovered at that time, and a later fall belongs to no push.
+TEST(PushSegmenter, CloseEndsTheWindowWithoutAFall) {
+  IdealWalker w;
+  PushSegmenter seg({w.omega, w.alpha, 10.0, 0.01, 0.005});
+  for (int i = 0; i < 1000; ++i) seg.on_cycle(w.step(0.001));
+  seg.on_push(w.t, 0.5, 0.3, "timing", 0, 0);
+  for (int i = 0; i < 3300; ++i) seg.on_cycle(w.step(0.001));
+  EXPECT_TRUE(seg.recording()) << "the 10 s window is still open";
+  EXPECT_FALSE(seg.take_finished().has_value());
+  seg.close(w.t);
+  EXPECT_FALSE(seg.recording());
+  seg.on_fall(w.t + 0.1);
+  auto r = seg.take_finished();
+  ASSERT_TRUE(r.has_value());
+  EXPECT_FALSE(r->fell);
+  EXPECT_NEAR(static_cast<double>(r->excess_energy_series.size()), 330.0, 2.0);
+}
+
 }  // namespace
 }  // namespace capstep::sim
