@@ -39,7 +39,10 @@ learner:
   ydot_max: 1.0
   ydot_nodes: 41
   eta: 0.2                 # learning rate (paper)
-  max_correction: 0.05     # m, bound on |f|
+  # m, bound on |f|. capstep push (400 pushes, seeds 1 and 2): 0.05 gave 190 / 186 falls and
+  # 29.9 / 24.5 % efficiency, 0.03 163 / 158 falls and 29.8 / 25.6 %, 0.02 156 falls and 20.2 %
+  # (below timing_step); corrections beyond 3 cm are learned from recoveries that fail anyway.
+  max_correction: 0.03
   max_error: 0.05          # m, bound on one update's |y_apex - alpha|
   update_mode: per_cell    # per_cell (paper's rule, default) | per_sample
   # A jump of the measured orbital energy within 40 ms of a step is a push: the states visited
