@@ -20,6 +20,7 @@ contact:                   # soft contacts: ERP/CFM from a spring and damper per
   damping_n_s_m: 300.0
   friction_mu: 1.0
   max_per_geom: 4          # a box on a plane gives at most 4 points
+  feet_collide: true       # the feet collide with each other (the only self-collision modelled)
 
 servo:                     # Dynamixel MX(2.0) in position mode
   position_p_gain: 850     # control-table units (addr 84), KpP = P/128

@@ -223,6 +223,7 @@ SimConfig parse_sim_config(const std::string& yaml_text, const std::string& sour
     s.get("damping_n_s_m", c.damping_n_s_m, "a number (N*s/m)");
     s.get("friction_mu", c.friction_mu, "a number");
     s.get("max_per_geom", c.max_per_geom, "an integer");
+    s.get("feet_collide", c.feet_collide, "true or false");
     s.finish();
   }
   {

@@ -38,6 +38,9 @@ struct ContactConfig {
   double damping_n_s_m = 300.0;
   double friction_mu = 1.0;
   int max_per_geom = 4;
+  /// The feet collide with each other (the one self-collision that matters when stepping in
+  /// place: without it a swing foot can land inside the support foot).
+  bool feet_collide = true;
 };
 
 /// Position-mode PID gains in Dynamixel control-table units (addresses 84/82/80).

@@ -195,6 +195,13 @@ World::World(const RobotDescription& robot, const PhysicsConfig& physics,
   const std::size_t max_points =
       geoms_.size() * static_cast<std::size_t>(contact_cfg_.max_per_geom);
   contact_scratch_.resize(static_cast<std::size_t>(contact_cfg_.max_per_geom));
+  for (std::size_t a = 0; a < geoms_.size(); ++a) {
+    for (std::size_t b = a + 1; b < geoms_.size(); ++b) {
+      const int fa = foot_of_body_[static_cast<std::size_t>(geom_body_[a])];
+      const int fb = foot_of_body_[static_cast<std::size_t>(geom_body_[b])];
+      if (fa >= 0 && fb >= 0 && fa != fb) foot_geom_pairs_.push_back({a, b});
+    }
+  }
   feedback_.resize(max_points);
   feedback_foot_.resize(max_points);
 }
@@ -313,6 +320,23 @@ void World::collide() noexcept {
       } else {
         ++contacts_.other_points;
       }
+    }
+  }
+  if (!contact_cfg_.feet_collide) return;
+  for (const auto& [ga, gb] : foot_geom_pairs_) {
+    const auto ba = static_cast<std::size_t>(geom_body_[ga]);
+    const auto bb = static_cast<std::size_t>(geom_body_[gb]);
+    const Eigen::Vector3d d = vec(dBodyGetPosition(bodies_[ba])) - vec(dBodyGetPosition(bodies_[bb]));
+    if (d.norm() > geom_reach_[ga] + geom_reach_[gb]) continue;  // bounding spheres apart
+    const int n = dCollide(geoms_[ga], geoms_[gb], max_per_geom, contact_scratch_.data(),
+                           sizeof(dContactGeom));
+    for (int k = 0; k < n; ++k) {
+      dContact c{};
+      c.surface = surface_;
+      c.geom = contact_scratch_[static_cast<std::size_t>(k)];
+      dJointID cj = dJointCreateContact(world_, contact_group_, &c);
+      dJointAttach(cj, bodies_[ba], bodies_[bb]);  // the order dCollide's normal refers to
+      ++contacts_.foot_foot_points;
     }
   }
 }

@@ -29,6 +29,7 @@ inline constexpr std::size_t kMaxFeet = 4;
 struct ContactSummary {
   int foot_points = 0;   ///< contact points on foot bodies
   int other_points = 0;  ///< contact points on any other body (a fall, usually)
+  int foot_foot_points = 0;  ///< contact points between two feet (contact.feet_collide)
   std::array<int, kMaxFeet> points_per_foot{};
   /// Ground reaction force on each foot (world frame, N), from dJointFeedback.
   std::array<Eigen::Vector3d, kMaxFeet> force_on_foot{};
@@ -127,6 +128,7 @@ class World {
   std::vector<int> foot_of_body_;  ///< foot index per body, -1 if not a foot
   std::vector<int> feet_;
   std::vector<dContactGeom> contact_scratch_;
+  std::vector<std::array<std::size_t, 2>> foot_geom_pairs_;  ///< geoms of different feet
   std::vector<dJointFeedback> feedback_;  ///< one per possible contact point
   std::vector<int> feedback_foot_;        ///< foot index of each used feedback, -1 other
   std::size_t feedback_used_ = 0;
