@@ -289,6 +289,15 @@ void World::add_force_at_com(std::size_t body, const Eigen::Vector3d& f) noexcep
   dBodyAddForce(bodies_[body], f.x(), f.y(), f.z());
 }
 
+dJointID World::add_contact(const dContactGeom& geom, dBodyID a, dBodyID b) noexcept {
+  dContact c{};
+  c.surface = surface_;
+  c.geom = geom;
+  dJointID cj = dJointCreateContact(world_, contact_group_, &c);
+  dJointAttach(cj, a, b);
+  return cj;
+}
+
 void World::collide() noexcept {
   dJointGroupEmpty(contact_group_);
   contacts_ = ContactSummary{};
@@ -304,11 +313,7 @@ void World::collide() noexcept {
     const auto b = static_cast<std::size_t>(geom_body_[g]);
     const int foot = foot_of_body_[b];
     for (int k = 0; k < n; ++k) {
-      dContact c{};
-      c.surface = surface_;
-      c.geom = contact_scratch_[static_cast<std::size_t>(k)];
-      dJointID cj = dJointCreateContact(world_, contact_group_, &c);
-      dJointAttach(cj, bodies_[b], nullptr);
+      dJointID cj = add_contact(contact_scratch_[static_cast<std::size_t>(k)], bodies_[b], nullptr);
       if (feedback_used_ < feedback_.size()) {
         dJointSetFeedback(cj, &feedback_[feedback_used_]);
         feedback_foot_[feedback_used_] = foot;
@@ -331,11 +336,8 @@ void World::collide() noexcept {
     const int n = dCollide(geoms_[ga], geoms_[gb], max_per_geom, contact_scratch_.data(),
                            sizeof(dContactGeom));
     for (int k = 0; k < n; ++k) {
-      dContact c{};
-      c.surface = surface_;
-      c.geom = contact_scratch_[static_cast<std::size_t>(k)];
-      dJointID cj = dJointCreateContact(world_, contact_group_, &c);
-      dJointAttach(cj, bodies_[ba], bodies_[bb]);  // the order dCollide's normal refers to
+      // The body order is the geoms' order, which dCollide's normal refers to.
+      add_contact(contact_scratch_[static_cast<std::size_t>(k)], bodies_[ba], bodies_[bb]);
       ++contacts_.foot_foot_points;
     }
   }

@@ -101,6 +101,8 @@ class World {
 
  private:
   void collide() noexcept;
+  /// One soft contact joint (the shared surface) between `a` and `b` (nullptr: the ground).
+  dJointID add_contact(const dContactGeom& geom, dBodyID a, dBodyID b) noexcept;
   void read_joints() noexcept;
 
   RobotDescription robot_;

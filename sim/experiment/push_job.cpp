@@ -51,30 +51,17 @@ class PushJob {
     return true;
   }
 
-  /// Stand, then step undisturbed; repeats after a fall during settling. The cycle stands
-  /// (fresh, or reset after a fall) when this is called.
+  /// Stand, step undisturbed for the settling time, then a uniform fraction of a step so the
+  /// first push lands at a random gait phase; starts again after a fall in any of it. The cycle
+  /// stands (fresh, or reset after a fall) when this is called.
   void restart() {
     for (int attempt = 0; attempt < 20; ++attempt) {
       segmenter_.on_reset();
       prev_exchanged_ = false;
       if (run_for(protocol_.stand_s)) {
         rig_.cycle().set_walking(true);
-        if (run_for(protocol_.settle_s)) return;
+        if (run_for(protocol_.settle_s) && run_for(unit_(rng_) * step_period())) return;
       }
-      ++settle_falls_;
-      rig_.reset_after_fall();
-    }
-    throw std::runtime_error("the robot falls while stepping undisturbed (" + spec_.controller +
-                             "): check config/balance.yaml or run `capstep identify`");
-  }
-
-  /// restart(), then step a uniform fraction of a step so the first push lands at a random gait
-  /// phase (a fall in that time counts as a settling fall).
-  void restart_at_random_phase() {
-    std::uniform_real_distribution<double> unit(0.0, 1.0);
-    for (int attempt = 0; attempt < 20; ++attempt) {
-      restart();
-      if (run_for(unit(rng_) * step_period())) return;
       ++settle_falls_;
       rig_.reset_after_fall();
     }
@@ -87,9 +74,8 @@ class PushJob {
     const auto t0 = std::chrono::steady_clock::now();
     std::uniform_real_distribution<double> impulse(-protocol_.max_impulse_n_s,
                                                    protocol_.max_impulse_n_s);
-    std::uniform_real_distribution<double> unit(0.0, 1.0);
     std::vector<PushRecord> records;
-    restart_at_random_phase();
+    restart();
     int falls = 0;
     for (int k = 0; k < spec_.pushes; ++k) {
       const double J = impulse(rng_);
@@ -101,7 +87,7 @@ class PushJob {
       // recovery time (a random gait phase): a fall before the next push is this push's. (Before,
       // the robot stepped that fraction outside any window, and a fall there was charged to the
       // next push, however small.)
-      const double to_next_push = protocol_.recovery_s + unit(rng_) * step_period();
+      const double to_next_push = protocol_.recovery_s + unit_(rng_) * step_period();
       const bool fell = !run_for(to_next_push + 2 * rig_.period_s());
       const double t_end = static_cast<double>(rig_.frame().stamp_ns) * 1e-9;
       if (fell) {
@@ -115,7 +101,7 @@ class PushJob {
       if (fell) {
         ++falls;
         rig_.reset_after_fall();
-        restart_at_random_phase();
+        restart();
       }
       if (progress) progress(static_cast<std::uint64_t>(k + 1));
     }
@@ -140,6 +126,7 @@ class PushJob {
   LockstepRig rig_;
   PushSegmenter segmenter_;
   std::mt19937_64 rng_;
+  std::uniform_real_distribution<double> unit_{0.0, 1.0};
   bool prev_exchanged_ = false;
   int settle_falls_ = 0;
 };

@@ -30,6 +30,21 @@ BalanceConfig config(BalanceMode mode) {
   return c;
 }
 
+// A LIP walker on the controller's nominal orbit: at delta, moving inward, right support.
+test::LipPlant nominal_plant(const CaptureStepParams& p) {
+  const double v = p.omega * std::sqrt(p.delta * p.delta - p.alpha * p.alpha);
+  return test::LipPlant{p.omega, 0.0, {p.delta, -v}, 1};
+}
+
+// The sagittal foot placement on, with a given pull back to the spot.
+BalanceConfig sagittal_config(double position_gain) {
+  BalanceConfig c = config(BalanceMode::timing_step);
+  c.gait.sagittal_gain = 0.5;
+  c.gait.sagittal_max_step = 0.06;
+  c.gait.sagittal_position_gain = position_gain;
+  return c;
+}
+
 struct Trace {
   std::vector<double> apex;        // mirrored apex after every exchange
   std::vector<double> step_times;  // duration of every step
@@ -77,8 +92,7 @@ TEST(BalanceStage, WalksTheNominalOrbitOnAnIdealPlant) {
   const SimpleLegIk ik(0.28, 0.28, 0.045);
   BalanceStage stage(c, ik, kLegJoints);
   const CaptureStepParams& p = c.controller;
-  const double v = p.omega * std::sqrt(p.delta * p.delta - p.alpha * p.alpha);
-  test::LipPlant plant{p.omega, 0.0, {p.delta, -v}, 1};
+  test::LipPlant plant = nominal_plant(p);
   const Trace r = run(stage, plant, 5.0);
   ASSERT_GT(r.apex.size(), 8u);
   for (std::size_t i = 0; i < r.apex.size(); ++i) {
@@ -160,15 +174,10 @@ TEST(BalanceStage, WritesLegTargetsAtTheModelIndices) {
 // behind) the support foot by sagittal_gain times the LIP capture point x + xdot / omega.
 TEST(BalanceStage, SwingFootLandsOnTheScaledSagittalCapturePoint) {
   for (const double xdot : {0.1, -0.1}) {
-    BalanceConfig c = config(BalanceMode::timing_step);
-    c.gait.sagittal_gain = 0.5;
-    c.gait.sagittal_max_step = 0.06;
-    c.gait.sagittal_position_gain = 0.0;  // the pull back to the spot is checked below
+    const BalanceConfig c = sagittal_config(0.0);  // the pull back to the spot: next test
     const SimpleLegIk ik(0.28, 0.28, 0.045);
     BalanceStage stage(c, ik, kLegJoints);
-    const CaptureStepParams& p = c.controller;
-    const double v = p.omega * std::sqrt(p.delta * p.delta - p.alpha * p.alpha);
-    test::LipPlant plant{p.omega, 0.0, {p.delta, -v}, 1};
+    test::LipPlant plant = nominal_plant(c.controller);
     std::array<double, 20> q{};
     stage.reset(0.0, plant.support_sign);
     const double x = 0.01 * (xdot > 0 ? 1 : -1);
@@ -196,18 +205,13 @@ TEST(BalanceStage, SwingFootLandsOnTheScaledSagittalCapturePoint) {
   }
 }
 
-// The pull back to the spot: with the CoM at rest over a support foot that the odometry says is
-// 0.1 m ahead of the start, the next step lands behind the support foot.
+// The pull back to the spot: a CoM 5 cm ahead at the start makes the first step go forward; then,
+// with the CoM at rest over the support foot, the odometry walks the feet back to the spot.
 TEST(BalanceStage, SagittalStepPullsBackToTheSpot) {
-  BalanceConfig c = config(BalanceMode::timing_step);
-  c.gait.sagittal_gain = 0.5;
-  c.gait.sagittal_max_step = 0.06;
-  c.gait.sagittal_position_gain = 0.2;
+  const BalanceConfig c = sagittal_config(0.2);
   const SimpleLegIk ik(0.28, 0.28, 0.045);
   BalanceStage stage(c, ik, kLegJoints);
-  const CaptureStepParams& p = c.controller;
-  const double v = p.omega * std::sqrt(p.delta * p.delta - p.alpha * p.alpha);
-  test::LipPlant plant{p.omega, 0.0, {p.delta, -v}, 1};
+  test::LipPlant plant = nominal_plant(c.controller);
   std::array<double, 20> q{};
   stage.reset(0.0, plant.support_sign);
   double t = 0.0;
@@ -238,18 +242,16 @@ TEST(BalanceStage, PushesAreDetectedAsDisturbancesUndisturbedStepsAreNot) {
   BalanceConfig c = config(BalanceMode::timing_step_learning);
   c.learner.disturbance_energy = 0.025;
   const SimpleLegIk ik(0.28, 0.28, 0.045);
-  const CaptureStepParams& p = c.controller;
-  const double v = p.omega * std::sqrt(p.delta * p.delta - p.alpha * p.alpha);
   {
     BalanceStage stage(c, ik, kLegJoints);
-    test::LipPlant plant{p.omega, 0.0, {p.delta, -v}, 1};
+    test::LipPlant plant = nominal_plant(c.controller);
     run(stage, plant, 5.0);
     EXPECT_EQ(stage.learner().stats().disturbances, 0u);
     EXPECT_GT(stage.learner().stats().updates, 8u);
   }
   {
     BalanceStage stage(c, ik, kLegJoints);
-    test::LipPlant plant{p.omega, 0.0, {p.delta, -v}, 1};
+    test::LipPlant plant = nominal_plant(c.controller);
     const Trace r = run(stage, plant, 10.0, 4, 0.5);
     ASSERT_GT(r.push_apex.size(), 3u);
     EXPECT_EQ(stage.learner().stats().disturbances, r.push_apex.size());
