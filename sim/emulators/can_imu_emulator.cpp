@@ -1,8 +1,6 @@
 #include "sim/emulators/can_imu_emulator.hpp"
 
 #include <linux/can.h>
-#include <pthread.h>
-#include <sched.h>
 #include <linux/can/error.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -10,6 +8,7 @@
 #include <cstring>
 
 #include "rt/clock.hpp"
+#include "rt/realtime_setup.hpp"
 
 namespace capstep::sim {
 
@@ -21,11 +20,9 @@ CanImuEmulator::~CanImuEmulator() { stop(); }
 void CanImuEmulator::start() {
   if (running_.exchange(true)) return;
   thread_ = std::thread([this] {
-    if (options_.rt_priority > 0) {
-      sched_param sp{};
-      sp.sched_priority = options_.rt_priority;
-      pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
-    }
+    // Best effort: without the right the emulator runs at normal priority (rt reports it).
+    rt::RealtimeReport report;
+    rt::apply_thread_settings(rt::RealtimeOptions{options_.rt_priority}, report);
     run();
   });
 }

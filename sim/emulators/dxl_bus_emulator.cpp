@@ -1,8 +1,6 @@
 #include "sim/emulators/dxl_bus_emulator.hpp"
 
 #include <poll.h>
-#include <pthread.h>
-#include <sched.h>
 #include <unistd.h>
 
 #include <sys/socket.h>
@@ -17,6 +15,7 @@
 #include "drivers/dxl/fast_status.hpp"
 #include "drivers/dxl/packet.hpp"
 #include "rt/clock.hpp"
+#include "rt/realtime_setup.hpp"
 #include "sim/emulators/pty_util.hpp"
 
 namespace capstep::sim {
@@ -75,11 +74,9 @@ int DxlBusEmulator::take_client_fd() noexcept {
 void DxlBusEmulator::start() {
   if (running_.exchange(true)) return;
   thread_ = std::thread([this] {
-    if (options_.rt_priority > 0) {
-      sched_param sp{};
-      sp.sched_priority = options_.rt_priority;
-      pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
-    }
+    // Best effort: without the right the emulator runs at normal priority (rt reports it).
+    rt::RealtimeReport report;
+    rt::apply_thread_settings(rt::RealtimeOptions{options_.rt_priority}, report);
     run();
   });
 }

@@ -1,11 +1,10 @@
 #include "sim/hil/ode_device_world.hpp"
 
-#include <pthread.h>
-#include <sched.h>
 
 #include <cmath>
 
 #include "rt/clock.hpp"
+#include "rt/realtime_setup.hpp"
 #include "sim/model_adapter.hpp"
 
 namespace capstep::sim {
@@ -61,11 +60,9 @@ OdeDeviceWorld::~OdeDeviceWorld() { stop(); }
 void OdeDeviceWorld::start(int rt_priority) {
   if (running_.exchange(true)) return;
   thread_ = std::thread([this, rt_priority] {
-    if (rt_priority > 0) {
-      sched_param sp{};
-      sp.sched_priority = rt_priority;
-      pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp);
-    }
+    // Best effort: without the right the emulator runs at normal priority (rt reports it).
+    rt::RealtimeReport report;
+    rt::apply_thread_settings(rt::RealtimeOptions{rt_priority}, report);
     run();
   });
 }
