@@ -51,9 +51,12 @@ fs::path fresh_dir(const std::string& name) {
 
 TEST(ToolsRunCli, ShortRunStandsStepsWithoutFallAllocationOrDroppedRecord) {
   const fs::path out = fresh_dir("capstep_run_cli");
-  // timing: the controller that never falls undisturbed (tests/sim/cycle/robot_cycle_sim_test.cpp).
-  const Result r = run("run --controller timing --duration 6 --no-pushes --no-png --no-status --out " +
-                       out.string());
+  // timing_step_learning, the main job's controller: with the feet colliding, timing alone trips
+  // over its own feet on about one 60 s run in six, and this run is paced in real time (not
+  // repeatable); the step-size controllers never fell undisturbed (docs/capture_steps.md).
+  const Result r = run(
+      "run --controller timing_step_learning --duration 6 --no-pushes --no-png --no-status --out " +
+      out.string());
   ASSERT_EQ(r.status, 0) << r.output;
   const std::string js = read_file(out / "summary.json");
   ASSERT_FALSE(js.empty()) << r.output;
