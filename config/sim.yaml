@@ -32,6 +32,7 @@ servo:                     # Dynamixel MX(2.0) in position mode
     MX-106-2.0: {p: 6000, i: 0, d: 0}
   joint_gains: {}          # per joint name: {p: .., i: .., d: ..}; beats model_gains
   pwm_limit: 885           # addr 36, 885 = 100 %
+  reflected_inertia: true  # motor rotor inertia x gear ratio^2 on each driven link (docs)
   velocity_limit_rpm: 0    # addr 44 in rpm; 0: only the no-load speed limits
   backlash_deg: 0.0        # total gear play (0: none)
   command_delay_cycles: 0  # 1: each command takes effect one control period later

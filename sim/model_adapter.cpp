@@ -58,6 +58,21 @@ double servo_stall_current_a(control::ServoModel model, double supply_v) noexcep
   return at_12v * supply_v / 12.0;
 }
 
+double servo_reflected_inertia_kg_m2(control::ServoModel model) noexcept {
+  // J_rotor G^2 with the e-manual's gear ratios (MX-106 225:1, MX-64 200:1, MX-28 193:1) and
+  // rotor inertias typical of the coreless Maxon motors of their size (catalogue values of
+  // 17-22 mm coreless motors: 0.3-1.0 g*cm^2); estimates, not measured on these servos.
+  switch (model) {
+    case control::ServoModel::mx106_2:
+      return 0.8e-7 * 225.0 * 225.0;  // 4.1e-3
+    case control::ServoModel::mx64_2:
+      return 0.6e-7 * 200.0 * 200.0;  // 2.4e-3
+    case control::ServoModel::mx28_2:
+      return 0.3e-7 * 193.0 * 193.0;  // 1.1e-3
+  }
+  return 0.0;
+}
+
 RobotDescription describe_robot(const control::RobotModel& model) {
   RobotDescription r;
   const std::size_t nl = model.link_count();
@@ -100,6 +115,7 @@ RobotDescription describe_robot(const control::RobotModel& model) {
         h.servo.no_load_speed_rad_s = jt.servo.no_load_speed_rad_s;
         h.servo.stall_current_a = count * servo_stall_current_a(jt.servo.model, supply_v);
         h.servo.supply_voltage_v = supply_v;
+        h.servo.reflected_inertia_kg_m2 = count * servo_reflected_inertia_kg_m2(jt.servo.model);
       }
     }
     body_of_link[i] = body;

@@ -66,6 +66,9 @@ void RobotDescription::validate() const {
       fail(where + ": servo '" + s.model +
            "' needs positive stall torque, no-load speed, stall current, voltage and count");
     }
+    if (!(s.reflected_inertia_kg_m2 >= 0.0 && std::isfinite(s.reflected_inertia_kg_m2))) {
+      fail(where + ": servo '" + s.model + "' reflected inertia must be finite and >= 0");
+    }
   }
   for (std::size_t b = 1; b < bodies.size(); ++b) {
     if (joint_of_body[b] < 0) {

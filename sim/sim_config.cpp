@@ -257,6 +257,7 @@ SimConfig parse_sim_config(const std::string& yaml_text, const std::string& sour
       }
     }
     s.get("pwm_limit", v.pwm_limit, "an integer 1..885");
+    s.get("reflected_inertia", v.reflected_inertia, "true or false");
     double rpm = v.velocity_limit_rad_s * 60.0 / (2.0 * std::numbers::pi);
     s.get("velocity_limit_rpm", rpm, "a number (rpm, 0 = none)");
     v.velocity_limit_rad_s = rpm * 2.0 * std::numbers::pi / 60.0;

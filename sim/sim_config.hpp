@@ -66,6 +66,9 @@ struct ServoConfig {
   double thermal_time_constant_s = 300.0;
   double temperature_limit_c = 80.0;    ///< addr 31: above it the servo shuts down
   double supply_resistance_ohm = 0.05;  ///< shared supply: voltage sags with total current
+  /// Add each servo's reflected rotor inertia (ServoSpec::reflected_inertia_kg_m2) to the link it
+  /// drives; false: the links' own inertia only (the swing foot then flaps, docs/simulation.md).
+  bool reflected_inertia = true;
 };
 
 struct ImuConfig {

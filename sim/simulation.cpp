@@ -16,11 +16,18 @@ constexpr double kVoltageLsb = 0.1;                                     // V, ad
 
 double quantize(double v, double lsb) { return std::round(v / lsb) * lsb; }
 
+RobotDescription with_servo_options(RobotDescription robot, const ServoConfig& servo) {
+  if (!servo.reflected_inertia) {
+    for (HingeSpec& h : robot.joints) h.servo.reflected_inertia_kg_m2 = 0.0;
+  }
+  return robot;
+}
+
 }  // namespace
 
 Simulation::Simulation(const RobotDescription& robot, const SimConfig& config)
     : config_(config),
-      world_(robot, config.physics, config.contact),
+      world_(with_servo_options(robot, config.servo), config.physics, config.contact),
       imu_(config.imu, config.magnetometer, config.physics.gravity_m_s2, config.noise) {
   config_.validate();
   const std::size_t n = world_.joint_count();

@@ -100,9 +100,17 @@ World::World(const RobotDescription& robot, const PhysicsConfig& physics,
     const BodySpec& spec = robot_.bodies[b];
     dBodyID body = dBodyCreate(world_);
     dMass m;
-    const Eigen::Matrix3d& I = spec.inertia_about_com_in_link;
-    // ODE wants the mass centre at the body origin, so the body frame is the link's axes
-    // translated to the CoM; the inertia stays expressed in the link axes.
+    // The servos' reflected rotor inertia J (ServoSpec), added to the link each one drives. About
+    // the hinge axis that is the rotor turning with the joint. It is added about the other two
+    // axes too, which the real rotor does not do: QuickStep converges poorly on a 0.05 kg ankle
+    // link with 4e-3 kg*m^2 about one axis only (standing, the CoM crept 41 mm in 30 s against
+    // 0.9 mm; docs/simulation.md). J is 1-3 % of a leg's inertia about the hip.
+    Eigen::Matrix3d I = spec.inertia_about_com_in_link;
+    for (const HingeSpec& h : robot_.joints) {
+      if (h.child_body == static_cast<int>(b)) {
+        I += h.servo.reflected_inertia_kg_m2 * Eigen::Matrix3d::Identity();
+      }
+    }
     dMassSetParameters(&m, spec.mass_kg, 0.0, 0.0, 0.0, I(0, 0), I(1, 1), I(2, 2), I(0, 1), I(0, 2),
                        I(1, 2));
     if (dMassCheck(&m) == 0) {

@@ -61,6 +61,33 @@ TEST(ServoModel, StepResponseFollowsTheFirstOrderReference) {
   }
 }
 
+// A swing foot in the air: 0.15 kg with ~3e-4 kg*m^2 about its ankle on an MX-106 at the legs'
+// P = 6000, explicit torque at 1 ms. Alone, h b / I = 5.5 > 2 and the explicit back-EMF damping
+// is unstable: the foot never settles on its goal. With the motor's reflected rotor inertia
+// (model adapter: 4.1e-3 kg*m^2) the same step settles, as on the real servo.
+TEST(ServoModel, LightLinkSettlesOnlyWithTheReflectedRotorInertia) {
+  const double m = 0.15, l = 0.04, rg = 0.025;
+  for (const double J : {0.0, 0.8e-7 * 225.0 * 225.0}) {
+    RobotDescription rig = testing::pendulum_rig(m, l, rg);
+    rig.joints[0].servo.reflected_inertia_kg_m2 = J;
+    SimConfig c = rig_config(Actuation::explicit_torque, 9.81);
+    c.servo.gains.p = 6000;
+    Simulation sim(rig, c);
+    const double q_goal = 0.2;
+    sim.set_command(goal(q_goal));
+    double late_error = 0.0;
+    for (int k = 1; k <= 600; ++k) {
+      sim.step();
+      if (k > 300) late_error = std::max(late_error, std::abs(sim.world().joint_angle(0) - q_goal));
+    }
+    if (J > 0.0) {
+      EXPECT_LT(late_error, 0.005) << "settles within 5 mrad after 0.3 s";
+    } else {
+      EXPECT_GT(late_error, 0.05) << "without the rotor the explicit law does not settle";
+    }
+  }
+}
+
 TEST(ServoModel, TorqueSaturationReachesThePhysics) {
   // A horizontal arm whose gravity torque is twice the stall torque, commanded far upwards: the
   // servo gives exactly its stall torque and the arm accelerates down with (m g l - tau_stall)/I.

@@ -42,6 +42,9 @@ TEST(SimConfig, ErrorsNameFileLineAndKey) {
   EXPECT_NE(error_of("contact:\n  feet_collide: sometimes\n")
                 .find("test.yaml:2: contact.feet_collide: expected true or false"),
             std::string::npos);
+  EXPECT_NE(error_of("servo:\n  reflected_inertia: 0.004\n")
+                .find("test.yaml:2: servo.reflected_inertia: expected true or false"),
+            std::string::npos);
   EXPECT_NE(error_of("physics:\n  step_s: 0.5\n").find("physics.step_s: must be in"),
             std::string::npos);
   EXPECT_NE(error_of("imu:\n  gyro_bias_rad_s: [1, 2]\n").find("expected [x, y, z]"),

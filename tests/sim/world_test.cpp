@@ -80,6 +80,26 @@ TEST(World, PendulumPeriodMatchesEllipticClosedForm) {
   }
 }
 
+// A servo's reflected rotor inertia turns with its joint: the pendulum swings as if its inertia
+// about the pivot were I + J (and the hinge axis may point anywhere in the link frame).
+TEST(World, ReflectedRotorInertiaAddsToTheLinkAboutTheHinge) {
+  const double m = 0.3, l = 0.05, rg = 0.03, g = 9.81, J = 4e-3, q0 = 0.05;
+  const double I_pivot = m * (rg * rg + l * l);
+  RobotDescription r = pendulum_rig(m, l, rg);
+  r.joints[0].servo.reflected_inertia_kg_m2 = J;
+  World w(r, physics(), ContactConfig{});
+  const double q[1] = {q0};
+  w.place(q, Eigen::Isometry3d::Identity());
+  const double T = 4.0 * std::sqrt((I_pivot + J) / (m * g * l)) * elliptic_k(std::sin(q0 / 2.0));
+  EXPECT_NEAR(measure_period(w, q0, 12000), T, 2e-3 * T);
+  // Without it the same link swings 2.2 times faster.
+  World bare(pendulum_rig(m, l, rg), physics(), ContactConfig{});
+  bare.place(q, Eigen::Isometry3d::Identity());
+  const double T_bare = 4.0 * std::sqrt(I_pivot / (m * g * l)) * elliptic_k(std::sin(q0 / 2.0));
+  EXPECT_NEAR(measure_period(bare, q0, 12000), T_bare, 2e-3 * T_bare);
+  EXPECT_GT(T / T_bare, 2.1);
+}
+
 TEST(World, InertiaIsRotatedIntoTheWorld) {
   RobotDescription r = single_box(1.0, {0.1, 0.2, 0.4}, false);
   r.bodies[0].inertia_about_com_in_link(0, 1) = r.bodies[0].inertia_about_com_in_link(1, 0) = 1e-3;

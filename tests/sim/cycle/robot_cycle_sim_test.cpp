@@ -59,21 +59,22 @@ int falls_while_stepping(control::BalanceMode mode) {
     }
     EXPECT_GT(rig.cycle.record().steps, 30u);
     const double drift = rig.simulation.ground_truth().com_in_world.head<2>().norm();
-    // The feet creep forward on the ground (0.10-0.15 m in 20 s without the sagittal foot
-    // placement, 0.16-0.42 m with it: the leg odometry that pulls the robot back cannot see slip).
-    EXPECT_LT(drift, 0.5) << "walked away while stepping on the spot";
+    // Each swing foot lands ~1 cm ahead of its command (the loaded legs give), which the leg
+    // odometry that pulls the robot back does not see: 0.07-0.08 m in 20 s open loop, 0.16-0.30
+    // m with the step-size controllers, 0.49-0.58 m with timing alone (docs/capture_steps.md).
+    EXPECT_LT(drift, 0.7) << "walked away while stepping on the spot";
   }
   return falls;
 }
 
-// The step-size controllers never fall on these seeds. The open loop and timing alone may trip
-// on one: the feet collide (contact.feet_collide), and with the support hip roll yielding the
-// swing foot sometimes strikes the support foot (docs/capture_steps.md, "Known problems").
+// No controller falls on these seeds (nor in 6 x 60 s, docs/capture_steps.md). Before the
+// servos' reflected rotor inertia the swing foot flapped in the air, and the open loop and timing
+// alone tripped on one seed in three.
 TEST(RobotCycleSim, StandsThenStepsOnTheSpotWithoutFalling) {
   EXPECT_EQ(falls_while_stepping(control::BalanceMode::timing_step), 0);
   EXPECT_EQ(falls_while_stepping(control::BalanceMode::timing_step_learning), 0);
-  EXPECT_LE(falls_while_stepping(control::BalanceMode::open_loop), 1);
-  EXPECT_LE(falls_while_stepping(control::BalanceMode::timing), 1);
+  EXPECT_EQ(falls_while_stepping(control::BalanceMode::open_loop), 0);
+  EXPECT_EQ(falls_while_stepping(control::BalanceMode::timing), 0);
 }
 
 TEST(RobotCycleSim, CycleAllocatesNothingAfterWarmUp) {
