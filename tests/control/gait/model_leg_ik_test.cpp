@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
+#include <utility>
 
 #include "control/balance/balance_config.hpp"
 #include "control/balance/balance_stage.hpp"
@@ -48,6 +50,38 @@ TEST(ModelLegIk, GaitFeetLandWhereTheGaitPutsThem) {
     }
   }
   EXPECT_GT(checked, 60);
+}
+
+// The tilt compensation turns the swing sole against the trunk's tilt: roll and pitch must come
+// out of the forward kinematics as asked (R_hip_sole = Rz(yaw) Ry(pitch) Rx(roll)).
+TEST(ModelLegIk, TiltedSoleTargetsComeOutOfTheForwardKinematics) {
+  const RobotModel model = RobotModel::load(kUrdf, kRobot);
+  const ModelLegIk ik(model);
+  KinematicsData kin(model);
+  for (const GaitLeg leg : {GaitLeg::left, GaitLeg::right}) {
+    for (const auto& [roll, pitch] : {std::pair{0.2, 0.0}, {-0.2, 0.0}, {0.0, 0.15}, {0.1, -0.1}}) {
+      FootTarget t;
+      t.p_hip_sole = {0.01, leg == GaitLeg::left ? 0.02 : -0.02, -0.54};
+      t.roll = roll;
+      t.pitch = pitch;
+      LegAngles a{};
+      ASSERT_TRUE(ik.solve(leg, t, a));
+      JointVector q = standing_pose(model);
+      for (int k = 0; k < 6; ++k)
+        q[ik.leg(leg).q_index[static_cast<std::size_t>(k)]] = a[static_cast<std::size_t>(k)];
+      forward_kinematics(model, kin, q);
+      const Foot foot = leg == GaitLeg::left ? Foot::left : Foot::right;
+      const Transform& X = kin.X_trunk_link[static_cast<std::size_t>(model.sole_link(foot))];
+      const Eigen::Matrix3d expected = (Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+                                        Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
+                                           .toRotationMatrix();
+      EXPECT_LT((X.R - expected).norm(), 1e-9) << roll << " " << pitch;
+      EXPECT_LT((X.p - ik.leg(leg).hip_in_trunk -
+                 Eigen::Vector3d(t.p_hip_sole[0], t.p_hip_sole[1], t.p_hip_sole[2]))
+                    .norm(),
+                1e-9);
+    }
+  }
 }
 
 TEST(ModelLegIk, BalanceConfigGeometryMatchesTheModel) {
