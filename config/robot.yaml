@@ -84,3 +84,11 @@ kinematics:
   # trunk at tens of Hz while stepping, and the gyro term puts that into the CoM velocity (+-0.3 m/s
   # against a true +-0.15 m/s); 40 ms keeps the step-size controllers stepping (docs/capture_steps.md).
   com_vel_filter_tau_s: 0.04
+
+# Servo temperature guard (control/cycle/robot_cycle.cpp; optional, these are the defaults).
+# A Dynamixel past its limit (80 C, addr 31) drops its torque and the robot falls. Stepping, the
+# loaded hip roll servos heat ~0.35 C/s (simulated: 80 C after 162 s). At stop_walking_c the robot
+# finishes its step and stands where its feet are; at resume_walking_c it walks on.
+thermal:
+  stop_walking_c: 75.0
+  resume_walking_c: 65.0

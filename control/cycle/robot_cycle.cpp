@@ -32,6 +32,11 @@ RobotCycle::RobotCycle(const RobotModel& model, const BalanceConfig& balance)
   com_in_support_frame(model, kin, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), period_s_,
                        0.0, support);
   com_x_standing_ = support.com_in_support.x();
+  for (const Foot f : {Foot::left, Foot::right}) {
+    sole_standing_in_trunk_[static_cast<std::size_t>(f)] =
+        kin.X_trunk_link[static_cast<std::size_t>(model.sole_link(f))].p;
+  }
+  stance_q_ = model.standing_pose();
   reset();
 }
 
@@ -40,16 +45,87 @@ void RobotCycle::reset() noexcept {
   support_ = SupportFrameData{};
   walking_ = false;
   start_walking_ = false;
+  capture_stance_ = false;
+  stance_valid_ = false;  // reset: the robot is put back in the standing pose
+  stop_at_exchange_ = false;  // a thermal hold stays until the servos have cooled
   last_stamp_ns_ = 0;
   stage_.reset(0.0, +1);
 }
 
 void RobotCycle::set_walking(bool walking) noexcept {
+  if (thermal_hold_) {  // remembered; the guard starts the gait when the servos have cooled
+    walk_after_hold_ = walking;
+    if (walking) return;
+    stop_at_exchange_ = false;
+  }
   if (walking && !walking_) start_walking_ = true;
   if (!walking) {
+    if (walking_) capture_stance_ = true;
     walking_ = false;
     start_walking_ = false;
   }
+}
+
+// A Dynamixel past its temperature limit drops its torque and the robot falls: the loaded hip roll
+// servos of the stepping 13.5 kg robot reach 80 C in under 3 minutes (docs/capture_steps.md).
+// Standing where the feet are unloads them. The gait stops at its next support exchange, when
+// both feet are down, not in mid-step.
+void RobotCycle::guard_temperature(const SensorFrame& frame) noexcept {
+  double hottest = 0.0;
+  std::size_t hottest_joint = 0;
+  const std::size_t n = std::min<std::size_t>(frame.joint_count, frame.temperature_c.size());
+  for (std::size_t j = 0; j < n; ++j) {
+    if (frame.status[j] != JointStatus::missing && frame.temperature_c[j] > hottest) {
+      hottest = frame.temperature_c[j];
+      hottest_joint = j;
+    }
+  }
+  max_temperature_c_ = hottest;
+  const ThermalParams& p = model_.config().thermal;
+  if (!thermal_hold_ && hottest >= p.stop_walking_c) {
+    thermal_hold_ = true;
+    hold_joint_ = hottest_joint;
+    walk_after_hold_ = walking_ || start_walking_;
+    start_walking_ = false;
+    stop_at_exchange_ = walking_;
+  } else if (thermal_hold_ && hold_joint_ < n && frame.temperature_c[hold_joint_] <= p.resume_walking_c) {
+    // The servo that stopped the walk has cooled. (Standing warms the knees to ~70 C, so
+    // waiting for every servo could keep the robot standing for good.)
+    thermal_hold_ = false;
+    stop_at_exchange_ = false;
+    if (walk_after_hold_ && !walking_) start_walking_ = true;
+    walk_after_hold_ = false;
+  }
+}
+
+// The feet keep the placement the last steps gave them (relative to each other); the trunk goes
+// back to the standing height, upright, centred over them. Uses this cycle's forward kinematics
+// of the measured joints.
+void RobotCycle::capture_stance() noexcept {
+  std::array<Eigen::Vector3d, 2> measured;
+  for (const Foot f : {Foot::left, Foot::right}) {
+    measured[static_cast<std::size_t>(f)] =
+        kin_.X_trunk_link[static_cast<std::size_t>(model_.sole_link(f))].p;
+  }
+  const Eigen::Vector3d measured_mid = 0.5 * (measured[0] + measured[1]);
+  const Eigen::Vector3d standing_mid = 0.5 * (sole_standing_in_trunk_[0] + sole_standing_in_trunk_[1]);
+  stance_q_ = model_.standing_pose();
+  bool ok = true;
+  for (const GaitLeg leg : {GaitLeg::left, GaitLeg::right}) {
+    const auto i = static_cast<std::size_t>(leg);
+    Eigen::Vector3d target = sole_standing_in_trunk_[i];
+    target.head<2>() += (measured[i] - measured_mid).head<2>() -
+                        (sole_standing_in_trunk_[i] - standing_mid).head<2>();
+    const Eigen::Vector3d p = target - ik_.leg(leg).hip_in_trunk;
+    FootTarget t;
+    t.p_hip_sole = {p.x(), p.y(), p.z()};
+    LegAngles q{};
+    ok &= ik_.solve(leg, t, q);
+    const auto& idx = ik_.leg(leg).q_index;
+    for (std::size_t k = 0; k < 6; ++k) stance_q_[static_cast<std::size_t>(idx[k])] = q[k];
+  }
+  stance_valid_ = ok && measured[0].allFinite() && measured[1].allFinite();
+  if (!stance_valid_) stance_q_ = model_.standing_pose();
 }
 
 void RobotCycle::set_attitude(const Eigen::Matrix3d& R_world_trunk) noexcept {
@@ -91,8 +167,15 @@ const CycleRecord& RobotCycle::update(const SensorFrame& frame, ActuatorCommand&
 
   out.joint_count = static_cast<std::uint32_t>(dof);
   out.torque_enable = true;
+  guard_temperature(frame);
+  if (thermal_hold_) flags |= kCycleThermalHold;
+  if (capture_stance_ && !walking_) {
+    capture_stance();
+    capture_stance_ = false;
+  }
+  const std::array<double, kMaxDof>& hold = stance_valid_ ? stance_q_ : model_.standing_pose();
   for (std::size_t j = 0; j < dof; ++j) {
-    out.q_goal_rad[j] = model_.standing_pose()[j];
+    out.q_goal_rad[j] = hold[j];
     out.stiffness[j] = 1.0;
   }
 
@@ -100,6 +183,7 @@ const CycleRecord& RobotCycle::update(const SensorFrame& frame, ActuatorCommand&
     stage_.reset(t, +1);
     walking_ = true;
     start_walking_ = false;
+    stance_valid_ = false;
   }
   CycleRecord& r = record_;
   r = CycleRecord{};
@@ -114,6 +198,11 @@ const CycleRecord& RobotCycle::update(const SensorFrame& frame, ActuatorCommand&
     const BalanceOutput& b = stage_.update(in, out.q_goal_rad.data(), dof);
     flags |= kCycleWalking;
     if (b.exchanged) flags |= kCycleExchanged;
+    if (b.exchanged && stop_at_exchange_) {  // both feet down: stand from the next cycle on
+      walking_ = false;
+      stop_at_exchange_ = false;
+      capture_stance_ = true;
+    }
     if (b.command.clamped) flags |= kCycleClamped;
     if (!b.ik_ok) flags |= kCycleIkClamped;
     r.support_sign = static_cast<std::int8_t>(l_before);

@@ -34,6 +34,9 @@ enum CycleFlags : std::uint16_t {
   kCycleJointStale = 1U << 5, ///< at least one joint reading was stale
   kCyclePushed = 1U << 6,     ///< a disturbance was applied before this cycle (push_n_s)
   kCycleFell = 1U << 7,       ///< the robot fell in this cycle and was reset
+  /// A servo reached thermal.stop_walking_c (model config): the robot stands until that servo
+  /// is at thermal.resume_walking_c, then walks on if it was asked to walk.
+  kCycleThermalHold = 1U << 8,
 };
 
 /// What one cycle saw and decided: the log record of the robot process and the input of the
@@ -69,9 +72,15 @@ class RobotCycle {
   /// Back to standing: estimator restarted, gait stopped, pending learner states dropped (the
   /// learned table is kept). Call after a reset of the robot.
   void reset() noexcept;
-  /// Start stepping at the next cycle (first support: the right foot) or stop and stand.
+  /// Start stepping at the next cycle (first support: the right foot) or stop and stand. A robot
+  /// that stops walking stands where its feet are (see stance_q()), not in the model's standing
+  /// pose: its feet did not land where the standing pose puts them, and holding that pose would
+  /// make the legs push against each other through the ground (a hip roll servo then stalls).
   void set_walking(bool walking) noexcept;
   bool walking() const noexcept { return walking_; }
+  /// The thermal guard stopped (or is stopping) the gait; a start waits until it lets go.
+  bool thermal_hold() const noexcept { return thermal_hold_; }
+  double max_servo_temperature_c() const noexcept { return max_temperature_c_; }
 
   /// One cycle: `frame` in, `out` (all joints, torque on) out; returns the record of this cycle.
   const CycleRecord& update(const SensorFrame& frame, ActuatorCommand& out) noexcept;
@@ -87,6 +96,10 @@ class RobotCycle {
   const SupportFrameData& support() const noexcept { return support_; }
   const KinematicsData& kinematics() const noexcept { return kin_; }
   const CycleRecord& record() const noexcept { return record_; }
+  /// Joint targets while standing after a walk: the standing pose with the legs moved to where
+  /// the feet stand, the trunk centred over them. Valid when has_stance().
+  const std::array<double, kMaxDof>& stance_q() const noexcept { return stance_q_; }
+  bool has_stance() const noexcept { return stance_valid_; }
   double period_s() const noexcept { return period_s_; }
   /// Overrides the nominal cycle time (default: 1 / the model's servo rate), e.g. for a slower bus.
   void set_period(double period_s) noexcept { period_s_ = period_s; }
@@ -107,6 +120,19 @@ class RobotCycle {
   std::uint64_t cycles_ = 0;
   bool walking_ = false;
   bool start_walking_ = false;
+  // Standing after a walk: captured from the measured feet in the first standing cycle.
+  std::array<double, kMaxDof> stance_q_{};
+  std::array<Eigen::Vector3d, 2> sole_standing_in_trunk_{};  // [left, right], standing pose
+  bool capture_stance_ = false;
+  bool stance_valid_ = false;
+  void capture_stance() noexcept;
+  // Thermal guard: stops at the next support exchange (both feet down), resumes when cool.
+  bool thermal_hold_ = false;
+  bool stop_at_exchange_ = false;
+  bool walk_after_hold_ = false;
+  std::size_t hold_joint_ = 0;  // the servo that started the hold
+  double max_temperature_c_ = 0.0;
+  void guard_temperature(const SensorFrame& frame) noexcept;
 };
 
 }  // namespace capstep::control

@@ -177,7 +177,8 @@ RobotConfig parse_robot_config(const std::string& yaml_text, const std::string& 
   }
   check_keys(c, root, "",
              {"servo_rate_hz", "supply_voltage_v", "joints", "standing_pose_deg", "imu", "compass",
-              "estimator", "kinematics"});
+              "estimator", "kinematics"},
+             {"thermal"});
   RobotConfig cfg;
   cfg.servo_rate_hz = get_double(c, root["servo_rate_hz"], "servo_rate_hz", 10.0, 4000.0);
   cfg.supply_voltage_v = get_double(c, root["supply_voltage_v"], "supply_voltage_v", 11.1, 14.8);
@@ -262,6 +263,18 @@ RobotConfig parse_robot_config(const std::string& yaml_text, const std::string& 
       get_double(c, kin["support_hysteresis_m"], "kinematics.support_hysteresis_m", 0.0, 0.1);
   cfg.kinematics.com_vel_filter_tau_s =
       get_double(c, kin["com_vel_filter_tau_s"], "kinematics.com_vel_filter_tau_s", 0.0, 1.0);
+
+  if (const YAML::Node th = root["thermal"]) {
+    check_keys(c, th, "thermal", {"stop_walking_c", "resume_walking_c"});
+    cfg.thermal.stop_walking_c =
+        get_double(c, th["stop_walking_c"], "thermal.stop_walking_c", 30.0, 150.0);
+    cfg.thermal.resume_walking_c =
+        get_double(c, th["resume_walking_c"], "thermal.resume_walking_c", 0.0, 150.0);
+    if (!(cfg.thermal.resume_walking_c < cfg.thermal.stop_walking_c)) {
+      c.fail(th["resume_walking_c"], "thermal.resume_walking_c", "must be below stop_walking_c",
+             "set it some degrees lower, e.g. 10 C below");
+    }
+  }
   return cfg;
 }
 

@@ -62,6 +62,15 @@ struct KinematicsParams {
   double com_vel_filter_tau_s = 0.005;
 };
 
+/// Servo temperature guard (RobotCycle): a servo past its temperature limit drops its torque
+/// (Dynamixel shutdown) and the robot falls. At stop_walking_c the robot finishes its step and
+/// stands where its feet are, which unloads the hip roll servos; when that servo is at
+/// resume_walking_c it walks on.
+struct ThermalParams {
+  double stop_walking_c = 75.0;
+  double resume_walking_c = 65.0;
+};
+
 struct RobotConfig {
   double servo_rate_hz = 1000.0;
   double supply_voltage_v = 12.0;
@@ -70,6 +79,7 @@ struct RobotConfig {
   SensorConfig imu, compass;
   EstimatorParams estimator;
   KinematicsParams kinematics;
+  ThermalParams thermal;  ///< optional section `thermal` (defaults above)
 };
 
 /// Parses and validates a robot config; `name` is used in error messages. Throws std::runtime_error.

@@ -103,6 +103,9 @@ struct LoopContext {
   SensorFrame frame;
   ActuatorCommand command;
   std::int32_t pushes = 0, falls = 0;
+  std::int32_t thermal_holds = 0;  // times the thermal guard stopped the walk
+  bool was_thermal_hold = false;
+  double max_servo_temperature_c = 0.0;
   std::uint64_t world_falls_seen = 0;
   double resume_walk_at_s = -1.0;
   bool operator_walk = false;
@@ -152,6 +155,9 @@ struct LoopContext {
     }
 
     control::CycleRecord record = cycle.update(frame, command);
+    if (cycle.thermal_hold() && !was_thermal_hold) ++thermal_holds;
+    was_thermal_hold = cycle.thermal_hold();
+    max_servo_temperature_c = std::max(max_servo_temperature_c, cycle.max_servo_temperature_c());
     const std::int64_t write_start_ns = rt::monotonic_now_ns();
     hw.write(command, deadline_ns);
     const std::int64_t write_end_ns = rt::monotonic_now_ns();
@@ -320,7 +326,9 @@ void print_status(const StateSnapshot& s, const rt::LoopStats& st, double t0_s) 
   const auto& r = s.record;
   std::printf("t %7.1f s  %-8s  support %-5s  y %+6.3f m  ydot %+6.3f m/s  steps %5u  "
               "pushes %3d  falls %2d  latency max %6.1f us  overruns %llu  log drops %llu\n",
-              r.t_s - t0_s, (r.flags & control::kCycleWalking) ? "stepping" : "standing",
+              r.t_s - t0_s,
+              (r.flags & control::kCycleWalking) ? "stepping"
+              : (r.flags & control::kCycleThermalHold) ? "cooling" : "standing",
               r.support_sign > 0 ? "right" : "left", double{r.y_m}, double{r.ydot_m_s}, r.steps, s.pushes,
               s.falls, static_cast<double>(st.max_latency_ns) * 1e-3,
               static_cast<unsigned long long>(st.overrun_cycles),
@@ -417,6 +425,8 @@ RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle
   s.log_dropped = ctx->log.dropped();
   s.pushes = ctx->pushes;
   s.falls = ctx->falls;
+  s.thermal_holds = ctx->thermal_holds;
+  s.max_servo_temperature_c = ctx->max_servo_temperature_c;
   s.steps = static_cast<int>(logger.steps());
   const auto& rep = loop.realtime_report();
   s.realtime_ok = rep.sched_fifo && rep.memory_locked;
@@ -441,6 +451,8 @@ void print_summary(const RobotProcessSummary& s, const std::string& hw_name) {
   std::printf("  steps               %d\n", s.steps);
   std::printf("  pushes              %d\n", s.pushes);
   std::printf("  falls               %d\n", s.falls);
+  std::printf("  servo temperature   max %.0f C, %d thermal stop(s) (config/robot.yaml `thermal`)\n",
+              s.max_servo_temperature_c, s.thermal_holds);
   const char* source = s.efficiency_on_ground_truth ? "ground truth" : "estimate";
   if (s.efficiency_pushes > 0)
     std::printf(

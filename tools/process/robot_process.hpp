@@ -59,6 +59,8 @@ struct RobotProcessSummary {
   double compute_p50_us = 0.0, compute_p99_us = 0.0, compute_p99_9_us = 0.0, compute_max_us = 0.0;
   std::uint64_t log_records = 0, log_dropped = 0;
   int pushes = 0, falls = 0, steps = 0;
+  int thermal_holds = 0;                ///< walks stopped by the servo temperature guard
+  double max_servo_temperature_c = 0.0; ///< hottest servo reading of the run
   double step_efficiency = 0.0, step_efficiency_ci_lo = 0.0, step_efficiency_ci_hi = 0.0;
   int efficiency_pushes = 0;
   /// The pushes were segmented on the simulation's ground truth of the lateral CoM state in the

@@ -102,6 +102,8 @@ void write_run_report(const fs::path& out, const RobotProcessSummary& s, const R
      << "  \"steps\": " << s.steps << ",\n"
      << "  \"pushes\": " << s.pushes << ",\n"
      << "  \"falls\": " << s.falls << ",\n"
+     << "  \"thermal_holds\": " << s.thermal_holds << ",\n"
+     << "  \"max_servo_temperature_c\": " << s.max_servo_temperature_c << ",\n"
      << "  \"step_efficiency\": " << json_num(s.efficiency_pushes ? s.step_efficiency : std::nan(""))
      << ",\n"
      << "  \"step_efficiency_ci\": [" << json_num(s.step_efficiency_ci_lo) << ", "

@@ -174,6 +174,19 @@ TEST(RobotModelErrors, BadYamlValue) {
   EXPECT_NE(e.find("servo_rate_hz: expected a number"), std::string::npos) << e;
 }
 
+TEST(RobotModelErrors, ThermalResumeMustBeBelowStop) {
+  const auto yaml = replace_once(kYamlText, "resume_walking_c: 65.0", "resume_walking_c: 80.0");
+  const auto e = load_error(kUrdfText, yaml);
+  EXPECT_NE(e.find("thermal.resume_walking_c: must be below stop_walking_c"), std::string::npos) << e;
+  EXPECT_NE(e.find(colon_line(line_of(yaml, "resume_walking_c: 80.0"))), std::string::npos) << e;
+}
+
+TEST(RobotModelErrors, ThermalSectionIsOptional) {
+  const auto start = kYamlText.find("\nthermal:");
+  ASSERT_NE(start, std::string::npos);
+  EXPECT_EQ(load_error(kUrdfText, kYamlText.substr(0, start + 1)), "");
+}
+
 TEST(RobotModelErrors, DuplicateServoId) {
   const auto yaml = replace_once(kYamlText, "{id: 20,", "{id: 19,");
   const auto e = load_error(kUrdfText, yaml);

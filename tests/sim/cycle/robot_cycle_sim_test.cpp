@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "rt/allocation_counter.hpp"
 #include "sim/model_adapter.hpp"
 #include "sim/sim_config.hpp"
@@ -75,6 +78,75 @@ TEST(RobotCycleSim, StandsThenStepsOnTheSpotWithoutFalling) {
   EXPECT_EQ(falls_while_stepping(control::BalanceMode::timing_step_learning), 0);
   EXPECT_EQ(falls_while_stepping(control::BalanceMode::open_loop), 0);
   EXPECT_EQ(falls_while_stepping(control::BalanceMode::timing), 0);
+}
+
+// Stopping, the robot stands where its feet landed (0.125 m apart, not the standing pose's 0.16
+// m): holding the standing pose made the legs push against each other through the ground, and a
+// hip roll servo stalled and overheated (49 -> 80 C in 60 s; it now cools).
+TEST(RobotCycleSim, StopsWhereItsFeetAreAndTheHipsCool) {
+  Rig rig(control::BalanceMode::timing_step, 1);
+  ASSERT_TRUE(rig.run(1.0));
+  rig.cycle.set_walking(true);
+  ASSERT_TRUE(rig.run(10.0));
+  // Stop with both feet down, as the thermal guard does.
+  for (int i = 0; i < 2000 && (rig.cycle.record().flags & control::kCycleExchanged) == 0; ++i) {
+    ASSERT_TRUE(rig.run(0.001));
+  }
+  rig.cycle.set_walking(false);
+  ASSERT_TRUE(rig.run(2.0)) << "fell after stopping";
+  EXPECT_TRUE(rig.cycle.has_stance());
+  const int hips[2] = {rig.model.find_joint("left_hip_roll"), rig.model.find_joint("right_hip_roll")};
+  double temp_before = 0.0, current = 0.0;
+  for (const int j : hips) temp_before = std::max(temp_before, rig.frame.temperature_c[static_cast<std::size_t>(j)]);
+  ASSERT_TRUE(rig.run(20.0)) << "fell while standing";
+  double temp_after = 0.0;
+  for (const int j : hips) {
+    temp_after = std::max(temp_after, rig.frame.temperature_c[static_cast<std::size_t>(j)]);
+    current = std::max(current, std::abs(rig.frame.current_a[static_cast<std::size_t>(j)]));
+  }
+  EXPECT_LT(current, 2.0) << "a hip roll servo pushes against the other leg (stall 5.2 A)";
+  EXPECT_LE(temp_after, temp_before) << "the hip roll servos warm up while standing";
+}
+
+// A servo at thermal.stop_walking_c (forced here) stops the gait at its next support exchange;
+// a start while it is hot waits; when that servo is at resume_walking_c the robot walks on.
+TEST(RobotCycleSim, ThermalGuardStandsAtAnExchangeAndWalksOnWhenCool) {
+  Rig rig(control::BalanceMode::timing_step, 2);
+  ASSERT_TRUE(rig.run(1.0));
+  rig.cycle.set_walking(true);
+  ASSERT_TRUE(rig.run(5.0));
+  const auto hip = static_cast<std::size_t>(rig.model.find_joint("left_hip_roll"));
+  const control::ThermalParams& th = rig.model.config().thermal;
+  double forced = th.stop_walking_c;
+  auto step = [&](int cycles) {
+    for (int i = 0; i < cycles; ++i) {
+      rig.hardware.read(rig.frame, 0);
+      rig.frame.temperature_c[hip] = forced;
+      rig.cycle.update(rig.frame, rig.command);
+      rig.hardware.write(rig.command, 0);
+      if (rig.simulation.fall() != sim::FallReason::none) return false;
+    }
+    return true;
+  };
+  ASSERT_TRUE(step(1));
+  EXPECT_TRUE(rig.cycle.thermal_hold());
+  EXPECT_TRUE(rig.cycle.record().flags & control::kCycleThermalHold);
+  int cycles_to_stop = 0;
+  while (rig.cycle.walking() && cycles_to_stop < 2000) {
+    ASSERT_TRUE(step(1));
+    ++cycles_to_stop;
+  }
+  EXPECT_FALSE(rig.cycle.walking());
+  EXPECT_LE(cycles_to_stop, 1000) << "stops within one step";
+  ASSERT_TRUE(step(3000)) << "fell while standing";
+  rig.cycle.set_walking(true);  // asked to walk while hot: waits
+  ASSERT_TRUE(step(500));
+  EXPECT_FALSE(rig.cycle.walking());
+  forced = th.resume_walking_c;
+  ASSERT_TRUE(step(2));
+  EXPECT_FALSE(rig.cycle.thermal_hold());
+  EXPECT_TRUE(rig.cycle.walking());
+  ASSERT_TRUE(step(5000)) << "fell after walking on";
 }
 
 TEST(RobotCycleSim, CycleAllocatesNothingAfterWarmUp) {
