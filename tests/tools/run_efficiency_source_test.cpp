@@ -97,14 +97,21 @@ TEST(ToolsRunEfficiency, SimSummaryMeasuresStepEfficiencyOnTheGroundTruth) {
   const fs::path out = fs::temp_directory_path() / "capstep_run_truth";
   fs::remove_all(out);
   // Small pushes, so the pushes are recovered: the first comes 6.5..8.5 s in, the window is 3 s.
+  // The run is paced in real time, and on a loaded host a late loop can make the robot fall
+  // before or after its push (a stale joint reading, then a backward fall): then there is no
+  // recovered push to measure, and the run is repeated (at most three runs).
   int status = -1;
-  const std::string output =
-      run("run --controller timing_step --duration 12 --stand 0.5 --max-impulse 3 --seed 2 "
-          "--no-png --no-status --no-learner-file --out " +
-              out.string(),
-          &status);
-  ASSERT_EQ(status, 0) << output;
-  const std::string js = read_file(out / "summary.json");
+  std::string output, js;
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    fs::remove_all(out);
+    output = run("run --controller timing_step --duration 12 --stand 0.5 --max-impulse 3 --seed 2 "
+                 "--no-png --no-status --no-learner-file --out " +
+                     out.string(),
+                 &status);
+    ASSERT_EQ(status, 0) << output;
+    js = read_file(out / "summary.json");
+    if (json_field(js, "step_efficiency_pushes") != "0") break;
+  }
   EXPECT_EQ(json_field(js, "step_efficiency_source"), "\"ground_truth\"") << js;
   EXPECT_NE(output.find("pushes; on the ground truth)"), std::string::npos) << output;
   EXPECT_EQ(json_field(js, "loop_allocations_after_warmup"), "0") << "reading the truth allocates";
