@@ -51,9 +51,8 @@ fs::path fresh_dir(const std::string& name) {
 
 TEST(ToolsRunCli, ShortRunStandsStepsWithoutFallAllocationOrDroppedRecord) {
   const fs::path out = fresh_dir("capstep_run_cli");
-  // timing_step_learning, the main job's controller: with the feet colliding, timing alone trips
-  // over its own feet on about one 60 s run in six, and this run is paced in real time (not
-  // repeatable); the step-size controllers never fell undisturbed (docs/capture_steps.md).
+  // timing_step_learning, the main job's controller. This run is paced in real time (not
+  // repeatable); in lockstep no controller falls in 6 x 60 s undisturbed (docs/capture_steps.md).
   const Result r = run(
       "run --controller timing_step_learning --duration 6 --no-pushes --no-png --no-status --out " +
       out.string());
