@@ -46,8 +46,8 @@ struct ServoSpec {
   double supply_voltage_v = 12.0;
   int parallel_count = 1;
   /// Motor rotor inertia reflected through the gearbox, J_rotor G^2, at the joint, summed over
-  /// the parallel servos [kg*m^2]. The world adds it to the child body about the hinge axis.
-  /// 0 leaves the link's own inertia (hand-built rigs).
+  /// the parallel servos [kg*m^2]. The world adds it to the child body (about all three axes,
+  /// see sim/world.cpp). 0 leaves the link's own inertia (hand-built rigs).
   double reflected_inertia_kg_m2 = 0.0;
 };
 

@@ -1,6 +1,5 @@
 #include "sim/hil/ode_device_world.hpp"
 
-
 #include <cmath>
 
 #include "rt/clock.hpp"
@@ -60,7 +59,7 @@ OdeDeviceWorld::~OdeDeviceWorld() { stop(); }
 void OdeDeviceWorld::start(int rt_priority) {
   if (running_.exchange(true)) return;
   thread_ = std::thread([this, rt_priority] {
-    // Best effort: without the right the emulator runs at normal priority (rt reports it).
+    // Best effort: without the right the world runs at normal priority (rt reports it).
     rt::RealtimeReport report;
     rt::apply_thread_settings(rt::RealtimeOptions{rt_priority}, report);
     run();

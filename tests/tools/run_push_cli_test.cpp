@@ -62,6 +62,8 @@ TEST(ToolsRunCli, ShortRunStandsStepsWithoutFallAllocationOrDroppedRecord) {
   EXPECT_EQ(json_number(js, "falls"), 0) << js;
   EXPECT_EQ(json_number(js, "loop_allocations_after_warmup"), 0) << js;
   EXPECT_EQ(json_number(js, "log_dropped"), 0) << js;
+  EXPECT_EQ(json_number(js, "thermal_holds"), 0) << js;
+  EXPECT_GT(json_number(js, "max_servo_temperature_c"), 20.0) << "no servo temperature read: " << js;
   EXPECT_GT(json_number(js, "steps"), 5) << js;
   EXPECT_GT(json_number(js, "log_records"), 5000) << js;
   EXPECT_TRUE(fs::exists(out / "run_log.csv"));
