@@ -159,8 +159,13 @@ const tools::CommandRegistration kPush{[](CLI::App& app) {
   cmd->add_option("--max-impulse", a->protocol.max_impulse_n_s, "Largest |J| (N s)")
       ->check(CLI::Range(0.0, 100.0))
       ->capture_default_str();
-  cmd->add_option("--recovery", a->protocol.recovery_s, "Recovery window after a push (s)")
+  cmd->add_option("--recovery", a->protocol.recovery_s,
+                  "Shortest recovery window after a push (s)")
       ->check(CLI::Range(0.5, 60.0))
+      ->capture_default_str();
+  cmd->add_option("--max-window", a->protocol.max_window_s,
+                  "Longest wait for the robot to recover before the next push (s)")
+      ->check(CLI::Range(0.5, 600.0))
       ->capture_default_str();
   cmd->add_option("--settle", a->protocol.settle_s, "Stepping before the first push after a "
                                                     "reset (s)")

@@ -1,5 +1,6 @@
 #include "sim/experiment/push_job.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <memory>
 #include <random>
@@ -23,9 +24,10 @@ class PushJob {
         model_(control::RobotModel::load(f.urdf, f.robot_config)),
         balance_(load_balance(f.balance_config, spec.controller)),
         rig_(model_, balance_, load_sim_config(f.sim_config), spec.seed),
-        // The job ends each window itself (close() or a fall): recovery_s plus up to one step.
+        // The job ends each window itself (close() or a fall): at most max_window_s plus a step.
         segmenter_({balance_.controller.omega, balance_.controller.alpha,
-                    protocol.recovery_s + 2.0 * step_period() + 1.0, 0.01, 0.005}),
+                    std::max(protocol.recovery_s, protocol.max_window_s) + 2.0 * step_period() + 1.0,
+                    0.01, 0.005, protocol.recovered_excess_j_kg}),
         rng_(spec.seed) {}
 
   double step_period() const { return 2.0 * control::nominal_half_step_time(balance_.controller); }
@@ -40,6 +42,12 @@ class PushJob {
   /// Steps the closed loop for `seconds`, feeding the segmenter the true lateral state in the
   /// frame of the gait's support sole (docs/push_experiment.md); false as soon as the robot falls.
   bool run_for(double seconds) {
+    return run_until(seconds, [] { return false; });
+  }
+
+  /// As run_for, but stops early (true) once `done()` holds after a cycle.
+  template <class Done>
+  bool run_until(double seconds, const Done& done) {
     const long cycles = rig_.periods(seconds);
     for (long i = 0; i < cycles; ++i) {
       const control::CycleRecord& r = rig_.step();
@@ -47,8 +55,37 @@ class PushJob {
       segmenter_.on_cycle({r.t_s, s.y_m, s.ydot_m_s, r.support_sign, prev_exchanged_});
       prev_exchanged_ = (r.flags & control::kCycleExchanged) != 0;
       if (rig_.fell()) return false;
+      if (done()) return true;
     }
     return true;
+  }
+
+  /// The recovery window after a push: recovery_s, then on until the robot has recovered (or the
+  /// window is max_window_s long), then a uniform fraction of a step so the next push lands at a
+  /// random gait phase. False if the robot fell in it.
+  bool recover(double& window_s, bool& recovered) {
+    const double t0 = rig_.simulation().time_s();
+    if (!run_for(protocol_.recovery_s)) return false;
+    const double rest = protocol_.max_window_s - protocol_.recovery_s;
+    const auto calm = [&] { return segmenter_.calm_steps() >= protocol_.recovered_steps; };
+    if (!calm() && rest > 0.0 && !run_until(rest, calm)) return false;
+    recovered = calm();
+    const bool up = run_for(unit_(rng_) * step_period() + 2 * rig_.period_s());
+    window_s = rig_.simulation().time_s() - t0;
+    return up;
+  }
+
+  /// Pushes hit a walking robot: while the servo temperature guard holds it standing, wait, then
+  /// step for the settling time again. False if the robot fell meanwhile.
+  bool wait_while_cooling() {
+    const auto holding = [&] {
+      return (rig_.cycle().record().flags & control::kCycleThermalHold) != 0;
+    };
+    if (!holding()) return true;
+    ++thermal_waits_;
+    constexpr double kMaxCoolingS = 600.0;
+    if (!run_until(kMaxCoolingS, [&] { return !holding(); })) return false;
+    return run_for(protocol_.settle_s) && run_for(unit_(rng_) * step_period());
   }
 
   /// Stand, step undisturbed for the settling time, then a uniform fraction of a step so the
@@ -77,18 +114,28 @@ class PushJob {
     std::vector<PushRecord> records;
     restart();
     int falls = 0;
+    int unrecovered = 0;
+    double window_sum_s = 0.0;
     for (int k = 0; k < spec_.pushes; ++k) {
       const double J = impulse(rng_);
+      if (!wait_while_cooling()) {
+        ++settle_falls_;
+        rig_.reset_after_fall();
+        restart();
+      }
       const double t = static_cast<double>(rig_.frame().stamp_ns) * 1e-9 + rig_.period_s();
       rig_.simulation().push_impulse(Eigen::Vector3d(0.0, J, 0.0));
       segmenter_.on_push(t, J, static_cast<double>(rig_.cycle().record().phase),
                          spec_.controller, spec_.run, k);
-      // The window runs until the next push, which comes a uniform fraction of a step after the
-      // recovery time (a random gait phase): a fall before the next push is this push's. (Before,
-      // the robot stepped that fraction outside any window, and a fall there was charged to the
-      // next push, however small.)
-      const double to_next_push = protocol_.recovery_s + unit_(rng_) * step_period();
-      const bool fell = !run_for(to_next_push + 2 * rig_.period_s());
+      // The window runs until the next push: a fall before it is this push's, so a push never
+      // meets a robot still swaying from the one before (docs/push_experiment.md).
+      double window_s = 0.0;
+      bool recovered = false;
+      const bool fell = !recover(window_s, recovered);
+      if (!fell) {
+        window_sum_s += window_s;
+        unrecovered += recovered ? 0 : 1;
+      }
       const double t_end = static_cast<double>(rig_.frame().stamp_ns) * 1e-9;
       if (fell) {
         segmenter_.on_fall(t_end);
@@ -97,6 +144,8 @@ class PushJob {
       }
       auto r = segmenter_.take_finished();
       if (!r) throw std::logic_error("push segmenter lost a push");
+      r->window_s = fell ? r->time_to_fall_s : window_s;
+      r->recovered = recovered && !fell;
       records.push_back(std::move(*r));
       if (fell) {
         ++falls;
@@ -108,6 +157,9 @@ class PushJob {
     if (stats) {
       stats->pushes = spec_.pushes;
       stats->falls = falls;
+      stats->unrecovered_windows = unrecovered;
+      stats->mean_window_s = spec_.pushes > falls ? window_sum_s / (spec_.pushes - falls) : 0.0;
+      stats->thermal_waits = thermal_waits_;
       stats->simulated_s = rig_.simulation().time_s();
       stats->wall_s =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -129,6 +181,7 @@ class PushJob {
   std::uniform_real_distribution<double> unit_{0.0, 1.0};
   bool prev_exchanged_ = false;
   int settle_falls_ = 0;
+  int thermal_waits_ = 0;
 };
 
 }  // namespace

@@ -17,9 +17,15 @@ struct PushProtocol {
   double max_impulse_n_s = 9.0;  ///< pushes are uniform in [-max, max]
   double stand_s = 0.5;          ///< standing after a (re)set before stepping starts
   double settle_s = 3.0;         ///< undisturbed stepping before the first push after a reset
-  /// Recovery window after each push (recorded): recovery_s, then a uniform fraction of a step
-  /// that puts the next push at a random gait phase; a fall anywhere in it is this push's.
+  /// Recovery window after each push (recorded): recovery_s, then stepping on until the robot has
+  /// recovered (the last `recovered_steps` steps each with an excess energy below
+  /// `recovered_excess_j_kg`) or the window reaches `max_window_s`, then a uniform fraction of a
+  /// step that puts the next push at a random gait phase. A fall anywhere in it is this push's.
   double recovery_s = 3.0;
+  int recovered_steps = 2;
+  /// J/kg; the undisturbed open-loop gait's steps stay below it (p99 0.023 J/kg, 300 steps).
+  double recovered_excess_j_kg = 0.025;
+  double max_window_s = 12.0;
 };
 
 /// Files the job reads (the same the robot process reads).
@@ -30,6 +36,11 @@ struct PushJobFiles {
 /// Summary numbers of a finished job (the records carry the rest).
 struct PushJobStats {
   int pushes = 0, falls = 0;
+  /// Windows that reached max_window_s before the robot recovered, and the mean window length.
+  int unrecovered_windows = 0;
+  double mean_window_s = 0.0;
+  /// Pushes that waited for the servo temperature guard to let the robot walk again.
+  int thermal_waits = 0;
   double simulated_s = 0.0;
   double wall_s = 0.0;
   double omega_1_s = 0.0, alpha_m = 0.0, delta_m = 0.0;  ///< the controller's LIP parameters

@@ -96,7 +96,7 @@ struct CsvReader {
 };
 
 constexpr const char* kPushesHeader =
-    "controller,run,push,impulse_n_s,gait_phase,fell,time_to_fall_s,energy_dt_s";
+    "controller,run,push,impulse_n_s,gait_phase,fell,time_to_fall_s,energy_dt_s,window_s,recovered";
 constexpr const char* kStepsHeader = "controller,run,push,step,excess_energy";
 constexpr const char* kSeriesHeader = "controller,run,push,t_s,excess_energy";
 constexpr const char* kTrajectoryHeader = "controller,run,push,t_s,y_m,ydot_m_s";
@@ -114,7 +114,8 @@ void write_push_records(const fs::path& dir, const std::vector<PushRecord>& reco
   for (const auto& r : records) {
     const std::string key = r.controller + ',' + std::to_string(r.run) + ',' + std::to_string(r.push);
     pushes.out() << key << ',' << r.impulse_n_s << ',' << r.gait_phase << ',' << (r.fell ? 1 : 0)
-                 << ',' << r.time_to_fall_s << ',' << r.energy_dt_s << '\n';
+                 << ',' << r.time_to_fall_s << ',' << r.energy_dt_s << ',' << r.window_s << ','
+                 << (r.recovered ? 1 : 0) << '\n';
     for (std::size_t s = 0; s < r.step_excess_energy.size(); ++s)
       steps.out() << key << ',' << s << ',' << r.step_excess_energy[s] << '\n';
     for (std::size_t i = 0; i < r.excess_energy_series.size(); ++i)
@@ -146,6 +147,9 @@ std::vector<PushRecord> read_push_records(const fs::path& dir) {
       r.fell = c[5] == "1";
       r.time_to_fall_s = in.number(c[6]);
       r.energy_dt_s = in.number(c[7]);
+      r.window_s = in.number(c[8]);
+      if (c[9] != "0" && c[9] != "1") in.fail("recovered must be 0 or 1");
+      r.recovered = c[9] == "1";
       if (!index.emplace(Key{r.controller, r.run, r.push}, records.size()).second)
         in.fail("duplicate push " + c[0] + " run " + c[1] + " push " + c[2]);
       records.push_back(std::move(r));

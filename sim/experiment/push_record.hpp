@@ -29,6 +29,10 @@ struct PushRecord {
   double gait_phase = 0.0;     ///< gait phase in [0, 1) at the impact
   bool fell = false;
   double time_to_fall_s = 0.0; ///< impact to fall detection; 0 when it did not fall
+  /// Impact to the next push (or the fall): the recovery window's length.
+  double window_s = 0.0;
+  /// The robot was back on its undisturbed orbit when the window ended (never after a fall).
+  bool recovered = false;
   /// Excess energy of the steps around the push: [0] the step before the impact, [1] the pushed
   /// step (samples after the impact only), [2] the capture step, [3...] the steps after it.
   std::vector<double> step_excess_energy;

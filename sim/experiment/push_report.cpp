@@ -311,8 +311,15 @@ PushReportResult write_push_report(const fs::path& dir, const std::vector<PushRe
               << "},\n  \"controllers\": {";
     for (std::size_t i = 0; i < present.size(); ++i) {
       const auto& rs = by[present[i]];
-      int falls = 0;
-      for (const auto& r : rs) falls += r.fell ? 1 : 0;
+      int falls = 0, unrecovered = 0;
+      double window_sum_s = 0.0;
+      for (const auto& r : rs) {
+        falls += r.fell ? 1 : 0;
+        if (r.fell) continue;
+        unrecovered += r.recovered ? 0 : 1;
+        window_sum_s += r.window_s;
+      }
+      const int stood = static_cast<int>(rs.size()) - falls;
       const auto& e = efficiency[present[i]];
       js.stream << (i ? "," : "") << "\n    \"" << present[i] << "\": {\"pushes\": " << rs.size()
                 << ", \"falls\": " << falls
@@ -321,7 +328,9 @@ PushReportResult write_push_report(const fs::path& dir, const std::vector<PushRe
                 << ", \"step_efficiency\": " << json_num(e.mean)
                 << ", \"step_efficiency_ci\": [" << json_num(e.ci_lo) << ", " << json_num(e.ci_hi)
                 << "], \"step_efficiency_median_per_push\": " << json_num(e.median_per_push)
-                << ", \"step_efficiency_pushes\": " << e.pushes << "}";
+                << ", \"step_efficiency_pushes\": " << e.pushes
+                << ", \"mean_window_s\": " << json_num(stood ? window_sum_s / stood : std::nan(""))
+                << ", \"unrecovered_windows\": " << unrecovered << "}";
     }
     js.stream << "\n  }\n}\n";
     js.close(result.files);

@@ -17,6 +17,7 @@ void PushSegmenter::close_step() {
     const double e = std::abs(step_sum_ / static_cast<double>(step_n_) - e_nom_);
     if (active_) active_->step_excess_energy.push_back(e);
     last_step_excess_ = e;
+    calm_steps_ = e < o_.calm_excess_j_kg ? calm_steps_ + 1 : 0;
   }
   step_sum_ = 0.0;
   step_n_ = 0;
@@ -54,6 +55,7 @@ void PushSegmenter::on_push(double t_s, double impulse_n_s, double gait_phase,
   r.step_excess_energy.push_back(last_step_excess_ >= 0.0 ? last_step_excess_ : std::nan(""));
   active_ = std::move(r);
   // The pushed step counts only the samples after the impact.
+  calm_steps_ = 0;
   step_sum_ = 0.0;
   step_n_ = 0;
   t_push_ = t_s;
@@ -70,6 +72,7 @@ void PushSegmenter::close(double t_s) {
 }
 
 void PushSegmenter::on_reset() {
+  calm_steps_ = 0;
   step_sum_ = 0.0;
   step_n_ = 0;
   last_step_excess_ = -1.0;

@@ -27,6 +27,8 @@ struct PushSegmenterOptions {
   double window_s = 3.0;      ///< recovery window after the impact
   double energy_dt_s = 0.01;  ///< sampling of the energy series
   double trajectory_dt_s = 0.005;  ///< sampling of the phase-plane trajectory
+  /// A completed step is calm when its excess energy is below this (J/kg); see calm_steps().
+  double calm_excess_j_kg = 0.025;
 };
 
 class PushSegmenter {
@@ -44,6 +46,10 @@ class PushSegmenter {
   void close(double t_s);
   /// Reset to standing: forget the step history (energies never span a reset).
   void on_reset();
+
+  /// Consecutive completed steps since the last push or reset whose excess energy was below
+  /// `calm_excess_j_kg`: how the push experiment tells that the robot has recovered.
+  int calm_steps() const noexcept { return calm_steps_; }
 
   /// True while a push is being recorded.
   bool recording() const noexcept { return active_.has_value(); }
@@ -65,6 +71,7 @@ class PushSegmenter {
   double step_sum_ = 0.0;
   std::uint64_t step_n_ = 0;
   double last_step_excess_ = -1.0;  // excess energy of the last completed step, < 0: none yet
+  int calm_steps_ = 0;
   std::optional<PushRecord> active_;
   double t_push_ = 0.0, next_energy_t_ = 0.0, next_traj_t_ = 0.0;
   std::optional<PushRecord> finished_;

@@ -7,6 +7,7 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -111,6 +112,62 @@ TEST(ToolsPushCli, SmokeRunSerialParallelAndShardsGiveIdenticalRecords) {
   for (const char* key : {"\"open_loop\"", "\"timing\"", "\"timing_step\"",
                           "\"timing_step_learning\"", "\"pushes\": 3", "\"step_efficiency\""})
     EXPECT_NE(js.find(key), std::string::npos) << key << "\n" << js;
+}
+
+// Rows of a job's pushes.csv as columns (controller,run,push,impulse_n_s,gait_phase,fell,
+// time_to_fall_s,energy_dt_s,window_s,recovered).
+std::vector<std::vector<std::string>> csv_rows(const fs::path& p) {
+  std::vector<std::vector<std::string>> rows;
+  std::ifstream in(p);
+  std::string line;
+  std::getline(in, line);
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+// The next push waits until the robot is back on its undisturbed orbit (the two steps after the
+// push calm), at most --max-window. Undisturbed (and --recovery shorter than two steps), every
+// window ends within two steps plus the random phase wait; after real pushes some windows wait
+// longer, and a window not recovered is max-window long.
+TEST(ToolsPushCli, NextPushWaitsUntilTheRobotHasRecovered) {
+  constexpr double kRecovery = 0.5, kMaxWindow = 5.0, kStep = 0.431;
+  const fs::path calm = fresh_dir("capstep_push_calm"), pushed = fresh_dir("capstep_push_pushed");
+  const std::string common = "push --controllers timing_step --pushes 8 --settle 1.5 --recovery 0.5 "
+                             "--max-window 5 --seed 3 --no-png ";
+  ASSERT_EQ(run(common + "--max-impulse 0 --out " + calm.string()).status, 0);
+  const Result r = run(common + "--max-impulse 4 --out " + pushed.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const fs::path job = fs::path("jobs") / "timing_step-run0" / "pushes.csv";
+  const auto quiet = csv_rows(calm / job);
+  ASSERT_EQ(quiet.size(), 8u);
+  for (const auto& c : quiet) {
+    ASSERT_EQ(c.size(), 10u);
+    EXPECT_EQ(c[5], "0") << "fell without a push";
+    EXPECT_EQ(c[9], "1") << "undisturbed but not recovered, push " << c[2];
+    EXPECT_GE(std::stod(c[8]), kRecovery - 1e-6);
+    EXPECT_LE(std::stod(c[8]), 3 * kStep + 0.02) << "waited though undisturbed, push " << c[2];
+  }
+  int waited = 0;
+  for (const auto& c : csv_rows(pushed / job)) {
+    ASSERT_EQ(c.size(), 10u);
+    if (c[5] == "1") continue;
+    const double w = std::stod(c[8]);
+    EXPECT_GE(w, kRecovery - 1e-6);
+    EXPECT_LE(w, kMaxWindow + kStep + 0.01);
+    if (c[9] == "0") {
+      EXPECT_GE(w, kMaxWindow - 1e-6) << "push " << c[2];
+    }
+    waited += w > 3 * kStep + 0.02 ? 1 : 0;
+  }
+  EXPECT_GT(waited, 0) << "no push waited for the robot to recover";
+  const std::string js = read_file(pushed / "summary.json");
+  EXPECT_GT(json_number(js, "mean_window_s"), kRecovery) << js;
+  EXPECT_GE(json_number(js, "unrecovered_windows"), 0) << js;
 }
 
 }  // namespace

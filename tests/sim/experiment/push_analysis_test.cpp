@@ -104,20 +104,28 @@ TEST(PushRecords, RoundTripThroughCsv) {
   r.run = 2;
   r.gait_phase = 0.375;
   r.time_to_fall_s = 1.5;
+  r.window_s = 1.5;
   r.excess_energy_series = {1, 2, 3};
   r.trajectory = {{0, 0.1, -0.2}, {0.01, 0.11, -0.19}};
-  write_push_records(dir, {r, make("open_loop", 0, 1.0, false)});
+  PushRecord calm = make("open_loop", 0, 1.0, false);
+  calm.window_s = 4.75;
+  calm.recovered = true;
+  write_push_records(dir, {r, calm});
   const auto back = read_push_records(dir);
   ASSERT_EQ(back.size(), 2u);
   EXPECT_EQ(back[0].controller, "timing");
   EXPECT_EQ(back[0].run, 2);
   EXPECT_DOUBLE_EQ(back[0].impulse_n_s, -4.25);
   EXPECT_TRUE(back[0].fell);
+  EXPECT_DOUBLE_EQ(back[0].window_s, 1.5);
+  EXPECT_FALSE(back[0].recovered);
   EXPECT_EQ(back[0].step_excess_energy, r.step_excess_energy);
   EXPECT_EQ(back[0].excess_energy_series, r.excess_energy_series);
   ASSERT_EQ(back[0].trajectory.size(), 2u);
   EXPECT_DOUBLE_EQ(back[0].trajectory[1].ydot_m_s, -0.19);
   EXPECT_FALSE(back[1].fell);
+  EXPECT_TRUE(back[1].recovered);
+  EXPECT_DOUBLE_EQ(back[1].window_s, 4.75);
   std::filesystem::remove_all(dir);
 }
 
@@ -127,7 +135,7 @@ TEST(PushRecords, MalformedShardNamesFileAndLine) {
   write_push_records(dir, {make("timing", 0, 1.0, false)});
   {
     std::ofstream out(dir / "pushes.csv", std::ios::app);
-    out << "timing,0,1,abc,0,0,0,0.01\n";
+    out << "timing,0,1,abc,0,0,0,0.01,3.2,1\n";
   }
   try {
     read_push_records(dir);
@@ -138,7 +146,7 @@ TEST(PushRecords, MalformedShardNamesFileAndLine) {
   }
   std::filesystem::remove(dir / "steps.csv");
   std::ofstream(dir / "pushes.csv") << "controller,run,push,impulse_n_s,gait_phase,fell,"
-                                       "time_to_fall_s,energy_dt_s\n";
+                                       "time_to_fall_s,energy_dt_s,window_s,recovered\n";
   EXPECT_THROW(read_push_records(dir), std::runtime_error);
   std::filesystem::remove_all(dir);
 }

@@ -88,5 +88,32 @@ TEST(PushSegmenter, CloseEndsTheWindowWithoutAFall) {
   EXPECT_NEAR(static_cast<double>(r->excess_energy_series.size()), 330.0, 2.0);
 }
 
+// calm_steps() is how the push job tells that the robot has recovered: it counts the completed
+// steps near the nominal orbit since the push, and a kick starts it again from 0.
+TEST(PushSegmenter, CalmStepsCountStepsBackOnTheNominalOrbit) {
+  IdealWalker w;
+  PushSegmenterOptions o{w.omega, w.alpha, 10.0, 0.01, 0.005};
+  o.calm_excess_j_kg = 0.01;
+  PushSegmenter seg(o);
+  auto walk_steps = [&](int steps) {
+    for (int n = 0; n < steps;) {
+      const LateralSample s = w.step(0.001);
+      seg.on_cycle(s);
+      n += s.exchanged ? 1 : 0;
+    }
+  };
+  walk_steps(4);
+  EXPECT_EQ(seg.calm_steps(), 4) << "each exchange closes a calm step (the first a partial one)";
+  seg.on_push(w.t, 3.0, 0.3, "timing", 0, 0);
+  EXPECT_EQ(seg.calm_steps(), 0);
+  w.ydot += 0.3 * w.l;  // a hard outward kick: the pushed step is far off the orbit
+  walk_steps(1);
+  EXPECT_EQ(seg.calm_steps(), 0) << "the pushed step is not calm";
+  walk_steps(2);  // the ideal walker's exchange puts it back on the orbit
+  EXPECT_EQ(seg.calm_steps(), 2);
+  seg.on_reset();
+  EXPECT_EQ(seg.calm_steps(), 0);
+}
+
 }  // namespace
 }  // namespace capstep::sim
