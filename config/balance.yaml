@@ -69,3 +69,4 @@ gait:
   sagittal_max_step: 0.06  # m
   # Pull back to the spot where stepping started (leg odometry), as a fraction of the distance.
   sagittal_position_gain: 0.1
+  trunk_lean: 0.0          # rad, trunk roll toward the stance leg at mid-step

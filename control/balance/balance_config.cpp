@@ -162,6 +162,7 @@ BalanceConfig parse_balance_config(const std::string& yaml_text, const std::stri
   g.sagittal_gain = gait.number("sagittal_gain");
   g.sagittal_max_step = gait.number("sagittal_max_step");
   g.sagittal_position_gain = gait.number("sagittal_position_gain");
+  g.trunk_lean = gait.number("trunk_lean");
   gait.finish();
   check(name, root["gait"], "gait", validate(g));
 

@@ -14,6 +14,7 @@ std::string validate(const SteppingGaitParams& p) {
   if (!(p.step_height >= 0.0 && p.step_height < p.leg_height)) {
     err << "step_height must be in [0, leg_height); ";
   }
+  if (!(std::abs(p.trunk_lean) <= 0.3)) err << "trunk_lean must be in [-0.3, 0.3] rad; ";
   if (!(p.sway_amplitude >= 0.0 && p.sway_amplitude < p.hip_width)) {
     err << "sway_amplitude must be in [0, hip_width); ";
   }
@@ -118,8 +119,17 @@ void SteppingGait::write_feet() noexcept {
   FootTarget& swing =
       feet_[static_cast<std::size_t>(support_sign_ > 0 ? GaitLeg::left : GaitLeg::right)];
   const double support_hip_y = support_sign_ > 0 ? -half : half;
-  support.p_hip_sole = {x_support_, y_support_ - support_hip_y, -params_.leg_height};
-  swing.p_hip_sole = {x_swing_, y_swing_ + support_hip_y, z_swing_};
+  // Trunk lean phi toward the stance leg (+x roll moves the trunk's top toward -y, the right leg
+  // at l = +1): in the trunk frame the level ground and both feet turn by -phi about the hip
+  // centre, R_x(-phi).
+  const double phi = l * params_.trunk_lean * bump;
+  const double c = std::cos(phi), sn = std::sin(phi);
+  auto place = [&](FootTarget& f, double x, double y, double z, double hip_y) {
+    f.p_hip_sole = {x, c * y + sn * z - hip_y, -sn * y + c * z};
+    f.roll = -phi;
+  };
+  place(support, x_support_, y_support_, -params_.leg_height, support_hip_y);
+  place(swing, x_swing_, y_swing_, z_swing_, -support_hip_y);
 }
 
 }  // namespace capstep::control

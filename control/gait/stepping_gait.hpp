@@ -47,6 +47,11 @@ struct SteppingGaitParams {
   /// Stepping on the spot: the sagittal step also pulls the CoM back to where the robot started
   /// stepping (leg odometry, sagittal_odometry()) by this fraction of its distance. 0 disables.
   double sagittal_position_gain = 0.0;
+  /// [rad] Commanded trunk roll toward the stance leg at mid-step (0 at the exchanges). In single
+  /// support the stance hip roll servo saturates and the trunk drops toward the swing side; the
+  /// lean commands against that drop. The feet stay level and where the gait puts them; only the
+  /// trunk turns about the hip centre (docs/capture_steps.md, "Trunk lean").
+  double trunk_lean = 0.0;
 };
 
 /// Empty if usable, else a message naming the field.

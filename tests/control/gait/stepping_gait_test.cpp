@@ -209,6 +209,53 @@ TEST(SteppingGait, MirrorSymmetric) {
   }
 }
 
+// The trunk lean turns the trunk, not the feet: seen from a level frame at the hip centre
+// (R_x(phi) applied to the trunk-frame targets), both soles stay level and exactly where the gait
+// without lean puts them; the lean is toward the stance leg and vanishes at the exchanges.
+TEST(SteppingGait, TrunkLeanTurnsTheTrunkTowardTheStanceLegAndLeavesTheFeetLevel) {
+  SteppingGaitParams p = params();
+  SteppingGait flat(p);
+  p.trunk_lean = 0.1;
+  SteppingGait leaned(p);
+  const double dt = 0.001, half = 0.5 * p.hip_width;
+  double max_phi = 0.0;
+  for (int i = 0; i < 1000; ++i) {
+    const GaitCommand cmd{0.3 - flat.time_in_step(), 0.12 * flat.support_sign()};
+    const bool ex_flat = flat.update(dt, cmd, kNaN);
+    const bool ex_leaned = leaned.update(dt, cmd, kNaN);
+    ASSERT_EQ(ex_flat, ex_leaned);
+    ASSERT_EQ(flat.support_sign(), leaned.support_sign());
+    const double phi = -leaned.foot(GaitLeg::left).roll;
+    EXPECT_DOUBLE_EQ(leaned.foot(GaitLeg::right).roll, -phi);
+    // Toward the stance leg: +x roll leans toward -y, the right leg (support_sign +1).
+    if (std::abs(phi) > 1e-6) {
+      EXPECT_GT(phi * leaned.support_sign(), 0.0);
+    }
+    max_phi = std::max(max_phi, std::abs(phi));
+    if (ex_leaned) {
+      EXPECT_NEAR(phi, 0.0, 1e-12) << "the lean starts from upright each step";
+    }
+    for (const GaitLeg leg : {GaitLeg::left, GaitLeg::right}) {
+      const double hip_y = leg == GaitLeg::left ? half : -half;
+      const auto& t = leaned.foot(leg).p_hip_sole;
+      const double y = t[1] + hip_y, z = t[2];
+      const double y_level = std::cos(phi) * y - std::sin(phi) * z;
+      const double z_level = std::sin(phi) * y + std::cos(phi) * z;
+      EXPECT_NEAR(t[0], flat.foot(leg).p_hip_sole[0], 1e-12);
+      EXPECT_NEAR(y_level - hip_y, flat.foot(leg).p_hip_sole[1], 1e-12);
+      EXPECT_NEAR(z_level, flat.foot(leg).p_hip_sole[2], 1e-12);
+      EXPECT_EQ(flat.foot(leg).roll, 0.0);
+    }
+  }
+  EXPECT_NEAR(max_phi, 0.1, 1e-4) << "the full lean at mid-step";
+}
+
+TEST(SteppingGait, RejectsAnImplausibleTrunkLean) {
+  SteppingGaitParams p = params();
+  p.trunk_lean = 0.5;
+  EXPECT_THROW(SteppingGait{p}, std::invalid_argument);
+}
+
 TEST(SteppingGait, UpdateDoesNotAllocate) {
   SteppingGait g(params());
   capstep::test::AllocationScope scope;
