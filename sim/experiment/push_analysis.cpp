@@ -46,6 +46,88 @@ double minimal_fall_impulse(const std::vector<PushRecord>& records) {
   return best;
 }
 
+namespace {
+
+// Maximum-likelihood logistic regression of y on x (Newton's method on the 2x2 Hessian). False when
+// the likelihood has no finite maximum (one class only, or the classes separated by x).
+bool logistic_fit(const std::vector<double>& x, const std::vector<char>& y, double& a, double& b) {
+  a = 0.0;
+  b = 0.0;
+  for (int it = 0; it < 100; ++it) {
+    double g0 = 0.0, g1 = 0.0, h00 = 0.0, h01 = 0.0, h11 = 0.0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const double p = 1.0 / (1.0 + std::exp(-(a + b * x[i])));
+      const double w = p * (1.0 - p);
+      g0 += y[i] - p;
+      g1 += (y[i] - p) * x[i];
+      h00 += w;
+      h01 += w * x[i];
+      h11 += w * x[i] * x[i];
+    }
+    const double det = h00 * h11 - h01 * h01;
+    if (!(det > 1e-12 * (h00 * h11 + 1e-300))) return false;
+    const double da = (h11 * g0 - h01 * g1) / det, db = (h00 * g1 - h01 * g0) / det;
+    a += da;
+    b += db;
+    if (!std::isfinite(a) || !std::isfinite(b) || std::abs(b) > 1e3) return false;
+    if (std::abs(da) < 1e-10 && std::abs(db) < 1e-10) return true;
+  }
+  return false;
+}
+
+double impulse_at(double a, double b, double p) {
+  return (std::log(p / (1.0 - p)) - a) / b;
+}
+
+}  // namespace
+
+double FallFit::impulse_at(double p) const noexcept {
+  return ok ? sim::impulse_at(a, b, p) : std::numeric_limits<double>::quiet_NaN();
+}
+
+FallFit fit_fall_probability(const std::vector<PushRecord>& records, std::uint64_t seed,
+                             int resamples) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  FallFit f;
+  f.impulse_10_n_s = f.impulse_50_n_s = nan;
+  f.impulse_10_ci_lo = f.impulse_10_ci_hi = f.impulse_50_ci_lo = f.impulse_50_ci_hi = nan;
+  std::vector<double> x;
+  std::vector<char> y;
+  for (const auto& r : records) {
+    x.push_back(std::abs(r.impulse_n_s));
+    y.push_back(r.fell ? 1 : 0);
+  }
+  if (!logistic_fit(x, y, f.a, f.b) || !(f.b > 0.0)) return f;
+  f.ok = true;
+  f.impulse_10_n_s = f.impulse_at(0.1);
+  f.impulse_50_n_s = f.impulse_at(0.5);
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<std::size_t> pick(0, x.size() - 1);
+  std::vector<double> j10, j50, bx(x.size());
+  std::vector<char> by(x.size());
+  for (int k = 0; k < resamples; ++k) {
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const std::size_t j = pick(rng);
+      bx[i] = x[j];
+      by[i] = y[j];
+    }
+    double a = 0.0, b = 0.0;
+    if (!logistic_fit(bx, by, a, b) || !(b > 0.0)) continue;
+    j10.push_back(sim::impulse_at(a, b, 0.1));
+    j50.push_back(sim::impulse_at(a, b, 0.5));
+  }
+  if (j50.size() < static_cast<std::size_t>(resamples) / 2) return f;  // fit too fragile for a CI
+  auto quantile = [](std::vector<double>& v, double q) {
+    std::sort(v.begin(), v.end());
+    return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
+  };
+  f.impulse_10_ci_lo = quantile(j10, 0.025);
+  f.impulse_10_ci_hi = quantile(j10, 0.975);
+  f.impulse_50_ci_lo = quantile(j50, 0.025);
+  f.impulse_50_ci_hi = quantile(j50, 0.975);
+  return f;
+}
+
 void accumulate_fall_heat_map(const std::vector<PushRecord>& records, PhaseGrid& grid) {
   grid.counts.assign(static_cast<std::size_t>(grid.ny) * grid.nydot, 0);
   const double dy = (grid.y_max_m - grid.y_min_m) / grid.ny;

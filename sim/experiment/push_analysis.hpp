@@ -33,6 +33,22 @@ std::vector<FallBin> fall_probability(const std::vector<PushRecord>& records, do
 /// Smallest |J| that made the robot fall; NaN when nothing fell.
 double minimal_fall_impulse(const std::vector<PushRecord>& records);
 
+/// Logistic fit of the fall probability against the impulse magnitude,
+/// P(fall | |J|) = 1 / (1 + exp(-(a + b |J|))), by maximum likelihood (Newton's method). The
+/// impulse at which a controller falls with probability p is a steadier measure of its tip-over
+/// threshold than the smallest impulse that ever made it fall, which one unlucky push sets.
+struct FallFit {
+  bool ok = false;       ///< false: no falls, no survivals, or perfectly separated (no finite fit)
+  double a = 0.0, b = 0.0;
+  double impulse_10_n_s = 0.0, impulse_50_n_s = 0.0;  ///< |J| at 10 % and 50 % fall probability
+  double impulse_50_ci_lo = 0.0, impulse_50_ci_hi = 0.0;  ///< bootstrap percentile, 95 %
+  double impulse_10_ci_lo = 0.0, impulse_10_ci_hi = 0.0;
+  /// |J| at fall probability p (0 < p < 1) from the fit.
+  double impulse_at(double p) const noexcept;
+};
+FallFit fit_fall_probability(const std::vector<PushRecord>& records, std::uint64_t seed = 1,
+                             int resamples = 1000);
+
 /// A regular grid over the mirrored lateral phase plane.
 struct PhaseGrid {
   double y_min_m = -0.3, y_max_m = 0.3;

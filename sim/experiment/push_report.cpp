@@ -142,6 +142,13 @@ PushReportResult write_push_report(const fs::path& dir, const std::vector<PushRe
                 << " with yerrorlines lw 2 lc rgb '" << colour(present[i]) << "' title '"
                 << present[i] << "'";
     }
+    // The logistic fits (summary.json fall_impulse_*), dashed.
+    for (std::size_t i = 0; i < present.size(); ++i) {
+      const FallFit f = fit_fall_probability(by[present[i]]);
+      if (!f.ok) continue;
+      gp.stream << ", \\\n     1/(1+exp(-(" << f.a << "+" << f.b << "*x))) with lines dt 2 lw 1 lc rgb '"
+                << colour(present[i]) << "' notitle";
+    }
     gp.stream << '\n';
     gp.close(result.files);
     scripts.push_back(gp.path);
@@ -320,11 +327,17 @@ PushReportResult write_push_report(const fs::path& dir, const std::vector<PushRe
         window_sum_s += r.window_s;
       }
       const int stood = static_cast<int>(rs.size()) - falls;
+      const FallFit fit = fit_fall_probability(rs);
       const auto& e = efficiency[present[i]];
       js.stream << (i ? "," : "") << "\n    \"" << present[i] << "\": {\"pushes\": " << rs.size()
                 << ", \"falls\": " << falls
                 << ", \"fall_rate\": " << json_num(static_cast<double>(falls) / rs.size())
                 << ", \"min_fall_impulse_n_s\": " << json_num(minimal_fall_impulse(rs))
+                << ", \"fall_impulse_10_n_s\": " << json_num(fit.impulse_10_n_s)
+                << ", \"fall_impulse_10_ci\": [" << json_num(fit.impulse_10_ci_lo) << ", "
+                << json_num(fit.impulse_10_ci_hi) << "], \"fall_impulse_50_n_s\": "
+                << json_num(fit.impulse_50_n_s) << ", \"fall_impulse_50_ci\": ["
+                << json_num(fit.impulse_50_ci_lo) << ", " << json_num(fit.impulse_50_ci_hi) << "]"
                 << ", \"step_efficiency\": " << json_num(e.mean)
                 << ", \"step_efficiency_ci\": [" << json_num(e.ci_lo) << ", " << json_num(e.ci_hi)
                 << "], \"step_efficiency_median_per_push\": " << json_num(e.median_per_push)

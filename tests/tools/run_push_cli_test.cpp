@@ -110,7 +110,8 @@ TEST(ToolsPushCli, SmokeRunSerialParallelAndShardsGiveIdenticalRecords) {
   const std::string js = read_file(par / "summary.json");
   EXPECT_EQ(js, read_file(merged / "summary.json"));
   for (const char* key : {"\"open_loop\"", "\"timing\"", "\"timing_step\"",
-                          "\"timing_step_learning\"", "\"pushes\": 3", "\"step_efficiency\""})
+                          "\"timing_step_learning\"", "\"pushes\": 3", "\"step_efficiency\"",
+                          "\"fall_impulse_50_n_s\"", "\"mean_window_s\""})
     EXPECT_NE(js.find(key), std::string::npos) << key << "\n" << js;
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <random>
 
 namespace capstep::sim {
 namespace {
@@ -95,6 +96,43 @@ TEST(PushAnalysis, LearningCurveWindowsByPushIndex) {
   EXPECT_NEAR(curve[0].efficiency.mean, 0.2, 1e-12);
   EXPECT_NEAR(curve[1].efficiency.mean, 0.8, 1e-12);
   EXPECT_NEAR(curve[0].fall_rate, 0.1, 1e-12);
+}
+
+// Pushes drawn from a known logistic law: the fit finds its 10 % and 50 % impulses, inside its
+// bootstrap intervals; fits without a finite maximum are refused, not extrapolated.
+TEST(PushAnalysis, LogisticFitRecoversTheFallThresholdOfAKnownLaw) {
+  const double a = -6.0, b = 1.5;  // J50 = 4 N s, J10 = (6 - ln 9) / 1.5 = 2.535 N s
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> impulse(-9.0, 9.0), u(0.0, 1.0);
+  std::vector<PushRecord> rs;
+  for (int i = 0; i < 4000; ++i) {
+    const double j = impulse(rng);
+    const double p = 1.0 / (1.0 + std::exp(-(a + b * std::abs(j))));
+    rs.push_back(make("a", i, j, u(rng) < p));
+  }
+  const FallFit f = fit_fall_probability(rs, 1, 200);
+  ASSERT_TRUE(f.ok);
+  EXPECT_NEAR(f.impulse_50_n_s, 4.0, 0.15);
+  EXPECT_NEAR(f.impulse_10_n_s, (6.0 - std::log(9.0)) / 1.5, 0.2);
+  EXPECT_LT(f.impulse_50_ci_lo, 4.0);
+  EXPECT_GT(f.impulse_50_ci_hi, 4.0);
+  EXPECT_LT(f.impulse_10_ci_lo, f.impulse_10_n_s);
+  EXPECT_GT(f.impulse_10_ci_hi, f.impulse_10_n_s);
+  EXPECT_NEAR(f.impulse_at(0.5), f.impulse_50_n_s, 1e-12);
+
+  std::vector<PushRecord> none, all, separated, backwards;
+  for (int i = 0; i < 100; ++i) {
+    const double j = 9.0 * i / 100.0;
+    none.push_back(make("a", i, j, false));
+    all.push_back(make("a", i, j, true));
+    separated.push_back(make("a", i, j, j > 4.0));
+    backwards.push_back(make("a", i, j, j < 4.5 ? i % 3 != 0 : i % 3 == 0));
+  }
+  EXPECT_FALSE(fit_fall_probability(none).ok);
+  EXPECT_FALSE(fit_fall_probability(all).ok);
+  EXPECT_FALSE(fit_fall_probability(separated).ok);
+  EXPECT_FALSE(fit_fall_probability(backwards).ok) << "falls that get rarer with the impulse";
+  EXPECT_TRUE(std::isnan(fit_fall_probability(separated).impulse_50_n_s));
 }
 
 TEST(PushRecords, RoundTripThroughCsv) {
