@@ -9,12 +9,14 @@
 // the kinematics rotated about the support foot.
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <string>
 
 #include "control/balance/alpha_delta_identifier.hpp"
+#include "control/balance/lateral_dynamics_fit.hpp"
 #include "control/balance/balance_config.hpp"
 #include "control/cycle/robot_cycle.hpp"
 #include "control/model/robot_model.hpp"
@@ -60,6 +62,7 @@ void run_identify(const IdentifyArgs& a) {
   const RobotCycle& cycle = rig.cycle();
   const ModelLegIk& ik = cycle.leg_ik();
   AlphaDeltaIdentifier id(a.skip_steps);
+  LateralDynamicsFit dynamics;
 
   std::FILE* trace = nullptr;
   if (!a.trace.empty()) {
@@ -81,7 +84,12 @@ void run_identify(const IdentifyArgs& a) {
     const CycleRecord& r = rig.sense();
     const int l = r.support_sign;
     id.observe(l * double{r.y_m}, l * double{r.ydot_m_s}, r.t_s);
-    if (r.flags & kCycleExchanged) id.support_exchanged();
+    if (id.steps() >= static_cast<std::uint64_t>(a.skip_steps))
+      dynamics.observe(l * double{r.y_m}, l * double{r.ydot_m_s}, r.t_s);
+    if (r.flags & kCycleExchanged) {
+      id.support_exchanged();
+      dynamics.support_exchanged();
+    }
     if (trace) {
       // Sole tracking error (measured minus the gait's target of the previous cycle, trunk frame):
       // [0] swing, [1] support.
@@ -131,6 +139,16 @@ void run_identify(const IdentifyArgs& a) {
       "std %.4f)\n",
       static_cast<unsigned long long>(e.delta_out.n), e.delta, e.delta_out.mean,
       e.delta_out.stddev(), e.delta_in.mean, e.delta_in.stddev());
+  const LateralDynamics d = dynamics.result();
+  const double w2 = bc.controller.omega * bc.controller.omega;
+  std::printf(
+      "single support: ydd = k (y - c) with k = %+.1f 1/s^2, c = %.4f m, R^2 = %.2f (%llu samples);"
+      " the controller's LIP has k = +omega^2 = %+.1f 1/s^2, c = 0\n",
+      d.k_1_s2, d.centre_m, d.r2, static_cast<unsigned long long>(d.samples), w2);
+  if (d.samples > 0 && d.k_1_s2 < 0.0)
+    std::printf(
+        "  k < 0: the CoM is carried along the gait's sway, not falling away from the foot like "
+        "the controller's pendulum (docs/capture_steps.md, \"Known problems\")\n");
   if (e.apex.n < 4 || e.delta_out.n < 4 || !(e.delta > e.alpha) || !(e.alpha > 0.0)) {
     std::fprintf(stderr,
                  "capstep identify: no usable periodic lateral oscillation (need apex and "
