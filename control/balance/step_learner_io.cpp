@@ -164,10 +164,15 @@ void StepLearner::load(const std::string& path) {
       if (!(ls >> v))
         fail(path, line,
              "row " + std::to_string(iy) + " has fewer than " + std::to_string(n) + " numbers");
-      if (!std::isfinite(v) || std::abs(v) > params_.max_correction * (1 + 1e-12)) {
-        fail(path, line,
-             "value " + fmt(v) + " is not finite or exceeds max_correction " +
-                 fmt(params_.max_correction));
+      if (!std::isfinite(v)) fail(path, line, "value " + fmt(v) + " is not a finite number");
+      if (std::abs(v) > params_.max_correction * (1 + 1e-12)) {
+        char what[256];
+        std::snprintf(what, sizeof what,
+                      "correction %.4g m exceeds learner.max_correction = %.4g m of the balance "
+                      "config (the table was learned with a larger bound): delete the file to "
+                      "start from f = 0, or raise max_correction to at least %.4g",
+                      v, params_.max_correction, std::abs(v));
+        fail(path, line, what);
       }
       values[static_cast<std::size_t>(iy) * n + id] = v;
     }

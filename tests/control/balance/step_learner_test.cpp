@@ -308,6 +308,25 @@ TEST_F(StepLearnerFile, CorruptFilesAreRejectedWithTheirLine) {
   expect_load_error(flipped, "checksum mismatch");
 }
 
+// A table learned under a larger bound is refused with the fix, not clamped silently.
+TEST_F(StepLearnerFile, ATableBeyondTheCorrectionBoundNamesTheBoundAndTheFix) {
+  trained().save(path_);
+  StepLearnerParams p = grid();
+  p.max_correction = 1e-4;
+  StepLearner tight(p, kAlpha);
+  const std::vector<double> before = tight.values();
+  try {
+    tight.load(path_);
+    ADD_FAILURE() << "loaded corrections beyond max_correction";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find(path_), std::string::npos) << what;
+    EXPECT_NE(what.find("exceeds learner.max_correction = 0.0001 m"), std::string::npos) << what;
+    EXPECT_NE(what.find("delete the file"), std::string::npos) << what;
+  }
+  EXPECT_EQ(tight.values(), before);
+}
+
 TEST_F(StepLearnerFile, GridMismatchIsAnErrorNotASilentReinterpretation) {
   trained().save(path_);
   StepLearnerParams p = grid();
