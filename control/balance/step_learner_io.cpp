@@ -151,6 +151,8 @@ void StepLearner::load(const std::string& path) {
 
   std::vector<double> values(f_.size());
   std::string values_text;
+  double worst = 0.0;  // the largest |f| in the file, checked against the bound after the checksum
+  int worst_line = 0;
   const int n = params_.ydot_nodes;
   for (int iy = 0; iy < params_.y_nodes; ++iy) {
     std::string text;
@@ -165,14 +167,9 @@ void StepLearner::load(const std::string& path) {
         fail(path, line,
              "row " + std::to_string(iy) + " has fewer than " + std::to_string(n) + " numbers");
       if (!std::isfinite(v)) fail(path, line, "value " + fmt(v) + " is not a finite number");
-      if (std::abs(v) > params_.max_correction * (1 + 1e-12)) {
-        char what[256];
-        std::snprintf(what, sizeof what,
-                      "correction %.4g m exceeds learner.max_correction = %.4g m of the balance "
-                      "config (the table was learned with a larger bound): delete the file to "
-                      "start from f = 0, or raise max_correction to at least %.4g",
-                      v, params_.max_correction, std::abs(v));
-        fail(path, line, what);
+      if (std::abs(v) > worst) {
+        worst = std::abs(v);
+        worst_line = line;
       }
       values[static_cast<std::size_t>(iy) * n + id] = v;
     }
@@ -189,6 +186,17 @@ void StepLearner::load(const std::string& path) {
     std::snprintf(sum, sizeof sum, "%016llx", static_cast<unsigned long long>(fnv1a(values_text)));
     if (hex != sum)
       fail(path, line, "checksum mismatch: the file is corrupt; delete it to relearn");
+  }
+  if (worst > params_.max_correction * (1 + 1e-12)) {
+    // Rounded up, so the suggested bound does admit the table.
+    const double at_least = std::ceil(worst * 1e4) / 1e4;
+    char what[256];
+    std::snprintf(what, sizeof what,
+                  "correction %.4f m exceeds learner.max_correction = %.4g m of the balance config "
+                  "(the table was learned with a larger bound): delete the file to start from "
+                  "f = 0, or raise max_correction to at least %.4f",
+                  worst, params_.max_correction, at_least);
+    fail(path, worst_line, what);
   }
   f_ = std::move(values);
   reset_step();

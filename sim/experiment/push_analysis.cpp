@@ -99,8 +99,12 @@ FallFit fit_fall_probability(const std::vector<PushRecord>& records, std::uint64
   }
   if (!logistic_fit(x, y, f.a, f.b) || !(f.b > 0.0)) return f;
   f.ok = true;
-  f.impulse_10_n_s = f.impulse_at(0.1);
-  f.impulse_50_n_s = f.impulse_at(0.5);
+  // Only impulses inside the pushed range are measured, not extrapolated.
+  const double j_max = *std::max_element(x.begin(), x.end());
+  const auto inside = [&](double j) { return j >= 0.0 && j <= j_max ? j : nan; };
+  f.impulse_10_n_s = inside(f.impulse_at(0.1));
+  f.impulse_50_n_s = inside(f.impulse_at(0.5));
+  if (resamples <= 0) return f;
   std::mt19937_64 rng(seed);
   std::uniform_int_distribution<std::size_t> pick(0, x.size() - 1);
   std::vector<double> j10, j50, bx(x.size());
@@ -116,15 +120,21 @@ FallFit fit_fall_probability(const std::vector<PushRecord>& records, std::uint64
     j10.push_back(sim::impulse_at(a, b, 0.1));
     j50.push_back(sim::impulse_at(a, b, 0.5));
   }
-  if (j50.size() < static_cast<std::size_t>(resamples) / 2) return f;  // fit too fragile for a CI
+  // Dropping the resamples without a finite fit (the steep ones) would bias the interval: give
+  // none unless nearly all fit.
+  if (static_cast<double>(j50.size()) < 0.99 * resamples) return f;
   auto quantile = [](std::vector<double>& v, double q) {
     std::sort(v.begin(), v.end());
     return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
   };
-  f.impulse_10_ci_lo = quantile(j10, 0.025);
-  f.impulse_10_ci_hi = quantile(j10, 0.975);
-  f.impulse_50_ci_lo = quantile(j50, 0.025);
-  f.impulse_50_ci_hi = quantile(j50, 0.975);
+  if (std::isfinite(f.impulse_10_n_s)) {
+    f.impulse_10_ci_lo = quantile(j10, 0.025);
+    f.impulse_10_ci_hi = quantile(j10, 0.975);
+  }
+  if (std::isfinite(f.impulse_50_n_s)) {
+    f.impulse_50_ci_lo = quantile(j50, 0.025);
+    f.impulse_50_ci_hi = quantile(j50, 0.975);
+  }
   return f;
 }
 

@@ -38,10 +38,14 @@ double minimal_fall_impulse(const std::vector<PushRecord>& records);
 /// impulse at which a controller falls with probability p is a steadier measure of its tip-over
 /// threshold than the smallest impulse that ever made it fall, which one unlucky push sets.
 struct FallFit {
-  bool ok = false;       ///< false: no falls, no survivals, or perfectly separated (no finite fit)
+  /// false: no falls, no survivals, perfectly separated (no finite fit), or falls that get rarer
+  /// with |J| (b <= 0).
+  bool ok = false;
   double a = 0.0, b = 0.0;
-  double impulse_10_n_s = 0.0, impulse_50_n_s = 0.0;  ///< |J| at 10 % and 50 % fall probability
-  double impulse_50_ci_lo = 0.0, impulse_50_ci_hi = 0.0;  ///< bootstrap percentile, 95 %
+  /// |J| at 10 % and 50 % fall probability; NaN outside [0, the largest |J| pushed].
+  double impulse_10_n_s = 0.0, impulse_50_n_s = 0.0;
+  /// Bootstrap percentile, 95 %; NaN unless at least 99 % of the resamples have a finite fit.
+  double impulse_50_ci_lo = 0.0, impulse_50_ci_hi = 0.0;
   double impulse_10_ci_lo = 0.0, impulse_10_ci_hi = 0.0;
   /// |J| at fall probability p (0 < p < 1) from the fit.
   double impulse_at(double p) const noexcept;

@@ -144,7 +144,7 @@ PushReportResult write_push_report(const fs::path& dir, const std::vector<PushRe
     }
     // The logistic fits (summary.json fall_impulse_*), dashed.
     for (std::size_t i = 0; i < present.size(); ++i) {
-      const FallFit f = fit_fall_probability(by[present[i]]);
+      const FallFit f = fit_fall_probability(by[present[i]], 1, 0);  // the curve, no interval
       if (!f.ok) continue;
       gp.stream << ", \\\n     1/(1+exp(-(" << f.a << "+" << f.b << "*x))) with lines dt 2 lw 1 lc rgb '"
                 << colour(present[i]) << "' notitle";

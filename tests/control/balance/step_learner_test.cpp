@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -323,6 +324,15 @@ TEST_F(StepLearnerFile, ATableBeyondTheCorrectionBoundNamesTheBoundAndTheFix) {
     EXPECT_NE(what.find(path_), std::string::npos) << what;
     EXPECT_NE(what.find("exceeds learner.max_correction = 0.0001 m"), std::string::npos) << what;
     EXPECT_NE(what.find("delete the file"), std::string::npos) << what;
+    // The largest correction of the table, and a bound (rounded up) that admits it.
+    double largest = 0.0;
+    const StepLearner saved = trained();
+    for (double v : saved.values()) largest = std::max(largest, std::abs(v));
+    char text[64];
+    std::snprintf(text, sizeof text, "correction %.4f m", largest);
+    EXPECT_NE(what.find(text), std::string::npos) << what << " (largest " << largest << ")";
+    std::snprintf(text, sizeof text, "at least %.4f", std::ceil(largest * 1e4) / 1e4);
+    EXPECT_NE(what.find(text), std::string::npos) << what;
   }
   EXPECT_EQ(tight.values(), before);
 }

@@ -133,6 +133,20 @@ TEST(PushAnalysis, LogisticFitRecoversTheFallThresholdOfAKnownLaw) {
   EXPECT_FALSE(fit_fall_probability(separated).ok);
   EXPECT_FALSE(fit_fall_probability(backwards).ok) << "falls that get rarer with the impulse";
   EXPECT_TRUE(std::isnan(fit_fall_probability(separated).impulse_50_n_s));
+
+  // A law whose 10 % impulse lies below 0 and whose 50 % lies beyond the pushes: not extrapolated.
+  std::vector<PushRecord> shallow;
+  for (int i = 0; i < 2000; ++i) {
+    const double j = impulse(rng);
+    shallow.push_back(make("a", i, j, u(rng) < 1.0 / (1.0 + std::exp(-(-1.5 + 0.05 * std::abs(j))))));
+  }
+  const FallFit s = fit_fall_probability(shallow, 1, 0);
+  ASSERT_TRUE(s.ok);
+  EXPECT_LT(s.impulse_at(0.1), 0.0);
+  EXPECT_GT(s.impulse_at(0.5), 9.0);
+  EXPECT_TRUE(std::isnan(s.impulse_10_n_s));
+  EXPECT_TRUE(std::isnan(s.impulse_50_n_s));
+  EXPECT_TRUE(std::isnan(s.impulse_50_ci_lo)) << "no resamples, no interval";
 }
 
 TEST(PushRecords, RoundTripThroughCsv) {
