@@ -68,23 +68,27 @@ class PushJob {
     if (!run_for(protocol_.recovery_s)) return false;
     const double rest = protocol_.max_window_s - protocol_.recovery_s;
     const auto calm = [&] { return segmenter_.calm_steps() >= protocol_.recovered_steps; };
-    if (!calm() && rest > 0.0 && !run_until(rest, calm)) return false;
+    // A robot the temperature guard stopped takes no more steps to calm down with: the window
+    // ends unrecovered and the next push waits for it to walk again (wait_while_cooling).
+    const auto calm_or_holding = [&] { return calm() || holding(); };
+    if (!calm_or_holding() && rest > 0.0 && !run_until(rest, calm_or_holding)) return false;
     recovered = calm();
     const bool up = run_for(unit_(rng_) * step_period() + 2 * rig_.period_s());
     window_s = rig_.simulation().time_s() - t0;
     return up;
   }
 
+  bool holding() const {
+    return (rig_.cycle().record().flags & control::kCycleThermalHold) != 0;
+  }
+
   /// Pushes hit a walking robot: while the servo temperature guard holds it standing, wait, then
-  /// step for the settling time again. False if the robot fell meanwhile.
+  /// step for the settling time again. False if the robot fell meanwhile or is still too hot
+  /// after 10 min (the caller resets it, which cools the simulated servos).
   bool wait_while_cooling() {
-    const auto holding = [&] {
-      return (rig_.cycle().record().flags & control::kCycleThermalHold) != 0;
-    };
     if (!holding()) return true;
-    ++thermal_waits_;
     constexpr double kMaxCoolingS = 600.0;
-    if (!run_until(kMaxCoolingS, [&] { return !holding(); })) return false;
+    if (!run_until(kMaxCoolingS, [&] { return !holding(); }) || holding()) return false;
     return run_for(protocol_.settle_s) && run_for(unit_(rng_) * step_period());
   }
 
@@ -114,8 +118,6 @@ class PushJob {
     std::vector<PushRecord> records;
     restart();
     int falls = 0;
-    int unrecovered = 0;
-    double window_sum_s = 0.0;
     for (int k = 0; k < spec_.pushes; ++k) {
       const double J = impulse(rng_);
       if (!wait_while_cooling()) {
@@ -132,10 +134,6 @@ class PushJob {
       double window_s = 0.0;
       bool recovered = false;
       const bool fell = !recover(window_s, recovered);
-      if (!fell) {
-        window_sum_s += window_s;
-        unrecovered += recovered ? 0 : 1;
-      }
       const double t_end = static_cast<double>(rig_.frame().stamp_ns) * 1e-9;
       if (fell) {
         segmenter_.on_fall(t_end);
@@ -157,9 +155,6 @@ class PushJob {
     if (stats) {
       stats->pushes = spec_.pushes;
       stats->falls = falls;
-      stats->unrecovered_windows = unrecovered;
-      stats->mean_window_s = spec_.pushes > falls ? window_sum_s / (spec_.pushes - falls) : 0.0;
-      stats->thermal_waits = thermal_waits_;
       stats->simulated_s = rig_.simulation().time_s();
       stats->wall_s =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -181,7 +176,6 @@ class PushJob {
   std::uniform_real_distribution<double> unit_{0.0, 1.0};
   bool prev_exchanged_ = false;
   int settle_falls_ = 0;
-  int thermal_waits_ = 0;
 };
 
 }  // namespace

@@ -21,6 +21,8 @@ struct PushProtocol {
   /// recovered (the last `recovered_steps` steps each with an excess energy below
   /// `recovered_excess_j_kg`) or the window reaches `max_window_s`, then a uniform fraction of a
   /// step that puts the next push at a random gait phase. A fall anywhere in it is this push's.
+  /// A max_window_s below recovery_s means no wait beyond recovery_s. A window in which the
+  /// servo temperature guard stops the walk ends unrecovered.
   double recovery_s = 3.0;
   int recovered_steps = 2;
   /// J/kg; the undisturbed open-loop gait's steps stay below it (p99 0.023 J/kg, 300 steps).
@@ -36,11 +38,6 @@ struct PushJobFiles {
 /// Summary numbers of a finished job (the records carry the rest).
 struct PushJobStats {
   int pushes = 0, falls = 0;
-  /// Windows that reached max_window_s before the robot recovered, and the mean window length.
-  int unrecovered_windows = 0;
-  double mean_window_s = 0.0;
-  /// Pushes that waited for the servo temperature guard to let the robot walk again.
-  int thermal_waits = 0;
   double simulated_s = 0.0;
   double wall_s = 0.0;
   double omega_1_s = 0.0, alpha_m = 0.0, delta_m = 0.0;  ///< the controller's LIP parameters

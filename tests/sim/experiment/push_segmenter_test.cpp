@@ -89,11 +89,11 @@ TEST(PushSegmenter, CloseEndsTheWindowWithoutAFall) {
 }
 
 // calm_steps() is how the push job tells that the robot has recovered: it counts the completed
-// steps near the nominal orbit since the push, and a kick starts it again from 0.
+// steps near the nominal orbit; a step off the orbit, a push or a reset starts it again from 0.
 TEST(PushSegmenter, CalmStepsCountStepsBackOnTheNominalOrbit) {
   IdealWalker w;
   PushSegmenterOptions o{w.omega, w.alpha, 10.0, 0.01, 0.005};
-  o.calm_excess_j_kg = 0.01;
+  o.calm_excess_j_kg = 0.002;  // J/kg; E_nom = -0.0128 J/kg
   PushSegmenter seg(o);
   auto walk_steps = [&](int steps) {
     for (int n = 0; n < steps;) {
@@ -104,13 +104,18 @@ TEST(PushSegmenter, CalmStepsCountStepsBackOnTheNominalOrbit) {
   };
   walk_steps(4);
   EXPECT_EQ(seg.calm_steps(), 4) << "each exchange closes a calm step (the first a partial one)";
-  seg.on_push(w.t, 3.0, 0.3, "timing", 0, 0);
-  EXPECT_EQ(seg.calm_steps(), 0);
-  w.ydot += 0.3 * w.l;  // a hard outward kick: the pushed step is far off the orbit
+  // At the apex (tau = 0.24 s into the step) an outward kick of 0.15 m/s adds 0.011 J/kg for the
+  // rest of the step.
+  for (int i = 0; i < 240; ++i) seg.on_cycle(w.step(0.001));
+  w.ydot += 0.15 * w.l;
   walk_steps(1);
-  EXPECT_EQ(seg.calm_steps(), 0) << "the pushed step is not calm";
+  EXPECT_EQ(seg.calm_steps(), 0) << "a step off the orbit resets the count, push or not";
   walk_steps(2);  // the ideal walker's exchange puts it back on the orbit
   EXPECT_EQ(seg.calm_steps(), 2);
+  seg.on_push(w.t, 0.0, 0.3, "timing", 0, 0);
+  EXPECT_EQ(seg.calm_steps(), 0) << "a push starts the count again";
+  walk_steps(1);
+  EXPECT_EQ(seg.calm_steps(), 1);
   seg.on_reset();
   EXPECT_EQ(seg.calm_steps(), 0);
 }
