@@ -3,9 +3,10 @@
 /// at the hip origin; thigh and shank of lengths l_thigh, l_shank along -z at zero angles; ankle
 /// pitch (y) and roll (x) intersecting at the ankle; the sole `sole_height` below the ankle. Joint
 /// signs follow the right-hand rule about the hip-frame axes (knee flexion is positive).
-/// It handles yaw and a flat sole (roll = pitch = 0 relative to the trunk); that is all the
-/// stepping gait asks for. The robot model's IK (with the URDF's real offsets) replaces it on the
-/// robot; this one serves tests and benchmarks and documents the interface.
+/// It handles yaw and a flat sole only: it ignores the target's roll and pitch, so it cannot follow
+/// the stepping gait's trunk lean (gait.trunk_lean != 0). The robot model's IK (with the URDF's
+/// real offsets and any sole orientation) replaces it on the robot; this one serves tests and
+/// benchmarks and documents the interface.
 #include "control/gait/leg_ik.hpp"
 
 namespace capstep::control {

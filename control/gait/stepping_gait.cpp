@@ -54,6 +54,7 @@ void SteppingGait::reset(int support_sign) noexcept {
   offset0_ = l * params_.hip_width;
   step_size_ = offset0_;
   x_support0_ = x_offset0_ = x_step_ = x_odometry_ = 0.0;
+  phi_ = phi0_ = 0.0;
   write_feet();
 }
 
@@ -69,6 +70,7 @@ void SteppingGait::exchange() noexcept {
   x_odometry_ += x_swing_ - x_support_;  // the new support foot, relative to the old one
   x_support0_ = x_swing_;
   x_offset0_ = x_support_ - x_swing_;
+  phi0_ = phi_;  // an early touchdown leaves some lean: it blends out, no jump
 }
 
 bool SteppingGait::update(double dt, const GaitCommand& cmd, double swing_sole_height) noexcept {
@@ -122,7 +124,8 @@ void SteppingGait::write_feet() noexcept {
   // Trunk lean phi toward the stance leg (+x roll moves the trunk's top toward -y, the right leg
   // at l = +1): in the trunk frame the level ground and both feet turn by -phi about the hip
   // centre, R_x(-phi).
-  const double phi = l * params_.trunk_lean * bump;
+  const double phi = phi0_ * (1.0 - b) + l * params_.trunk_lean * bump;
+  phi_ = phi;
   const double c = std::cos(phi), sn = std::sin(phi);
   auto place = [&](FootTarget& f, double x, double y, double z, double hip_y) {
     f.p_hip_sole = {x, c * y + sn * z - hip_y, -sn * y + c * z};

@@ -47,7 +47,8 @@ struct SteppingGaitParams {
   /// Stepping on the spot: the sagittal step also pulls the CoM back to where the robot started
   /// stepping (leg odometry, sagittal_odometry()) by this fraction of its distance. 0 disables.
   double sagittal_position_gain = 0.0;
-  /// [rad] Commanded trunk roll toward the stance leg at mid-step (0 at the exchanges). In single
+  /// [rad] Commanded trunk roll toward the stance leg at mid-step (0 at nominal exchanges; after an
+  /// early touchdown the lean left over blends out over the new step as b(s) rises). In single
   /// support the stance hip roll servo saturates and the trunk drops toward the swing side; the
   /// lean commands against that drop. The feet stay level and where the gait puts them; only the
   /// trunk turns about the hip centre (docs/capture_steps.md, "Trunk lean").
@@ -111,6 +112,7 @@ class SteppingGait {
   // Sagittal: the support foot returns under its hip over the step (the trunk moves over it),
   // the swing foot blends from where it was to sagittal_step ahead of the support foot.
   double x_support0_ = 0.0, x_offset0_ = 0.0, x_step_ = 0.0;
+  double phi_ = 0.0, phi0_ = 0.0;  // trunk lean now and at the start of the step [rad]
   double x_support_ = 0.0, x_swing_ = 0.0;
   double x_odometry_ = 0.0;
   std::array<FootTarget, 2> feet_{};

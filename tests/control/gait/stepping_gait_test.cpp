@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "tests/control/balance/allocation_probe.hpp"
@@ -248,6 +250,41 @@ TEST(SteppingGait, TrunkLeanTurnsTheTrunkTowardTheStanceLegAndLeavesTheFeetLevel
     }
   }
   EXPECT_NEAR(max_phi, 0.1, 1e-4) << "the full lean at mid-step";
+}
+
+// An early touchdown ends the step with lean left over: it blends out over the new step, with no
+// jump of the trunk (the sole roll) or of the feet seen from the level frame. (The touching-down
+// foot's height does jump to the ground, as without lean; turned by the lean, that jump would show
+// in the trunk frame's y.)
+TEST(SteppingGait, TrunkLeanHasNoJumpAtAnEarlyTouchdown) {
+  SteppingGaitParams p = params();
+  p.trunk_lean = 0.1;
+  SteppingGait g(p);
+  const double dt = 0.001, half = 0.5 * p.hip_width;
+  auto level_y = [&](GaitLeg leg) {
+    const double phi = -g.foot(leg).roll;
+    const auto& t = g.foot(leg).p_hip_sole;
+    const double y = t[1] + (leg == GaitLeg::left ? half : -half);
+    return std::cos(phi) * y - std::sin(phi) * t[2];
+  };
+  double roll = g.foot(GaitLeg::left).roll, max_droll = 0.0, max_dfoot = 0.0;
+  std::array<double, 2> y{level_y(GaitLeg::left), level_y(GaitLeg::right)};
+  int exchanges = 0;
+  double roll_at_touchdown = 0.0;
+  for (int i = 0; i < 1500; ++i) {
+    const bool ex = g.update(dt, {0.3 - g.time_in_step(), 0.11 * g.support_sign()},
+                             g.phase() > 0.7 ? -0.01 : kNaN);
+    if (ex && ++exchanges == 1) roll_at_touchdown = roll;
+    max_droll = std::max(max_droll, std::abs(g.foot(GaitLeg::left).roll - roll));
+    roll = g.foot(GaitLeg::left).roll;
+    const std::array<double, 2> now{level_y(GaitLeg::left), level_y(GaitLeg::right)};
+    for (int k = 0; k < 2; ++k) max_dfoot = std::max(max_dfoot, std::abs(now[k] - y[k]));
+    y = now;
+  }
+  ASSERT_GE(exchanges, 3);
+  EXPECT_GT(std::abs(roll_at_touchdown), 0.05) << "the touchdown came with the lean still on";
+  EXPECT_LT(max_droll, 0.002) << "rad per 1 ms cycle";
+  EXPECT_LT(max_dfoot, 0.0005) << "m per 1 ms cycle";
 }
 
 TEST(SteppingGait, RejectsAnImplausibleTrunkLean) {
