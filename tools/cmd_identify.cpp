@@ -62,7 +62,10 @@ void run_identify(const IdentifyArgs& a) {
   const RobotCycle& cycle = rig.cycle();
   const ModelLegIk& ik = cycle.leg_ik();
   AlphaDeltaIdentifier id(a.skip_steps);
-  LateralDynamicsFit dynamics;
+  // The CoM velocity is low-passed (kinematics.com_vel_filter_tau_s): leave out three time
+  // constants after each exchange, where the filter still carries the jump of the frame.
+  const double guard_s = 3.0 * model.config().kinematics.com_vel_filter_tau_s;
+  LateralDynamicsFit dynamics(static_cast<std::size_t>(std::lround(guard_s / rig.period_s())));
 
   std::FILE* trace = nullptr;
   if (!a.trace.empty()) {

@@ -7,7 +7,8 @@
 /// and the position-controlled joints move it along the gait's sway, like a spring) and the
 /// capture-step model does not describe it. `capstep identify` prints the fit beside alpha and
 /// delta. Samples within `guard` samples of a support exchange are left out (the velocity jumps
-/// with the frame). Offline use; observe() is allocation-free.
+/// with the frame, and a low-passed velocity carries the jump for a few time constants; identify
+/// uses three). Offline use; observe() is allocation-free.
 #include <array>
 #include <cstddef>
 #include <cstdint>
@@ -23,7 +24,7 @@ struct LateralDynamics {
 
 class LateralDynamicsFit {
  public:
-  static constexpr std::size_t kMaxGuard = 64;
+  static constexpr std::size_t kMaxGuard = 512;  ///< samples; larger guards are clamped
   explicit LateralDynamicsFit(std::size_t guard = 10) noexcept;
 
   /// One cycle's mirrored state (support frame) at time t [s].
