@@ -16,8 +16,8 @@
 #include <string>
 
 #include "control/balance/alpha_delta_identifier.hpp"
-#include "control/balance/lateral_dynamics_fit.hpp"
 #include "control/balance/balance_config.hpp"
+#include "control/balance/lateral_dynamics_fit.hpp"
 #include "control/cycle/robot_cycle.hpp"
 #include "control/model/robot_model.hpp"
 #include "sim/lockstep_rig.hpp"

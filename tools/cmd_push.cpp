@@ -61,7 +61,7 @@ void print_table(const std::vector<sim::PushRecord>& records) {
     int falls = 0;
     for (const auto& r : rs) falls += r.fell ? 1 : 0;
     const auto e = sim::step_efficiency(rs, sim::kCaptureStep);
-    const auto fit = sim::fit_fall_probability(rs);
+    const auto fit = sim::fit_fall_probability(rs, 1, 0);  // the impulses; intervals in summary.json
     std::printf("%-22s %7zu %6d %7.2f Ns %6.2f Ns %6.2f Ns %11.1f%% %10.1f%% .. %5.1f%%\n",
                 c.c_str(), rs.size(), falls, sim::minimal_fall_impulse(rs), fit.impulse_10_n_s,
                 fit.impulse_50_n_s, 100 * e.mean, 100 * e.ci_lo, 100 * e.ci_hi);

@@ -48,6 +48,14 @@ double minimal_fall_impulse(const std::vector<PushRecord>& records) {
 
 namespace {
 
+double quantile_sorted(const std::vector<double>& v, double q) {
+  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
+  const double pos = q * (v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const auto hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - lo) * (v[hi] - v[lo]);
+}
+
 // Maximum-likelihood logistic regression of y on x (Newton's method on the 2x2 Hessian). False when
 // the likelihood has no finite maximum (one class only, or the classes separated by x).
 bool logistic_fit(const std::vector<double>& x, const std::vector<char>& y, double& a, double& b) {
@@ -123,17 +131,15 @@ FallFit fit_fall_probability(const std::vector<PushRecord>& records, std::uint64
   // Dropping the resamples without a finite fit (the steep ones) would bias the interval: give
   // none unless nearly all fit.
   if (static_cast<double>(j50.size()) < 0.99 * resamples) return f;
-  auto quantile = [](std::vector<double>& v, double q) {
-    std::sort(v.begin(), v.end());
-    return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
-  };
+  std::sort(j10.begin(), j10.end());
+  std::sort(j50.begin(), j50.end());
   if (std::isfinite(f.impulse_10_n_s)) {
-    f.impulse_10_ci_lo = quantile(j10, 0.025);
-    f.impulse_10_ci_hi = quantile(j10, 0.975);
+    f.impulse_10_ci_lo = quantile_sorted(j10, 0.025);
+    f.impulse_10_ci_hi = quantile_sorted(j10, 0.975);
   }
   if (std::isfinite(f.impulse_50_n_s)) {
-    f.impulse_50_ci_lo = quantile(j50, 0.025);
-    f.impulse_50_ci_hi = quantile(j50, 0.975);
+    f.impulse_50_ci_lo = quantile_sorted(j50, 0.025);
+    f.impulse_50_ci_hi = quantile_sorted(j50, 0.975);
   }
   return f;
 }
@@ -155,16 +161,6 @@ void accumulate_fall_heat_map(const std::vector<PushRecord>& records, PhaseGrid&
     for (std::size_t i = 0; i < touched.size(); ++i) grid.counts[i] += touched[i];
   }
 }
-
-namespace {
-double quantile_sorted(const std::vector<double>& v, double q) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  const double pos = q * (v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const auto hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - lo) * (v[hi] - v[lo]);
-}
-}  // namespace
 
 Distribution describe(std::vector<double> values) {
   Distribution d;
