@@ -25,6 +25,9 @@ controller:
   max_step_time: 1.0       # s
   min_step_size: 0.13      # m, feet are 0.12 m wide: closer would make them collide
   max_step_size: 0.35      # m, reachable with the legs' 0.56 m thigh + shank
+  # Bounded lateral ZMP offset (the later capture-step model; docs/capture_steps.md): the pivot
+  # the prediction assumes may sit up to this far from the sole centre. 0: the paper's point foot.
+  zmp_limit: 0.0           # m, < alpha; the sole is 0.12 m wide (half width 0.06)
 
 learner:
   # Grid over the mirrored lateral CoM state (support foot at y = 0, swing side y > 0).

@@ -120,6 +120,7 @@ BalanceConfig parse_balance_config(const std::string& yaml_text, const std::stri
   p.max_step_time = ctl.number("max_step_time");
   p.min_step_size = ctl.number("min_step_size");
   p.max_step_size = ctl.number("max_step_size");
+  p.zmp_limit = ctl.number("zmp_limit");
   ctl.finish();
   check(name, root["controller"], "controller", validate(p));
 

@@ -63,6 +63,10 @@ std::string validate(const CaptureStepParams& p) {
   positive("max_step_time", p.max_step_time);
   positive("min_step_size", p.min_step_size);
   positive("max_step_size", p.max_step_size);
+  if (!(p.zmp_limit >= 0.0) || !(p.zmp_limit < p.alpha)) {
+    err << "zmp_limit = " << p.zmp_limit << " must be in [0, alpha = " << p.alpha
+        << ") (0: point foot; the pivot must stay between the foot and the apex); ";
+  }
   if (!(p.delta > p.alpha)) {
     err << "delta = " << p.delta << " must exceed alpha = " << p.alpha
         << " (the CoM reaches the exchange location after the apex; rerun `capstep identify`); ";
@@ -86,11 +90,23 @@ StepCommand compute_capture_step(const CaptureStepParams& p, BalanceMode mode,
   const LipState m{l * in.y, l * in.ydot};  // mirrored to right support
   StepCommand out;
 
+  // Bounded ZMP offset (mirrored frame), 0 for the point foot.
+  double z = 0.0;
+  const bool finite = std::isfinite(m.y) && std::isfinite(m.ydot);
+  if (p.zmp_limit > 0.0 && mode != BalanceMode::open_loop && finite) {
+    const double horizon =
+        std::max(2.0 * nominal_half_step_time(p) - in.time_in_step, kZmpMinHorizon);
+    const double z_free = lip_zmp_to_reach(m, p.omega, p.delta, horizon);
+    z = std::isfinite(z_free) ? std::clamp(z_free, -p.zmp_limit, p.zmp_limit) : 0.0;
+  }
+  const LipState mz{m.y - z, m.ydot};  // about the ZMP
+  const double delta_z = p.delta - z;
+
   // Step timing T (mirrored frame).
   double t_step = 0.0;
   CaptureStepCase status = CaptureStepCase::nominal;
-  const double energy = lip_orbital_energy(m, p.omega);
-  if (!std::isfinite(m.y) || !std::isfinite(m.ydot)) {
+  const double energy = lip_orbital_energy(mz, p.omega);
+  if (!finite) {
     status = CaptureStepCase::invalid;
     t_step = p.crossing_wait_time;
   } else if (mode == BalanceMode::open_loop) {
@@ -102,17 +118,18 @@ StepCommand compute_capture_step(const CaptureStepParams& p, BalanceMode mode,
   } else if (m.y >= p.delta && m.ydot >= 0.0) {
     status = CaptureStepCase::overdue;
     t_step = 0.0;
-  } else if (energy < lip_energy_of_apex(p.delta, p.omega)) {
+  } else if (energy < lip_energy_of_apex(delta_z, p.omega)) {
     status = CaptureStepCase::stalling;  // turns back outside delta: step at the apex
-    t_step = lip_time_to_apex(m, p.omega);
+    t_step = lip_time_to_apex(mz, p.omega);
   } else {
-    t_step = lip_time_to_location(m, p.omega, p.delta);
+    t_step = lip_time_to_location(mz, p.omega, delta_z);
   }
   if (!std::isfinite(t_step)) t_step = 0.0;  // cannot happen for the branches above; defensive
   t_step = std::clamp(t_step, 0.0, p.max_step_time);
 
   // Step size in the mirrored frame: S_m = y' + F_m - f.
-  const LipState ex = lip_propagate(m, p.omega, t_step);
+  LipState ex = lip_propagate(mz, p.omega, t_step);
+  ex.y += z;
   const double f_model = std::sqrt(ex.ydot * ex.ydot / (p.omega * p.omega) + p.alpha * p.alpha);
   double s_m = p.nominal_step_size;
   const bool use_model_step =
@@ -133,6 +150,7 @@ StepCommand compute_capture_step(const CaptureStepParams& p, BalanceMode mode,
   out.step_size = l * s_clamped;
   out.F_model = f_model;
   out.at_exchange = {l * ex.y, l * ex.ydot};
+  out.zmp = l * z;
   out.status = status;
   return out;
 }

@@ -25,6 +25,14 @@
 ///  apex;
 ///  - nominal: T = later root as above.
 /// T is clamped to [0, max_step_time]; S to [min_step_size, max_step_size] (reported).
+///
+/// Bounded ZMP offset (option, zmp_limit > 0; the later capture-step model, notes 5.1, off in the
+/// paper's): the flat stance foot can hold the CoM's pivot anywhere under the sole, so before T
+/// the controller picks the constant ZMP offset z that brings the CoM to delta at the nominal
+/// time (2 tau after the last exchange, at least kZmpMinHorizon ahead), clamped to +-zmp_limit.
+/// Timing, the stalling/crossing tests and the exchange state c' are then computed about z: a
+/// disturbance the foot can absorb leaves the step nominal, and only what exceeds the bound
+/// changes T and F.
 /// All per-cycle functions are noexcept and allocation-free.
 #include <cstdint>
 #include <string>
@@ -57,7 +65,12 @@ struct CaptureStepParams {
   double max_step_time = 1.0;         ///< [s] upper bound on T
   double min_step_size = 0.08;        ///< [m] minimal lateral foot distance (feet must not collide)
   double max_step_size = 0.30;        ///< [m] largest reachable lateral foot distance
+  double zmp_limit = 0.0;             ///< [m] bound on the lateral ZMP offset; 0: point foot
 };
+
+/// Shortest horizon [s] over which the ZMP offset is computed: as the nominal time runs out the
+/// offset's denominator goes as (omega t)^2, and past it the nominal time cannot be met at all.
+inline constexpr double kZmpMinHorizon = 0.05;
 
 /// Empty if the parameters are usable, else a message naming the field and the fix.
 std::string validate(const CaptureStepParams& p);
@@ -92,6 +105,7 @@ struct StepCommand {
   double step_size = 0.0;  ///< [m] signed lateral position of the new foot rel. to the support foot
   double F_model = 0.0;    ///< [m] mirrored model F before learning and clamping (for logs)
   LipState at_exchange;    ///< predicted CoM state at the exchange, support frame
+  double zmp = 0.0;        ///< [m] lateral ZMP offset the prediction assumes, support frame
   CaptureStepCase status = CaptureStepCase::nominal;
   bool clamped = false;  ///< step_size was limited to [min_step_size, max_step_size]
 };

@@ -224,5 +224,76 @@ TEST(CaptureStepController, CaptureStepRecoversInOneStepOnIdealPlant) {
   }
 }
 
+TEST(CaptureStepController, ZmpLimitMustStayInsideTheApex) {
+  CaptureStepParams p = params();
+  p.zmp_limit = p.alpha;
+  EXPECT_NE(validate(p).find("zmp_limit"), std::string::npos);
+  p.zmp_limit = -0.01;
+  EXPECT_NE(validate(p).find("zmp_limit"), std::string::npos);
+  p.zmp_limit = 0.02;
+  EXPECT_EQ(validate(p), "");
+}
+
+// The state a push of `push` m/s (> 0: away from the support foot) leaves, `t` after the exchange.
+LipState pushed_state(const CaptureStepParams& p, double t, double push) {
+  LipState s = lip_propagate({p.delta, -exchange_speed(p)}, p.omega, t);
+  s.ydot += push;
+  return s;
+}
+
+// With a ZMP offset the foot can hold, a small push leaves the step nominal: T is the time left
+// until 2 tau, and the CoM, pivoting about the offset, reaches delta then. Mirrored on the left.
+TEST(CaptureStepController, ZmpOffsetAbsorbsASmallPushAndKeepsTheNominalTime) {
+  CaptureStepParams p = params();
+  p.zmp_limit = 0.02;
+  const double tau = nominal_half_step_time(p);
+  for (const double push : {-0.03, 0.03}) {
+    const double t = 0.1;
+    const LipState s = pushed_state(p, t, push);
+    const StepCommand c = eval(p, BalanceMode::timing_step, s.y, s.ydot, 1, 0.0, t);
+    ASSERT_EQ(c.status, CaptureStepCase::nominal) << push;
+    EXPECT_LT(std::abs(c.zmp), p.zmp_limit) << push;
+    EXPECT_GT(std::abs(c.zmp), 1e-4) << push;  // the push did need an offset
+    EXPECT_NEAR(c.T, 2 * tau - t, 1e-9) << push;
+    const LipState end = lip_propagate({s.y - c.zmp, s.ydot}, p.omega, c.T);
+    EXPECT_NEAR(end.y + c.zmp, p.delta, 1e-9) << push;
+    EXPECT_NEAR(c.at_exchange.y, p.delta, 1e-9) << push;
+    const StepCommand m = eval(p, BalanceMode::timing_step, -s.y, -s.ydot, -1, 0.0, t);
+    EXPECT_NEAR(m.zmp, -c.zmp, 1e-15);
+    EXPECT_NEAR(m.T, c.T, 1e-15);
+    EXPECT_NEAR(m.step_size, -c.step_size, 1e-15);
+  }
+  // The point foot, for comparison, changes the step time for the same push.
+  p.zmp_limit = 0.0;
+  const LipState s = pushed_state(p, 0.1, 0.03);
+  const StepCommand c = eval(p, BalanceMode::timing_step, s.y, s.ydot, 1, 0.0, 0.1);
+  EXPECT_EQ(c.zmp, 0.0);
+  EXPECT_LT(c.T, 2 * tau - 0.1 - 0.01);
+}
+
+// A push beyond what the foot can hold saturates the offset at the bound; T and F are then the
+// point-foot laws about the bound: the CoM reaches delta at T and the next apex lies at alpha.
+TEST(CaptureStepController, ZmpOffsetSaturatesAndTheTimingTakesTheRest) {
+  CaptureStepParams p = params();
+  p.zmp_limit = 0.01;
+  const double tau = nominal_half_step_time(p);
+  const double t = 0.1;
+  const LipState s = pushed_state(p, t, 0.3);
+  const StepCommand c = eval(p, BalanceMode::timing_step, s.y, s.ydot, 1, 0.0, t);
+  ASSERT_EQ(c.status, CaptureStepCase::nominal);
+  EXPECT_DOUBLE_EQ(c.zmp, p.zmp_limit);  // pivot at the inner edge: it holds the CoM back
+  EXPECT_LT(c.T, 2 * tau - t - 0.05);
+  const LipState end = lip_propagate({s.y - c.zmp, s.ydot}, p.omega, c.T);
+  EXPECT_NEAR(end.y + c.zmp, p.delta, 1e-9);
+  EXPECT_NEAR(c.at_exchange.ydot, end.ydot, 1e-9);
+  // The new foot puts the next apex at alpha (about the new foot's centre).
+  const LipState about_new{end.y + c.zmp - c.step_size, end.ydot};
+  EXPECT_NEAR(std::abs(lip_apex_location(about_new, p.omega)), p.alpha, 1e-9);
+  // Past the nominal time the horizon stays kZmpMinHorizon: the offset stays bounded.
+  const StepCommand late = eval(p, BalanceMode::timing_step, s.y, s.ydot, 1, 0.0, 2 * tau + 0.2);
+  EXPECT_LE(std::abs(late.zmp), p.zmp_limit);
+  EXPECT_TRUE(std::isfinite(late.T));
+}
+
 }  // namespace
 }  // namespace capstep::control

@@ -126,5 +126,23 @@ TEST(Lip, OriginPlacesTheNextApex) {
   EXPECT_TRUE(std::isnan(lip_origin(LipState{0.0, 0.1}, kOmega, 0.0, 0.5)));
 }
 
+// The ZMP offset that makes the CoM reach x at time t: integrate ydd = omega^2 (y - z) about z.
+TEST(Lip, ZmpToReachBringsTheCoMToTheLocationOnTime) {
+  for (const LipState s0 : {LipState{0.05, -0.2}, LipState{0.07, 0.05}, LipState{0.03, 0.4}}) {
+    for (const double t : {0.02, 0.2, 0.43}) {
+      const double x = 0.08;
+      const double z = lip_zmp_to_reach(s0, kOmega, x, t);
+      ASSERT_TRUE(std::isfinite(z));
+      const LipState end = rk4(LipState{s0.y - z, s0.ydot}, kOmega, t);
+      EXPECT_NEAR(end.y + z, x, 1e-8) << s0.y << " " << s0.ydot << " t " << t;
+    }
+  }
+  // On the orbit that reaches x at t anyway, no offset is needed.
+  const LipState on_orbit = lip_propagate(LipState{0.08, 0.0}, kOmega, -0.3);
+  EXPECT_NEAR(lip_zmp_to_reach(on_orbit, kOmega, 0.08, 0.3), 0.0, 1e-12);
+  EXPECT_TRUE(std::isnan(lip_zmp_to_reach(on_orbit, kOmega, 0.08, 0.0)));
+  EXPECT_TRUE(std::isnan(lip_zmp_to_reach(on_orbit, kOmega, 0.08, -0.1)));
+}
+
 }  // namespace
 }  // namespace capstep::control
