@@ -42,10 +42,12 @@ learner:
   ydot_max: 1.0
   ydot_nodes: 41
   eta: 0.2                 # learning rate (paper)
-  # m, bound on |f|. capstep push (400 pushes, seeds 1 and 2): 0.05 gave 190 / 186 falls and
-  # 29.9 / 24.5 % efficiency, 0.03 163 / 158 falls and 29.8 / 25.6 %, 0.02 156 falls and 20.2 %
-  # (below timing_step); corrections beyond 3 cm are learned from recoveries that fail anyway.
-  max_correction: 0.03
+  # m, bound on |f|: the largest bound that keeps the learner's extra falls after mid-size pushes
+  # small. capstep push --runs 4 (1600 pushes, 2026-12-18): 0.03 602 falls, |J| at 10 % falls
+  # 3.99 N s, efficiency 13.4 %; 0.02 584, 4.21 N s, 12.7 %; 0.01 555, 4.33 N s, 3.5 % (below
+  # timing_step's 10.0 %). The step size barely moves the feet on this robot, so the table's
+  # corrections are noisy, and beyond 2 cm they cost more falls than they gain.
+  max_correction: 0.02
   max_error: 0.05          # m, bound on one update's |y_apex - alpha|
   update_mode: per_cell    # per_cell (paper's rule, default) | per_sample
   # A jump of the measured orbital energy within 40 ms of a step is a push: the states visited
