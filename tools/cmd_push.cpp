@@ -53,18 +53,21 @@ sim::PushReportOptions report_options(const tools::RobotFiles& files, bool png) 
 }
 
 void print_table(const std::vector<sim::PushRecord>& records) {
-  std::printf("\n%-22s %7s %6s %9s %9s %9s %12s %22s\n", "controller", "pushes", "falls", "min J",
-              "J@10%", "J@50%", "efficiency", "95% interval");
+  std::printf("\n%-22s %7s %6s %9s %9s %9s %12s %22s %9s\n", "controller", "pushes", "falls",
+              "min J", "J@10%", "J@50%", "efficiency", "95% interval", "2 steps");
   for (const auto& c : sim::canonical_controllers()) {
     const auto rs = sim::select_controller(records, c);
     if (rs.empty()) continue;
     int falls = 0;
     for (const auto& r : rs) falls += r.fell ? 1 : 0;
     const auto e = sim::step_efficiency(rs, sim::kCaptureStep);
+    // The capture step and the step after it together; its interval is in summary.json.
+    const auto two = sim::energy_reduction(rs, sim::kPushedStep, sim::kCaptureStep + 1, 1, 0);
     const auto fit = sim::fit_fall_probability(rs, 1, 0);  // the impulses; intervals in summary.json
-    std::printf("%-22s %7zu %6d %7.2f Ns %6.2f Ns %6.2f Ns %11.1f%% %10.1f%% .. %5.1f%%\n",
+    std::printf("%-22s %7zu %6d %7.2f Ns %6.2f Ns %6.2f Ns %11.1f%% %10.1f%% .. %5.1f%%"
+                " %8.1f%%\n",
                 c.c_str(), rs.size(), falls, sim::minimal_fall_impulse(rs), fit.impulse_10_n_s,
-                fit.impulse_50_n_s, 100 * e.mean, 100 * e.ci_lo, 100 * e.ci_hi);
+                fit.impulse_50_n_s, 100 * e.mean, 100 * e.ci_lo, 100 * e.ci_hi, 100 * two.mean);
   }
 }
 

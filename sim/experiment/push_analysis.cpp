@@ -209,12 +209,18 @@ std::vector<Distribution> energy_per_step(const std::vector<PushRecord>& records
 
 StepEfficiency step_efficiency(const std::vector<PushRecord>& records, std::size_t step,
                                std::uint64_t seed, int resamples) {
+  if (step == 0) return StepEfficiency{};
+  return energy_reduction(records, step - 1, step, seed, resamples);
+}
+
+StepEfficiency energy_reduction(const std::vector<PushRecord>& records, std::size_t from,
+                                std::size_t to, std::uint64_t seed, int resamples) {
   StepEfficiency eff;
-  if (step == 0) return eff;
+  if (from >= to) return eff;
   std::vector<double> before, after, ratios;
   for (const auto& r : records) {
-    if (r.fell || r.step_excess_energy.size() <= step) continue;
-    const double e0 = r.step_excess_energy[step - 1], e1 = r.step_excess_energy[step];
+    if (r.fell || r.step_excess_energy.size() <= to) continue;
+    const double e0 = r.step_excess_energy[from], e1 = r.step_excess_energy[to];
     if (!std::isfinite(e0) || !std::isfinite(e1)) continue;
     before.push_back(e0);
     after.push_back(e1);

@@ -88,6 +88,10 @@ struct StepEfficiency {
 };
 StepEfficiency step_efficiency(const std::vector<PushRecord>& records, std::size_t step,
                                std::uint64_t seed = 1, int resamples = 2000);
+/// The same over several steps: 1 - mean(e_to) / mean(e_from), from < to, over the non-falling
+/// pushes with both recorded. step_efficiency(r, s) is energy_reduction(r, s - 1, s).
+StepEfficiency energy_reduction(const std::vector<PushRecord>& records, std::size_t from,
+                                std::size_t to, std::uint64_t seed = 1, int resamples = 2000);
 
 /// Capture-step efficiency over consecutive windows of `window` pushes (by push index).
 struct LearningPoint {

@@ -266,12 +266,16 @@ PushReportResult write_push_report(const fs::path& dir, const std::vector<PushRe
   std::map<std::string, StepEfficiency> efficiency;
   {
     Out csv(dir / "step_efficiency.csv");
-    csv.stream << "controller,index,pushes,efficiency,ci_lo,ci_hi,median_per_push\n";
+    csv.stream << "controller,index,pushes,efficiency,ci_lo,ci_hi,median_per_push,"
+                  "next_step_efficiency,two_step_efficiency\n";
     for (std::size_t i = 0; i < present.size(); ++i) {
       const auto e = step_efficiency(by[present[i]], kCaptureStep);
+      const auto next = step_efficiency(by[present[i]], kCaptureStep + 1, 1, 0);
+      const auto two = energy_reduction(by[present[i]], kPushedStep, kCaptureStep + 1, 1, 0);
       efficiency[present[i]] = e;
       csv.stream << present[i] << ',' << i << ',' << e.pushes << ',' << num(e.mean) << ','
-                 << num(e.ci_lo) << ',' << num(e.ci_hi) << ',' << num(e.median_per_push) << '\n';
+                 << num(e.ci_lo) << ',' << num(e.ci_hi) << ',' << num(e.median_per_push) << ','
+                 << num(next.mean) << ',' << num(two.mean) << '\n';
     }
     csv.close(result.files);
     Out gp(dir / "step_efficiency.gp");
@@ -329,6 +333,9 @@ PushReportResult write_push_report(const fs::path& dir, const std::vector<PushRe
       const int stood = static_cast<int>(rs.size()) - falls;
       const FallFit fit = fit_fall_probability(rs);
       const auto& e = efficiency[present[i]];
+      // The step after the capture step, and the two together (docs/push_experiment.md).
+      const StepEfficiency next = step_efficiency(rs, kCaptureStep + 1);
+      const StepEfficiency two = energy_reduction(rs, kPushedStep, kCaptureStep + 1);
       js.stream << (i ? "," : "") << "\n    \"" << present[i] << "\": {\"pushes\": " << rs.size()
                 << ", \"falls\": " << falls
                 << ", \"fall_rate\": " << json_num(static_cast<double>(falls) / rs.size())
@@ -342,6 +349,11 @@ PushReportResult write_push_report(const fs::path& dir, const std::vector<PushRe
                 << ", \"step_efficiency_ci\": [" << json_num(e.ci_lo) << ", " << json_num(e.ci_hi)
                 << "], \"step_efficiency_median_per_push\": " << json_num(e.median_per_push)
                 << ", \"step_efficiency_pushes\": " << e.pushes
+                << ", \"next_step_efficiency\": " << json_num(next.mean)
+                << ", \"next_step_efficiency_ci\": [" << json_num(next.ci_lo) << ", "
+                << json_num(next.ci_hi) << "], \"two_step_efficiency\": " << json_num(two.mean)
+                << ", \"two_step_efficiency_ci\": [" << json_num(two.ci_lo) << ", "
+                << json_num(two.ci_hi) << "], \"two_step_efficiency_pushes\": " << two.pushes
                 << ", \"mean_window_s\": " << json_num(stood ? window_sum_s / stood : std::nan(""))
                 << ", \"unrecovered_windows\": " << unrecovered << "}";
     }

@@ -72,6 +72,14 @@ TEST(PushAnalysis, StepEfficiencyIsOneMinusRatioOfMeans) {
   EXPECT_NEAR(e.ci_lo, 0.5, 1e-12);
   EXPECT_NEAR(e.ci_hi, 0.5, 1e-12);
   EXPECT_NEAR(step_efficiency(rs, kCaptureStep + 1).mean, 0.5, 1e-12);
+  // Over the capture step and the next one together: 1 - 0.5 / 2.
+  EXPECT_NEAR(energy_reduction(rs, kPushedStep, kCaptureStep + 1).mean, 0.75, 1e-12);
+  EXPECT_EQ(energy_reduction(rs, kPushedStep, kCaptureStep + 1).pushes, 50);
+  EXPECT_EQ(energy_reduction(rs, kCaptureStep, kCaptureStep).pushes, 0);
+  // Pushes that did not record the later step do not count: a record ending at the capture step.
+  rs.push_back(make("a", 51, 4, false, {0.0, 2.0, 0.1}));
+  EXPECT_EQ(energy_reduction(rs, kPushedStep, kCaptureStep + 1).pushes, 50);
+  EXPECT_EQ(step_efficiency(rs, kCaptureStep).pushes, 51);
 }
 
 TEST(PushAnalysis, BootstrapIntervalBracketsTheEstimateAndShrinksWithData) {

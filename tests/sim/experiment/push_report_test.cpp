@@ -58,6 +58,7 @@ TEST(PushReport, WritesEveryFigureAndASummaryWithTheRequiredKeys) {
   for (const char* key : {"\"controllers\"", "\"open_loop\"", "\"timing\"", "\"timing_step\"",
                           "\"timing_step_learning\"", "\"pushes\": 120", "\"falls\"",
                           "\"step_efficiency\"", "\"step_efficiency_ci\"",
+                          "\"next_step_efficiency\"", "\"two_step_efficiency_ci\"",
                           "\"min_fall_impulse_n_s\""})
     EXPECT_NE(s.find(key), std::string::npos) << key;
   if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
