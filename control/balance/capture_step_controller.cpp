@@ -94,10 +94,14 @@ StepCommand compute_capture_step(const CaptureStepParams& p, BalanceMode mode,
   double z = 0.0;
   const bool finite = std::isfinite(m.y) && std::isfinite(m.ydot);
   if (p.zmp_limit > 0.0 && mode != BalanceMode::open_loop && finite) {
-    const double horizon =
-        std::max(2.0 * nominal_half_step_time(p) - in.time_in_step, kZmpMinHorizon);
-    const double z_free = lip_zmp_to_reach(m, p.omega, p.delta, horizon);
-    z = std::isfinite(z_free) ? std::clamp(z_free, -p.zmp_limit, p.zmp_limit) : 0.0;
+    // Over the last kZmpMinHorizon of the nominal time the offset fades to the point foot's 0:
+    // solved over an ever shorter horizon it would flip between the bounds from cycle to cycle.
+    const double left = 2.0 * nominal_half_step_time(p) - in.time_in_step;
+    const double z_free = lip_zmp_to_reach(m, p.omega, p.delta, std::max(left, kZmpMinHorizon));
+    const double fade = std::clamp(left / kZmpMinHorizon, 0.0, 1.0);
+    z = std::isfinite(z_free) && std::isfinite(fade)
+            ? fade * std::clamp(z_free, -p.zmp_limit, p.zmp_limit)
+            : 0.0;
   }
   const LipState mz{m.y - z, m.ydot};  // about the ZMP
   const double delta_z = p.delta - z;

@@ -29,7 +29,8 @@
 /// Bounded ZMP offset (option, zmp_limit > 0; the later capture-step model, notes 5.1, off in the
 /// paper's): the flat stance foot can hold the CoM's pivot anywhere under the sole, so before T
 /// the controller picks the constant ZMP offset z that brings the CoM to delta at the nominal
-/// time (2 tau after the last exchange, at least kZmpMinHorizon ahead), clamped to +-zmp_limit.
+/// time (2 tau after the last exchange), clamped to +-zmp_limit; over the last kZmpMinHorizon
+/// before that time z fades to 0, and past it the controller is the point foot's.
 /// Timing, the stalling/crossing tests and the exchange state c' are then computed about z: a
 /// disturbance the foot can absorb leaves the step nominal, and only what exceeds the bound
 /// changes T and F.
@@ -68,8 +69,8 @@ struct CaptureStepParams {
   double zmp_limit = 0.0;             ///< [m] bound on the lateral ZMP offset; 0: point foot
 };
 
-/// Shortest horizon [s] over which the ZMP offset is computed: as the nominal time runs out the
-/// offset's denominator goes as (omega t)^2, and past it the nominal time cannot be met at all.
+/// Shortest horizon [s] over which the ZMP offset is computed, and the time over which it fades
+/// to 0 before the nominal time: the offset's denominator goes as (omega t)^2.
 inline constexpr double kZmpMinHorizon = 0.05;
 
 /// Empty if the parameters are usable, else a message naming the field and the fix.
@@ -95,7 +96,7 @@ struct CaptureStepInput {
   double y = 0.0;                   ///< CoM lateral position in the support frame [m]
   double ydot = 0.0;                ///< CoM lateral velocity in the support frame [m/s]
   int support_sign = 1;             ///< +1 right support, -1 left support
-  double time_in_step = 0.0;        ///< [s] since the last support exchange (used by open_loop)
+  double time_in_step = 0.0;        ///< [s] since the last support exchange (open_loop, ZMP)
   double learned_correction = 0.0;  ///< f(ym, ydm) [m], subtracted in timing_step_learning only
 };
 

@@ -84,7 +84,7 @@ double lip_zmp_to_reach(const LipState& s, double omega, double x, double t) noe
   if (!(t > 0.0) || !(omega > 0.0)) return kNaN;
   const double a = std::exp(omega * t);
   const double b = 1.0 / a;
-  // a + b - 2 = 4 sinh^2(wt / 2): exact for small wt, where a + b - 2 would cancel.
+  // a + b - 2 = 4 sinh^2(wt / 2), without the cancellation of a + b - 2 at small wt.
   const double sh = std::sinh(0.5 * omega * t);
   return ((a + b) * s.y + (a - b) * s.ydot / omega - 2.0 * x) / (4.0 * sh * sh);
 }

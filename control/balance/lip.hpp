@@ -61,7 +61,7 @@ double lip_origin(const LipState& s, double omega, double x, double v) noexcept;
 /// The constant ZMP (pivot) offset z, in the frame of s, that brings the CoM from s to location x
 /// at time t > 0 (Missura's Limp::z; capture-steps notes 5.1): from y(t) - z = (y0 - z) cosh wt +
 /// (yd0 / w) sinh wt, z = ((a + b) y0 + (a - b) yd0 / w - 2 x) / (a + b - 2), a = e^{wt},
-/// b = e^{-wt}. NaN unless t > 0. Ill-conditioned as t -> 0 (the denominator goes as (wt)^2):
-/// callers bound t from below and z to the foot.
+/// b = e^{-wt}. NaN unless t > 0 and omega > 0 (and where e^{wt} overflows). Ill-conditioned
+/// as t -> 0 (the denominator goes as (wt)^2): callers bound t from below and z to the foot.
 double lip_zmp_to_reach(const LipState& s, double omega, double x, double t) noexcept;
 }  // namespace capstep::control

@@ -289,10 +289,54 @@ TEST(CaptureStepController, ZmpOffsetSaturatesAndTheTimingTakesTheRest) {
   // The new foot puts the next apex at alpha (about the new foot's centre).
   const LipState about_new{end.y + c.zmp - c.step_size, end.ydot};
   EXPECT_NEAR(std::abs(lip_apex_location(about_new, p.omega)), p.alpha, 1e-9);
-  // Past the nominal time the horizon stays kZmpMinHorizon: the offset stays bounded.
-  const StepCommand late = eval(p, BalanceMode::timing_step, s.y, s.ydot, 1, 0.0, 2 * tau + 0.2);
-  EXPECT_LE(std::abs(late.zmp), p.zmp_limit);
-  EXPECT_TRUE(std::isfinite(late.T));
+  // Over the last kZmpMinHorizon of the nominal time the offset fades to 0 (solved over that
+  // horizon, clamped, scaled by the time left); past it the controller is the point foot's.
+  p.zmp_limit = 0.04;
+  // 50 ms before the exchange on the nominal orbit, a little faster than it.
+  LipState m = lip_propagate({p.delta, exchange_speed(p)}, p.omega, -kZmpMinHorizon);
+  m.ydot += 0.005;
+  const double t_half = 2 * tau - 0.5 * kZmpMinHorizon;
+  const double z_min_horizon = lip_zmp_to_reach(m, p.omega, p.delta, kZmpMinHorizon);
+  ASSERT_LT(std::abs(z_min_horizon), p.zmp_limit);
+  ASSERT_GT(std::abs(z_min_horizon), 1e-3);
+  const StepCommand fading = eval(p, BalanceMode::timing_step, m.y, m.ydot, 1, 0.0, t_half);
+  EXPECT_NEAR(fading.zmp, 0.5 * z_min_horizon, 1e-12);
+  CaptureStepParams point = p;
+  point.zmp_limit = 0.0;
+  for (const double t_late : {2 * tau, 2 * tau + 0.2}) {
+    const StepCommand late = eval(p, BalanceMode::timing_step, m.y, m.ydot, 1, 0.0, t_late);
+    const StepCommand ref = eval(point, BalanceMode::timing_step, m.y, m.ydot, 1, 0.0, t_late);
+    EXPECT_EQ(late.zmp, 0.0);
+    EXPECT_EQ(late.T, ref.T);
+    EXPECT_EQ(late.step_size, ref.step_size);
+  }
+}
+
+// The stalling test and the time to apex are taken about the offset: a CoM beyond delta, moving
+// in, that stalls about the foot centre turns back later, about a pivot nearer to it.
+TEST(CaptureStepController, ZmpOffsetStallingIsJudgedAboutTheOffset) {
+  CaptureStepParams p = params();
+  p.zmp_limit = 0.02;
+  const LipState m{0.06, -0.04};  // beyond delta = 0.055, slowly inward
+  ASSERT_LT(lip_orbital_energy(m, p.omega), lip_energy_of_apex(p.delta, p.omega));
+  const StepCommand c = eval(p, BalanceMode::timing_step, m.y, m.ydot, 1, 0.0, 0.05);
+  ASSERT_EQ(c.status, CaptureStepCase::stalling);
+  ASSERT_GT(c.zmp, 0.0);  // toward the CoM (here at the bound)
+  EXPECT_NEAR(c.T, lip_time_to_apex({m.y - c.zmp, m.ydot}, p.omega), 1e-12);
+  EXPECT_GT(std::abs(c.T - lip_time_to_apex(m, p.omega)), 1e-3);
+}
+
+// The open loop ignores the offset: no feedback, nothing predicted about a pivot.
+TEST(CaptureStepController, ZmpOffsetLeavesTheOpenLoopAlone) {
+  CaptureStepParams p = params();
+  CaptureStepParams with = p;
+  with.zmp_limit = 0.02;
+  const StepCommand a = eval(p, BalanceMode::open_loop, 0.05, 0.2, 1, 0.0, 0.1);
+  const StepCommand b = eval(with, BalanceMode::open_loop, 0.05, 0.2, 1, 0.0, 0.1);
+  EXPECT_EQ(b.zmp, 0.0);
+  EXPECT_EQ(a.T, b.T);
+  EXPECT_EQ(a.at_exchange.y, b.at_exchange.y);
+  EXPECT_EQ(a.at_exchange.ydot, b.at_exchange.ydot);
 }
 
 }  // namespace
