@@ -61,6 +61,15 @@ TEST(PushReport, WritesEveryFigureAndASummaryWithTheRequiredKeys) {
                           "\"next_step_efficiency\"", "\"two_step_efficiency_ci\"",
                           "\"min_fall_impulse_n_s\""})
     EXPECT_NE(s.find(key), std::string::npos) << key;
+  // The synthetic steps shrink e by 0.4 then 0.5 (e_1 : e_2 : e_3 = 1 : 0.4 : 0.2): the step after
+  // the capture step takes 50 %, both together 80 % (first controller's values).
+  const auto number_after = [&](const std::string& key) {
+    const auto at = s.find("\"" + key + "\": ");
+    return at == std::string::npos ? -1.0 : std::stod(s.substr(at + key.size() + 4));
+  };
+  EXPECT_NEAR(number_after("step_efficiency"), 0.6, 1e-9);
+  EXPECT_NEAR(number_after("next_step_efficiency"), 0.5, 1e-9);
+  EXPECT_NEAR(number_after("two_step_efficiency"), 0.8, 1e-9);
   if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
     EXPECT_TRUE(result.png_rendered) << result.png_message;
     for (const char* f : {"fall_probability.png", "heatmap_timing.png", "energy_per_step.png",
