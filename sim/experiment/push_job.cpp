@@ -61,8 +61,8 @@ class PushJob {
   }
 
   /// The recovery window after a push: recovery_s, then on until the robot has recovered (or the
-  /// window is max_window_s long), then a uniform fraction of a step so the next push lands at a
-  /// random gait phase. False if the robot fell in it.
+  /// window is max_window_s long), then on to a uniformly drawn gait phase, where the next push
+  /// lands. False if the robot fell in it.
   bool recover(double& window_s, bool& recovered) {
     const double t0 = rig_.simulation().time_s();
     if (!run_for(protocol_.recovery_s)) return false;
@@ -73,9 +73,29 @@ class PushJob {
     const auto calm_or_holding = [&] { return calm() || holding(); };
     if (!calm_or_holding() && rest > 0.0 && !run_until(rest, calm_or_holding)) return false;
     recovered = calm();
-    const bool up = run_for(unit_(rng_) * step_period() + 2 * rig_.period_s());
+    const bool up = run_to_random_phase();
     window_s = rig_.simulation().time_s() - t0;
     return up;
+  }
+
+  /// Steps on until the gait reaches a phase drawn uniformly from [0, 1), so pushes hit every
+  /// part of the step equally often. (A uniform time instead would weight the phases by how long
+  /// the gait dwells in them, and the feedback controllers dwell late in the step: 48 % of
+  /// timing_step's pushes fell in the last third of the step.) At most two nominal steps: a
+  /// robot that stands (the temperature guard) has no phase to wait for. False if it fell.
+  bool run_to_random_phase() {
+    const double target = unit_(rng_);
+    double previous = rig_.cycle().record().phase;
+    const auto reached = [&] {
+      const control::CycleRecord& r = rig_.cycle().record();
+      const double now = r.phase;
+      const bool wrapped = (r.flags & control::kCycleExchanged) != 0 || now < previous;
+      const bool hit = wrapped ? (now >= target || previous < target) : (previous < target &&
+                                                                         now >= target);
+      previous = now;
+      return hit;
+    };
+    return run_until(2.0 * step_period() + rig_.period_s(), reached);
   }
 
   bool holding() const {
@@ -89,11 +109,11 @@ class PushJob {
     if (!holding()) return true;
     constexpr double kMaxCoolingS = 600.0;
     if (!run_until(kMaxCoolingS, [&] { return !holding(); }) || holding()) return false;
-    return run_for(protocol_.settle_s) && run_for(unit_(rng_) * step_period());
+    return run_for(protocol_.settle_s) && run_to_random_phase();
   }
 
-  /// Stand, step undisturbed for the settling time, then a uniform fraction of a step so the
-  /// first push lands at a random gait phase; starts again after a fall in any of it. The cycle
+  /// Stand, step undisturbed for the settling time, then on to a uniformly drawn gait phase for
+  /// the first push; starts again after a fall in any of it. The cycle
   /// stands (fresh, or reset after a fall) when this is called.
   void restart() {
     for (int attempt = 0; attempt < 20; ++attempt) {
@@ -101,7 +121,7 @@ class PushJob {
       prev_exchanged_ = false;
       if (run_for(protocol_.stand_s)) {
         rig_.cycle().set_walking(true);
-        if (run_for(protocol_.settle_s) && run_for(unit_(rng_) * step_period())) return;
+        if (run_for(protocol_.settle_s) && run_to_random_phase()) return;
       }
       ++settle_falls_;
       rig_.reset_after_fall();

@@ -1,6 +1,8 @@
 // End-to-end: `capstep run` and `capstep push` as a user runs them.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -137,6 +139,9 @@ std::vector<std::vector<std::string>> csv_rows(const fs::path& p) {
 // longer, and a window not recovered is max-window long.
 TEST(ToolsPushCli, NextPushWaitsUntilTheRobotHasRecovered) {
   constexpr double kRecovery = 0.5, kMaxWindow = 5.0, kStep = 0.431;
+  // Undisturbed: two steps after the push to be calm, then at most one step to the drawn phase;
+  // steps under feedback run up to 10 % longer than the nominal 2 tau.
+  constexpr double kUndisturbedWindow = 3 * 1.1 * kStep;
   const fs::path calm = fresh_dir("capstep_push_calm"), pushed = fresh_dir("capstep_push_pushed");
   const std::string common = "push --controllers timing_step --pushes 8 --settle 1.5 --recovery 0.5 "
                              "--max-window 5 --seed 3 --no-png ";
@@ -151,7 +156,7 @@ TEST(ToolsPushCli, NextPushWaitsUntilTheRobotHasRecovered) {
     EXPECT_EQ(c[5], "0") << "fell without a push";
     EXPECT_EQ(c[9], "1") << "undisturbed but not recovered, push " << c[2];
     EXPECT_GE(std::stod(c[8]), kRecovery - 1e-6);
-    EXPECT_LE(std::stod(c[8]), 3 * kStep + 0.02) << "waited though undisturbed, push " << c[2];
+    EXPECT_LE(std::stod(c[8]), kUndisturbedWindow) << "waited though undisturbed, push " << c[2];
   }
   int waited = 0;
   for (const auto& c : csv_rows(pushed / job)) {
@@ -159,16 +164,41 @@ TEST(ToolsPushCli, NextPushWaitsUntilTheRobotHasRecovered) {
     if (c[5] == "1") continue;
     const double w = std::stod(c[8]);
     EXPECT_GE(w, kRecovery - 1e-6);
-    EXPECT_LE(w, kMaxWindow + kStep + 0.01);
+    EXPECT_LE(w, kMaxWindow + 2 * kStep + 0.01);  // the phase wait: at most two nominal steps
     if (c[9] == "0") {
       EXPECT_GE(w, kMaxWindow - 1e-6) << "push " << c[2];
     }
-    waited += w > 3 * kStep + 0.02 ? 1 : 0;
+    waited += w > kUndisturbedWindow ? 1 : 0;
   }
   EXPECT_GT(waited, 0) << "no push waited for the robot to recover";
   const std::string js = read_file(pushed / "summary.json");
   EXPECT_GT(json_number(js, "mean_window_s"), kRecovery) << js;
   EXPECT_GE(json_number(js, "unrecovered_windows"), 0) << js;
+}
+
+// Pushes land at a gait phase drawn uniformly: the phases a feedback controller's pushes hit
+// are uniform (Kolmogorov-Smirnov distance below the 5 % critical value 1.36 / sqrt(n)), although
+// its gait does not run through the step at a constant rate. A uniformly random time instead
+// gave D = 0.175 here (46 / 86 / 28 pushes in the thirds of the step), and timing_step 20 / 32 /
+// 48 % over a 1600-push campaign.
+TEST(ToolsPushCli, PushesHitEveryPartOfTheStepEquallyOften) {
+  const fs::path out = fresh_dir("capstep_push_phase");
+  const Result r = run("push --controllers timing_step --pushes 160 --settle 1.5 --recovery 0.5 "
+                       "--max-window 3 --max-impulse 0 --seed 5 --no-png --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  std::vector<double> phase;
+  for (const auto& c : csv_rows(out / "jobs" / "timing_step-run0" / "pushes.csv")) {
+    ASSERT_EQ(c.size(), 10u);
+    phase.push_back(std::stod(c[4]));
+  }
+  ASSERT_EQ(phase.size(), 160u);
+  std::sort(phase.begin(), phase.end());
+  double d = 0.0;
+  const double n = static_cast<double>(phase.size());
+  for (std::size_t i = 0; i < phase.size(); ++i) {
+    d = std::max({d, std::abs(phase[i] - i / n), std::abs((i + 1) / n - phase[i])});
+  }
+  EXPECT_LT(d, 1.36 / std::sqrt(n)) << "pushes are not uniform over the gait phase";
 }
 
 }  // namespace
