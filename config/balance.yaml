@@ -43,7 +43,8 @@ learner:
   ydot_nodes: 41
   eta: 0.2                 # learning rate (paper)
   # m, bound on |f|: the largest bound that keeps the learner's extra falls after mid-size pushes
-  # small. capstep push --runs 4 (1600 pushes, 2026-12-18): 0.03 602 falls, |J| at 10 % falls
+  # small. capstep push --runs 4 (1600 pushes, 2026-12-18, pushes at a uniform time; see
+  # docs/capture_steps.md "Bounds"): 0.03 602 falls, |J| at 10 % falls
   # 3.99 N s, efficiency 13.4 %; 0.02 584, 4.21 N s, 12.7 %; 0.01 555, 4.33 N s, 3.5 % (below
   # timing_step's 10.0 %). The step size barely moves the feet on this robot, so the table's
   # corrections are noisy, and beyond 2 cm they cost more falls than they gain.
