@@ -42,12 +42,11 @@ learner:
   ydot_max: 1.0
   ydot_nodes: 41
   eta: 0.2                 # learning rate (paper)
-  # m, bound on |f|: the largest bound that keeps the learner's extra falls after mid-size pushes
-  # small. capstep push --runs 4 (1600 pushes, 2026-12-18, pushes at a uniform time; see
-  # docs/capture_steps.md "Bounds"): 0.03 602 falls, |J| at 10 % falls
-  # 3.99 N s, efficiency 13.4 %; 0.02 584, 4.21 N s, 12.7 %; 0.01 555, 4.33 N s, 3.5 % (below
-  # timing_step's 10.0 %). The step size barely moves the feet on this robot, so the table's
-  # corrections are noisy, and beyond 2 cm they cost more falls than they gain.
+  # m, bound on |f|: keeps the capture step's efficiency at timing_step's with a higher tip-over
+  # impulse than 3 cm. capstep push --runs 4 (1600 pushes, 2026-12-18;
+  # docs/capture_steps.md "Bounds"): 0.03 592 falls, |J| at 10 % falls 3.75 N s, 17.1 %; 0.02 594,
+  # 3.99 N s, 16.7 %; 0.01 546, 4.23 N s, 14.3 %; timing_step 545, 4.64 N s, 16.3 %. The step size
+  # barely moves the feet on this robot, so the table's corrections are noisy.
   max_correction: 0.02
   max_error: 0.05          # m, bound on one update's |y_apex - alpha|
   update_mode: per_cell    # per_cell (paper's rule, default) | per_sample
