@@ -50,6 +50,11 @@ learner:
   max_correction: 0.02
   max_error: 0.05          # m, bound on one update's |y_apex - alpha|
   update_mode: per_cell    # per_cell (paper's rule, default) | per_sample
+  # Gait phase from which a step's states are remembered for its update; the apex is tracked over
+  # the whole step. 0: every state visited during the step (the paper's rule). 0.75: only the last
+  # quarter, whose commands the swing foot lands on: capstep push --runs 4 (1600 pushes) gave
+  # 558 falls and 25.3 % capture-step efficiency against 594 and 16.7 % (docs/capture_steps.md).
+  record_from_phase: 0.0
   # A jump of the measured orbital energy within 40 ms of a step is a push: the states visited
   # before it and the update waiting for that step's apex are dropped (docs/capture_steps.md).
   # Undisturbed stepping changes E by at most 0.022 J/kg in 40 ms (p99 0.012); a 2 N*s push ~0.03.

@@ -136,6 +136,7 @@ BalanceConfig parse_balance_config(const std::string& yaml_text, const std::stri
   l.max_correction = lrn.number("max_correction");
   l.max_error = lrn.number("max_error");
   l.disturbance_energy = lrn.number("disturbance_energy");
+  l.record_from_phase = lrn.number("record_from_phase");
   const std::string mode_text = lrn.text("update_mode");
   if (mode_text == "per_cell") {
     l.update_mode = LearnerUpdateMode::per_cell;

@@ -82,7 +82,9 @@ const BalanceOutput& BalanceStage::update(const BalanceInput& in, double* q_targ
   double f = 0.0;
   if (learning) {
     watch_disturbance(in.time, ym, ydm);
-    learner_.record(ym, ydm);
+    // The apex is tracked over the whole step; the states are remembered from
+    // record_from_phase on (0: the paper's every state of the step).
+    learner_.record(ym, ydm, gait_.phase() >= config_.learner.record_from_phase);
     f = learner_.correction(ym, ydm);
   }
   const CaptureStepInput ci{in.com_y_in_support, in.com_ydot_in_support, l, gait_.time_in_step(),

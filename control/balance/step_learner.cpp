@@ -33,6 +33,10 @@ std::string validate(const StepLearnerParams& p) {
   if (!(p.eta > 0.0 && p.eta <= 1.0)) err << "eta = " << p.eta << " must be in (0, 1]; ";
   if (!(p.max_correction > 0.0)) err << "max_correction must be > 0; ";
   if (!(p.max_error > 0.0)) err << "max_error must be > 0; ";
+  if (!(p.record_from_phase >= 0.0 && p.record_from_phase < 1.0)) {
+    err << "record_from_phase = " << p.record_from_phase
+        << " must be in [0, 1) (0: every state of the step, the paper's rule); ";
+  }
   if (!(p.disturbance_energy >= 0.0)) err << "disturbance_energy must be >= 0 (0: off); ";
   return err.str();
 }
@@ -95,11 +99,12 @@ void StepLearner::apply(Visited& v, double error) noexcept {
   ++stats_.updates;
 }
 
-void StepLearner::record(double ym, double ydm) noexcept {
+void StepLearner::record(double ym, double ydm, bool remember) noexcept {
   if (!std::isfinite(ym) || !std::isfinite(ydm)) return;
   if (!have_sample_ || ym < min_y_) min_y_ = ym;
   have_sample_ = true;
   if (ym <= 0.0) crossed_ = true;
+  if (!remember) return;
 
   // Remember the visited cell of this step.
   const double ty = (ym - params_.y_min) / dy_;

@@ -45,6 +45,10 @@ struct StepLearnerParams {
   /// [J/kg] a change of the measured orbital energy larger than this within 40 ms of one step is
   /// taken as an external disturbance (a push): see StepLearner::disturbed(). 0 disables.
   double disturbance_energy = 0.0;
+  /// Gait phase in [0, 1) from which a step's states are remembered for its update (the apex is
+  /// tracked over the whole step). 0: every state of the step, the paper's rule. Later: only the
+  /// states whose commands the swing foot lands on (docs/capture_steps.md, "Learner").
+  double record_from_phase = 0.0;
 };
 
 /// Empty if usable, else a message naming the field and the fix.
@@ -70,7 +74,8 @@ class StepLearner {
 
   /// Per cycle: remember the visited state of the current step and track its apex (min ym).
   /// Mirrored state.
-  void record(double ym, double ydm) noexcept;
+  /// remember = false: track the apex only (the caller's record_from_phase says which states).
+  void record(double ym, double ydm, bool remember = true) noexcept;
 
   /// End of the current step (support exchange): the previous step's states are updated with
   /// this step's apex (or dropped if it had none); this step's states then await the next apex.

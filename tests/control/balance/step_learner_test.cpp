@@ -151,6 +151,32 @@ TEST(StepLearner, DisturbanceDropsThePendingUpdateAndTheStatesBeforeIt) {
   EXPECT_EQ(l.correction(0.05, 0.1), 0.0);
 }
 
+// States recorded with remember = false (before record_from_phase) are not updated, but their
+// positions still count for the apex of their step.
+TEST(StepLearner, StatesNotRememberedStillSetTheApex) {
+  StepLearner l(grid(), kAlpha);
+  l.record(0.09, -0.3, false);  // step k, early: not learned
+  l.record(0.06, 0.2);          // step k, late: learned
+  l.support_exchanged();
+  l.record(0.03, 0.0, false);  // step k+1: its apex (0.03) comes before the phase
+  l.record(0.05, 0.1, true);
+  l.support_exchanged();
+  ASSERT_EQ(l.stats().updates, 1u);
+  EXPECT_NEAR(l.stats().last_apex, 0.03, 1e-15);
+  EXPECT_NEAR(l.correction(0.06, 0.2), 0.2 * (0.03 - kAlpha), 1e-12);
+  EXPECT_EQ(l.correction(0.09, -0.3), 0.0) << "a state before record_from_phase was learned";
+}
+
+TEST(StepLearner, RecordFromPhaseMustBeAPhase) {
+  StepLearnerParams p = grid();
+  p.record_from_phase = 1.0;
+  EXPECT_NE(validate(p).find("record_from_phase"), std::string::npos);
+  p.record_from_phase = -0.1;
+  EXPECT_NE(validate(p).find("record_from_phase"), std::string::npos);
+  p.record_from_phase = 0.75;
+  EXPECT_EQ(validate(p), "");
+}
+
 TEST(StepLearner, ResetDiscardsPendingStates) {
   StepLearner l(grid(), kAlpha);
   l.record(0.05, 0.1);
