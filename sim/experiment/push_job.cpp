@@ -24,13 +24,16 @@ class PushJob {
         model_(control::RobotModel::load(f.urdf, f.robot_config)),
         balance_(load_balance(f.balance_config, spec.controller)),
         rig_(model_, balance_, load_sim_config(f.sim_config), spec.seed),
-        // The job ends each window itself (close() or a fall): at most max_window_s plus a step.
+        // The job ends each window itself (close() or a fall): at most max_window_s plus the
+        // phase wait (at most the slowest step, run_to_random_phase).
         segmenter_({balance_.controller.omega, balance_.controller.alpha,
-                    std::max(protocol.recovery_s, protocol.max_window_s) + 2.0 * step_period() + 1.0,
+                    std::max(protocol.recovery_s, protocol.max_window_s) + phase_wait_cap() + 1.0,
                     0.01, 0.005, protocol.recovered_excess_j_kg}),
         rng_(spec.seed) {}
 
   double step_period() const { return 2.0 * control::nominal_half_step_time(balance_.controller); }
+  /// Longest wait for the drawn gait phase: the slowest step the gait can take.
+  double phase_wait_cap() const { return std::max(2.0 * step_period(), balance_.gait.max_step_time); }
 
   static control::BalanceConfig load_balance(const std::string& path, const std::string& mode) {
     control::BalanceConfig c = control::load_balance_config(path);
@@ -81,13 +84,15 @@ class PushJob {
   /// Steps on until the gait reaches a phase drawn uniformly from [0, 1), so pushes hit every
   /// part of the step equally often. (A uniform time instead would weight the phases by how long
   /// the gait dwells in them, and the feedback controllers dwell late in the step: 48 % of
-  /// timing_step's pushes fell in the last third of the step.) At most two nominal steps: a
-  /// robot that stands (the temperature guard) has no phase to wait for. False if it fell.
+  /// timing_step's pushes fell in the last third of the step.) A robot that stands (the
+  /// temperature guard) has no phase to wait for and ends the wait at once; the cap, the slowest
+  /// step the gait can take, is a guard only. False if it fell.
   bool run_to_random_phase() {
     const double target = unit_(rng_);
     double previous = rig_.cycle().record().phase;
     const auto reached = [&] {
       const control::CycleRecord& r = rig_.cycle().record();
+      if ((r.flags & control::kCycleWalking) == 0 || holding()) return true;
       const double now = r.phase;
       const bool wrapped = (r.flags & control::kCycleExchanged) != 0 || now < previous;
       const bool hit = wrapped ? (now >= target || previous < target) : (previous < target &&
@@ -95,7 +100,7 @@ class PushJob {
       previous = now;
       return hit;
     };
-    return run_until(2.0 * step_period() + rig_.period_s(), reached);
+    return run_until(phase_wait_cap() + 2.0 * rig_.period_s(), reached);
   }
 
   bool holding() const {

@@ -20,8 +20,8 @@ struct PushProtocol {
   /// Recovery window after each push (recorded): recovery_s, then stepping on until the robot has
   /// recovered (the last `recovered_steps` steps each with an excess energy below
   /// `recovered_excess_j_kg`) or the window reaches `max_window_s`, then on until the gait
-  /// reaches a phase drawn uniformly from [0, 1) (at most two nominal steps), where the next push
-  /// comes. A fall anywhere in it is this push's.
+  /// reaches a phase drawn uniformly from [0, 1) (at most the gait's slowest step), where the
+  /// next push comes. A fall anywhere in it is this push's.
   /// A max_window_s below recovery_s means no wait beyond recovery_s. A window in which the
   /// servo temperature guard stops the walk ends unrecovered.
   double recovery_s = 3.0;

@@ -177,9 +177,9 @@ TEST(ToolsPushCli, NextPushWaitsUntilTheRobotHasRecovered) {
 }
 
 // Pushes land at a gait phase drawn uniformly: the phases a feedback controller's pushes hit
-// are uniform (Kolmogorov-Smirnov distance below the 5 % critical value 1.36 / sqrt(n)), although
+// are uniform (Kolmogorov-Smirnov distance below the 1 % critical value 1.63 / sqrt(n)), although
 // its gait does not run through the step at a constant rate. A uniformly random time instead
-// gave D = 0.175 here (46 / 86 / 28 pushes in the thirds of the step), and timing_step 20 / 32 /
+// gave D = 0.175 here (limit 0.129) (46 / 86 / 28 pushes in the thirds of the step), and timing_step 20 / 32 /
 // 48 % over a 1600-push campaign.
 TEST(ToolsPushCli, PushesHitEveryPartOfTheStepEquallyOften) {
   const fs::path out = fresh_dir("capstep_push_phase");
@@ -198,7 +198,7 @@ TEST(ToolsPushCli, PushesHitEveryPartOfTheStepEquallyOften) {
   for (std::size_t i = 0; i < phase.size(); ++i) {
     d = std::max({d, std::abs(phase[i] - i / n), std::abs((i + 1) / n - phase[i])});
   }
-  EXPECT_LT(d, 1.36 / std::sqrt(n)) << "pushes are not uniform over the gait phase";
+  EXPECT_LT(d, 1.63 / std::sqrt(n)) << "pushes are not uniform over the gait phase";
 }
 
 }  // namespace

@@ -48,6 +48,9 @@ TEST(BalanceConfig, RepositoryConfigLoadsAndIsConsistent) {
   EXPECT_EQ(c.mode, BalanceMode::timing_step_learning);
   EXPECT_EQ(validate(c.controller), "");
   EXPECT_DOUBLE_EQ(c.learner.eta, 0.2);
+  // The paper's controller and learner: a point foot, every state of the step learned.
+  EXPECT_EQ(c.controller.zmp_limit, 0.0);
+  EXPECT_EQ(c.learner.record_from_phase, 0.0);
   // The open-loop step time matches the LIP's nominal step 2 tau (within a cycle or so).
   EXPECT_NEAR(c.controller.open_loop_step_time, 2 * nominal_half_step_time(c.controller), 0.01);
   // The learner's velocity range covers the nominal exchange speed plus a 9 N*s push on 13.5 kg.
@@ -60,6 +63,8 @@ TEST(BalanceConfig, RepositoryConfigLoadsAndIsConsistent) {
 
 TEST(BalanceConfig, ErrorsNameLineKeyAndFix) {
   expect_error(replaced("mode: timing_step_learning", "mode: fast"), "mode: 'fast' is not one of");
+  expect_error(replaced("record_from_phase: 0.0", "record_from_phase: 1.5"), "record_from_phase");
+  expect_error(replaced("zmp_limit: 0.0", "zmp_limit: 0.1"), "zmp_limit");
   expect_error(replaced("  eta: 0.2", "  eta: 0.2\n  etaa: 1"), "learner.etaa: unknown key");
   expect_error(with_line("  omega:", "  omega: fast"), "controller.omega: expected a number");
   expect_error(replaced("  hip_width: 0.16", ""), "gait.hip_width: missing");
