@@ -9,6 +9,11 @@ namespace capstep::control {
 static_assert(std::is_trivially_copyable_v<CycleRecord>);
 static_assert(sizeof(CycleRecord) <= 96);
 
+namespace {
+constexpr float kLargestPhaseBelowOne = 1.0F - 0x1p-24F;  // nextafter(1.0f, 0.0f)
+static_assert(kLargestPhaseBelowOne < 1.0F && kLargestPhaseBelowOne + 0x1p-24F == 1.0F);
+}  // namespace
+
 RobotCycle::RobotCycle(const RobotModel& model, const BalanceConfig& balance)
     : model_(model),
       ik_(model),
@@ -206,7 +211,8 @@ const CycleRecord& RobotCycle::update(const SensorFrame& frame, ActuatorCommand&
     if (b.command.clamped) flags |= kCycleClamped;
     if (!b.ik_ok) flags |= kCycleIkClamped;
     r.support_sign = static_cast<std::int8_t>(l_before);
-    r.phase = static_cast<float>(b.phase);
+    // A double phase just below 1 rounds to 1.0f; the record promises [0, 1).
+    r.phase = std::min(static_cast<float>(b.phase), kLargestPhaseBelowOne);
     r.T_s = static_cast<float>(b.command.T);
     r.F_model_m = static_cast<float>(b.command.F_model);
     r.step_size_m = static_cast<float>(b.command.step_size);
