@@ -33,7 +33,9 @@ class PushJob {
 
   double step_period() const { return 2.0 * control::nominal_half_step_time(balance_.controller); }
   /// Longest wait for the drawn gait phase: the slowest step the gait can take.
-  double phase_wait_cap() const { return std::max(2.0 * step_period(), balance_.gait.max_step_time); }
+  double phase_wait_cap() const {
+    return std::max(2.0 * step_period(), balance_.gait.max_step_time);
+  }
 
   static control::BalanceConfig load_balance(const std::string& path, const std::string& mode) {
     control::BalanceConfig c = control::load_balance_config(path);

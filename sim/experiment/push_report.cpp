@@ -263,19 +263,24 @@ PushReportResult write_push_report(const fs::path& dir, const std::vector<PushRe
   }
 
   // 4. Step efficiency and learning curve.
-  std::map<std::string, StepEfficiency> efficiency;
+  // The capture step, the step after it, and both together (docs/push_experiment.md).
+  struct Efficiencies {
+    StepEfficiency capture, next, two;
+  };
+  std::map<std::string, Efficiencies> efficiency;
   {
     Out csv(dir / "step_efficiency.csv");
     csv.stream << "controller,index,pushes,efficiency,ci_lo,ci_hi,median_per_push,"
                   "next_step_efficiency,two_step_efficiency\n";
     for (std::size_t i = 0; i < present.size(); ++i) {
-      const auto e = step_efficiency(by[present[i]], kCaptureStep);
-      const auto next = step_efficiency(by[present[i]], kCaptureStep + 1, 1, 0);
-      const auto two = energy_reduction(by[present[i]], kPushedStep, kCaptureStep + 1, 1, 0);
-      efficiency[present[i]] = e;
+      const auto& rs = by[present[i]];
+      const Efficiencies& eff = efficiency[present[i]] = {
+          step_efficiency(rs, kCaptureStep), step_efficiency(rs, kCaptureStep + 1),
+          energy_reduction(rs, kPushedStep, kCaptureStep + 1)};
+      const StepEfficiency& e = eff.capture;
       csv.stream << present[i] << ',' << i << ',' << e.pushes << ',' << num(e.mean) << ','
                  << num(e.ci_lo) << ',' << num(e.ci_hi) << ',' << num(e.median_per_push) << ','
-                 << num(next.mean) << ',' << num(two.mean) << '\n';
+                 << num(eff.next.mean) << ',' << num(eff.two.mean) << '\n';
     }
     csv.close(result.files);
     Out gp(dir / "step_efficiency.gp");
@@ -332,10 +337,9 @@ PushReportResult write_push_report(const fs::path& dir, const std::vector<PushRe
       }
       const int stood = static_cast<int>(rs.size()) - falls;
       const FallFit fit = fit_fall_probability(rs);
-      const auto& e = efficiency[present[i]];
-      // The step after the capture step, and the two together (docs/push_experiment.md).
-      const StepEfficiency next = step_efficiency(rs, kCaptureStep + 1);
-      const StepEfficiency two = energy_reduction(rs, kPushedStep, kCaptureStep + 1);
+      const auto& e = efficiency[present[i]].capture;
+      const auto& next = efficiency[present[i]].next;
+      const auto& two = efficiency[present[i]].two;
       js.stream << (i ? "," : "") << "\n    \"" << present[i] << "\": {\"pushes\": " << rs.size()
                 << ", \"falls\": " << falls
                 << ", \"fall_rate\": " << json_num(static_cast<double>(falls) / rs.size())
