@@ -11,26 +11,24 @@
 namespace capstep::test {
 
 struct CliResult {
-  int status = -1;    ///< exit status; -1 if it did not exit normally
-  std::string output; ///< stdout and stderr, interleaved
+  int status = -1;     ///< exit status; -1 if it did not exit normally
+  std::string output;  ///< stdout and stderr, interleaved
 };
 
 /// Runs `capstep <args>` through the shell and waits for it.
-inline CliResult run_capstep(const std::string &args) {
+inline CliResult run_capstep(const std::string& args) {
   CliResult r;
   const std::string cmd = std::string(CAPSTEP_EXE) + " " + args + " 2>&1";
-  FILE *p = popen(cmd.c_str(), "r");
-  if (!p)
-    return r;
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return r;
   char buf[512];
-  while (std::fgets(buf, sizeof buf, p))
-    r.output += buf;
+  while (std::fgets(buf, sizeof buf, p)) r.output += buf;
   const int rc = pclose(p);
   r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
   return r;
 }
 
-inline std::string read_text(const std::filesystem::path &p) {
+inline std::string read_text(const std::filesystem::path& p) {
   std::ifstream in(p);
   std::stringstream ss;
   ss << in.rdbuf();
@@ -38,10 +36,10 @@ inline std::string read_text(const std::filesystem::path &p) {
 }
 
 /// A path in the temporary folder with nothing at it.
-inline std::filesystem::path fresh_path(const std::string &name) {
+inline std::filesystem::path fresh_path(const std::string& name) {
   const std::filesystem::path d = std::filesystem::temp_directory_path() / name;
   std::filesystem::remove_all(d);
   return d;
 }
 
-} // namespace capstep::test
+}  // namespace capstep::test

@@ -21,23 +21,20 @@ using capstep::test::fresh_path;
 using capstep::test::read_text;
 using capstep::test::run_capstep;
 
-double json_number(const std::string &json, const std::string &key) {
+double json_number(const std::string& json, const std::string& key) {
   const std::regex re("\"" + key + "\": (-?[0-9.eE+-]+)");
   std::smatch m;
-  if (!std::regex_search(json, m, re))
-    return -1e300;
+  if (!std::regex_search(json, m, re)) return -1e300;
   return std::stod(m[1]);
 }
 
 TEST(ToolsRunCli, ShortRunStandsStepsWithoutFallAllocationOrDroppedRecord) {
   const fs::path out = fresh_path("capstep_run_cli");
-  // timing_step_learning, the main job's controller. This run is paced in real
-  // time (not repeatable); in lockstep no controller falls in 6 x 60 s
-  // undisturbed (docs/capture_steps.md).
-  const CliResult r =
-      run_capstep("run --controller timing_step_learning --duration 6 "
-                  "--no-pushes --no-png --no-status --out " +
-                  out.string());
+  // timing_step_learning, the main job's controller. This run is paced in real time (not
+  // repeatable); in lockstep no controller falls in 6 x 60 s undisturbed (docs/capture_steps.md).
+  const CliResult r = run_capstep(
+      "run --controller timing_step_learning --duration 6 --no-pushes --no-png --no-status --out " +
+      out.string());
   ASSERT_EQ(r.status, 0) << r.output;
   const std::string js = read_text(out / "summary.json");
   ASSERT_FALSE(js.empty()) << r.output;
@@ -45,55 +42,44 @@ TEST(ToolsRunCli, ShortRunStandsStepsWithoutFallAllocationOrDroppedRecord) {
   EXPECT_EQ(json_number(js, "loop_allocations_after_warmup"), 0) << js;
   EXPECT_EQ(json_number(js, "log_dropped"), 0) << js;
   EXPECT_EQ(json_number(js, "thermal_holds"), 0) << js;
-  EXPECT_GT(json_number(js, "max_servo_temperature_c"), 20.0)
-      << "no servo temperature read: " << js;
+  EXPECT_GT(json_number(js, "max_servo_temperature_c"), 20.0) << "no servo temperature read: " << js;
   EXPECT_GT(json_number(js, "steps"), 5) << js;
   EXPECT_GT(json_number(js, "log_records"), 5000) << js;
   EXPECT_TRUE(fs::exists(out / "run_log.csv"));
-  EXPECT_NE(r.output.find("capstep run summary"), std::string::npos)
-      << r.output;
+  EXPECT_NE(r.output.find("capstep run summary"), std::string::npos) << r.output;
 }
 
 TEST(ToolsRunCli, BadOptionsGiveAClearErrorAndNonZeroExit) {
   const CliResult a = run_capstep("run --controller magic --duration 1");
   EXPECT_NE(a.status, 0);
-  EXPECT_NE(
-      a.output.find("open_loop, timing, timing_step or timing_step_learning"),
-      std::string::npos)
+  EXPECT_NE(a.output.find("open_loop, timing, timing_step or timing_step_learning"),
+            std::string::npos)
       << a.output;
-  const CliResult b =
-      run_capstep("run --urdf /nonexistent/robot.urdf --duration 1");
+  const CliResult b = run_capstep("run --urdf /nonexistent/robot.urdf --duration 1");
   EXPECT_NE(b.status, 0);
-  EXPECT_NE(b.output.find("/nonexistent/robot.urdf"), std::string::npos)
-      << b.output;
+  EXPECT_NE(b.output.find("/nonexistent/robot.urdf"), std::string::npos) << b.output;
 }
 
 TEST(ToolsPushCli, SmokeRunSerialParallelAndShardsGiveIdenticalRecords) {
-  const fs::path par = fresh_path("capstep_push_par"),
-                 ser = fresh_path("capstep_push_ser");
-  const fs::path s1 = fresh_path("capstep_push_s1"),
-                 s2 = fresh_path("capstep_push_s2");
+  const fs::path par = fresh_path("capstep_push_par"), ser = fresh_path("capstep_push_ser");
+  const fs::path s1 = fresh_path("capstep_push_s1"), s2 = fresh_path("capstep_push_s2");
   const fs::path merged = fresh_path("capstep_push_merged");
-  const std::string common =
-      "push --pushes 3 --settle 1.5 --recovery 2 --seed 5 --no-png ";
+  const std::string common = "push --pushes 3 --settle 1.5 --recovery 2 --seed 5 --no-png ";
   const CliResult a = run_capstep(common + "--jobs 2 --out " + par.string());
   ASSERT_EQ(a.status, 0) << a.output;
   const CliResult b = run_capstep(common + "--serial --out " + ser.string());
   ASSERT_EQ(b.status, 0) << b.output;
   ASSERT_EQ(run_capstep(common + "--shard 1/2 --out " + s1.string()).status, 0);
   ASSERT_EQ(run_capstep(common + "--shard 2/2 --out " + s2.string()).status, 0);
-  const CliResult m =
-      run_capstep("push merge " + s1.string() + " " + s2.string() +
-                  " --no-png --out " + merged.string());
+  const CliResult m = run_capstep("push merge " + s1.string() + " " + s2.string() +
+                                  " --no-png --out " + merged.string());
   ASSERT_EQ(m.status, 0) << m.output;
-  for (const char *c :
-       {"open_loop", "timing", "timing_step", "timing_step_learning"}) {
+  for (const char* c : {"open_loop", "timing", "timing_step", "timing_step_learning"}) {
     const fs::path job = fs::path("jobs") / (std::string(c) + "-run0");
-    for (const char *f : {"pushes.csv", "trajectories.csv", "steps.csv"}) {
+    for (const char* f : {"pushes.csv", "trajectories.csv", "steps.csv"}) {
       const std::string p = read_text(par / job / f);
       EXPECT_FALSE(p.empty()) << job << "/" << f;
-      EXPECT_EQ(p, read_text(ser / job / f))
-          << "parallel and serial differ: " << job << "/" << f;
+      EXPECT_EQ(p, read_text(ser / job / f)) << "parallel and serial differ: " << job << "/" << f;
       const std::string sh = fs::exists(s1 / job / f) ? read_text(s1 / job / f)
                                                       : read_text(s2 / job / f);
       EXPECT_EQ(p, sh) << "sharded run differs: " << job << "/" << f;
@@ -101,17 +87,15 @@ TEST(ToolsPushCli, SmokeRunSerialParallelAndShardsGiveIdenticalRecords) {
   }
   const std::string js = read_text(par / "summary.json");
   EXPECT_EQ(js, read_text(merged / "summary.json"));
-  for (const char *key :
-       {"\"open_loop\"", "\"timing\"", "\"timing_step\"",
-        "\"timing_step_learning\"", "\"pushes\": 3", "\"step_efficiency\"",
-        "\"fall_impulse_50_n_s\"", "\"mean_window_s\""})
+  for (const char* key : {"\"open_loop\"", "\"timing\"", "\"timing_step\"",
+                          "\"timing_step_learning\"", "\"pushes\": 3", "\"step_efficiency\"",
+                          "\"fall_impulse_50_n_s\"", "\"mean_window_s\""})
     EXPECT_NE(js.find(key), std::string::npos) << key << "\n" << js;
 }
 
-// Rows of a job's pushes.csv as columns
-// (controller,run,push,impulse_n_s,gait_phase,fell,
+// Rows of a job's pushes.csv as columns (controller,run,push,impulse_n_s,gait_phase,fell,
 // time_to_fall_s,energy_dt_s,window_s,recovered).
-std::vector<std::vector<std::string>> csv_rows(const fs::path &p) {
+std::vector<std::vector<std::string>> csv_rows(const fs::path& p) {
   std::vector<std::vector<std::string>> rows;
   std::ifstream in(p);
   std::string line;
@@ -119,54 +103,44 @@ std::vector<std::vector<std::string>> csv_rows(const fs::path &p) {
   while (std::getline(in, line)) {
     std::vector<std::string> cells;
     std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');)
-      cells.push_back(c);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
     rows.push_back(cells);
   }
   return rows;
 }
 
-// The next push waits until the robot is back on its undisturbed orbit (the two
-// steps after the push calm), at most --max-window. Undisturbed (and --recovery
-// shorter than two steps), every window ends within two steps plus the random
-// phase wait; after real pushes some windows wait longer, and a window not
-// recovered is max-window long.
+// The next push waits until the robot is back on its undisturbed orbit (the two steps after the
+// push calm), at most --max-window. Undisturbed (and --recovery shorter than two steps), every
+// window ends within two steps plus the random phase wait; after real pushes some windows wait
+// longer, and a window not recovered is max-window long.
 TEST(ToolsPushCli, NextPushWaitsUntilTheRobotHasRecovered) {
   constexpr double kRecovery = 0.5, kMaxWindow = 5.0, kStep = 0.431;
-  // Undisturbed: two steps after the push to be calm, then at most one step to
-  // the drawn phase; steps under feedback run up to 10 % longer than the
-  // nominal 2 tau.
+  // Undisturbed: two steps after the push to be calm, then at most one step to the drawn phase;
+  // steps under feedback run up to 10 % longer than the nominal 2 tau.
   constexpr double kUndisturbedWindow = 3 * 1.1 * kStep;
-  const fs::path calm = fresh_path("capstep_push_calm"),
-                 pushed = fresh_path("capstep_push_pushed");
-  const std::string common =
-      "push --controllers timing_step --pushes 8 --settle 1.5 --recovery 0.5 "
-      "--max-window 5 --seed 3 --no-png ";
-  ASSERT_EQ(
-      run_capstep(common + "--max-impulse 0 --out " + calm.string()).status, 0);
-  const CliResult r =
-      run_capstep(common + "--max-impulse 4 --out " + pushed.string());
+  const fs::path calm = fresh_path("capstep_push_calm"), pushed = fresh_path("capstep_push_pushed");
+  const std::string common = "push --controllers timing_step --pushes 8 --settle 1.5 --recovery 0.5 "
+                             "--max-window 5 --seed 3 --no-png ";
+  ASSERT_EQ(run_capstep(common + "--max-impulse 0 --out " + calm.string()).status, 0);
+  const CliResult r = run_capstep(common + "--max-impulse 4 --out " + pushed.string());
   ASSERT_EQ(r.status, 0) << r.output;
   const fs::path job = fs::path("jobs") / "timing_step-run0" / "pushes.csv";
   const auto quiet = csv_rows(calm / job);
   ASSERT_EQ(quiet.size(), 8u);
-  for (const auto &c : quiet) {
+  for (const auto& c : quiet) {
     ASSERT_EQ(c.size(), 10u);
     EXPECT_EQ(c[5], "0") << "fell without a push";
     EXPECT_EQ(c[9], "1") << "undisturbed but not recovered, push " << c[2];
     EXPECT_GE(std::stod(c[8]), kRecovery - 1e-6);
-    EXPECT_LE(std::stod(c[8]), kUndisturbedWindow)
-        << "waited though undisturbed, push " << c[2];
+    EXPECT_LE(std::stod(c[8]), kUndisturbedWindow) << "waited though undisturbed, push " << c[2];
   }
   int waited = 0;
-  for (const auto &c : csv_rows(pushed / job)) {
+  for (const auto& c : csv_rows(pushed / job)) {
     ASSERT_EQ(c.size(), 10u);
-    if (c[5] == "1")
-      continue;
+    if (c[5] == "1") continue;
     const double w = std::stod(c[8]);
     EXPECT_GE(w, kRecovery - 1e-6);
-    EXPECT_LE(w, kMaxWindow + 2 * kStep +
-                     0.01); // the phase wait: at most two nominal steps
+    EXPECT_LE(w, kMaxWindow + 2 * kStep + 0.01);  // the phase wait: at most two nominal steps
     if (c[9] == "0") {
       EXPECT_GE(w, kMaxWindow - 1e-6) << "push " << c[2];
     }
@@ -178,22 +152,19 @@ TEST(ToolsPushCli, NextPushWaitsUntilTheRobotHasRecovered) {
   EXPECT_GE(json_number(js, "unrecovered_windows"), 0) << js;
 }
 
-// Pushes land at a gait phase drawn uniformly: the phases a feedback
-// controller's pushes hit are uniform (Kolmogorov-Smirnov distance below the 1
-// % critical value 1.63 / sqrt(n)), although its gait does not run through the
-// step at a constant rate. A uniformly random time instead gave D = 0.175 here
-// (limit 0.129) (46 / 86 / 28 pushes in the thirds of the step), and
-// timing_step 20 / 32 / 48 % over a 1600-push campaign.
+// Pushes land at a gait phase drawn uniformly: the phases a feedback controller's pushes hit
+// are uniform (Kolmogorov-Smirnov distance below the 1 % critical value 1.63 / sqrt(n)), although
+// its gait does not run through the step at a constant rate. A uniformly random time instead
+// gave D = 0.175 here (limit 0.129) (46 / 86 / 28 pushes in the thirds of the step), and timing_step 20 / 32 /
+// 48 % over a 1600-push campaign.
 TEST(ToolsPushCli, PushesHitEveryPartOfTheStepEquallyOften) {
   const fs::path out = fresh_path("capstep_push_phase");
-  const CliResult r = run_capstep(
-      "push --controllers timing_step --pushes 160 --settle 1.5 --recovery 0.5 "
-      "--max-window 3 --max-impulse 0 --seed 5 --no-png --out " +
-      out.string());
+  const CliResult r =
+      run_capstep("push --controllers timing_step --pushes 160 --settle 1.5 --recovery 0.5 "
+                  "--max-window 3 --max-impulse 0 --seed 5 --no-png --out " + out.string());
   ASSERT_EQ(r.status, 0) << r.output;
   std::vector<double> phase;
-  for (const auto &c :
-       csv_rows(out / "jobs" / "timing_step-run0" / "pushes.csv")) {
+  for (const auto& c : csv_rows(out / "jobs" / "timing_step-run0" / "pushes.csv")) {
     ASSERT_EQ(c.size(), 10u);
     phase.push_back(std::stod(c[4]));
   }
@@ -202,11 +173,9 @@ TEST(ToolsPushCli, PushesHitEveryPartOfTheStepEquallyOften) {
   double d = 0.0;
   const double n = static_cast<double>(phase.size());
   for (std::size_t i = 0; i < phase.size(); ++i) {
-    d = std::max(
-        {d, std::abs(phase[i] - i / n), std::abs((i + 1) / n - phase[i])});
+    d = std::max({d, std::abs(phase[i] - i / n), std::abs((i + 1) / n - phase[i])});
   }
-  EXPECT_LT(d, 1.63 / std::sqrt(n))
-      << "pushes are not uniform over the gait phase";
+  EXPECT_LT(d, 1.63 / std::sqrt(n)) << "pushes are not uniform over the gait phase";
 }
 
-} // namespace
+}  // namespace
