@@ -10,39 +10,22 @@
 #include <sstream>
 #include <string>
 
+#include "tests/tools/cli.hpp"
+
 namespace {
 
-struct Result {
-  int exit_code = -1;
-  std::string output;  // stdout + stderr
-};
+using capstep::test::CliResult;
+using capstep::test::run_capstep;
 
-Result run_capstep(const std::string& args) {
-  const std::string command = std::string(CAPSTEP_EXE) + " " + args + " 2>&1";
-  Result r;
-  FILE* pipe = popen(command.c_str(), "r");
-  if (pipe == nullptr) return r;
-  char buffer[4096];
-  while (std::fgets(buffer, sizeof(buffer), pipe) != nullptr) r.output += buffer;
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-std::string read_file(const std::string& path) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string read_file(const std::string& path) { return capstep::test::read_text(path); }
 
 std::string temp_dir(const std::string& name) {
   return std::string(CAPSTEP_BINARY_DIR) + "/test-out/" + name + "-" + std::to_string(getpid());
 }
 
 void expect_error(const std::string& args, const std::string& needle) {
-  const Result r = run_capstep("latency " + args);
-  EXPECT_NE(r.exit_code, 0) << args << "\n" << r.output;
+  const CliResult r = run_capstep("latency " + args);
+  EXPECT_NE(r.status, 0) << args << "\n" << r.output;
   EXPECT_NE(r.output.find(needle), std::string::npos) << args << "\n" << r.output;
   EXPECT_EQ(r.output.find("samples"), std::string::npos) << "measured despite bad input: " << args;
 }
@@ -67,9 +50,9 @@ TEST(ToolsLatencyCli, UnknownLoadIsRejected) { expect_error("--load disk", "unkn
 TEST(ToolsLatencyCli, ShortRunWritesCsvPlotAndJson) {
   const std::string dir = temp_dir("latency");
   ASSERT_EQ(std::system(("mkdir -p " + dir).c_str()), 0);
-  const Result r = run_capstep("latency --period 500us --duration 0.3s --no-mlock --out " + dir +
-                               " --json " + dir + "/summary.json");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const CliResult r = run_capstep("latency --period 500us --duration 0.3s --no-mlock --out " + dir +
+                                  " --json " + dir + "/summary.json");
+  ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("p99.9_us"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("0 heap allocations in the loop"), std::string::npos) << r.output;
   const std::string csv = read_file(dir + "/latency_histogram.csv");
@@ -95,9 +78,10 @@ TEST(ToolsLatencyCli, UnknownWorkloadIsRejected) {
 TEST(ToolsLatencyCli, CycleWorkloadReportsItsComputeTime) {
   const std::string dir = temp_dir("latency-cycle");
   ASSERT_EQ(std::system(("mkdir -p " + dir).c_str()), 0);
-  const Result r = run_capstep("latency --workload cycle --period 1ms --duration 0.5s --no-mlock --out " +
-                               dir + " --json " + dir + "/summary.json");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const CliResult r =
+      run_capstep("latency --workload cycle --period 1ms --duration 0.5s --no-mlock --out " + dir +
+                  " --json " + dir + "/summary.json");
+  ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("cycle compute (us)"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("over 500 cycles"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("0 heap allocations in the loop"), std::string::npos) << r.output;
@@ -110,11 +94,11 @@ TEST(ToolsLatencyCli, VsCyclictestReportsBothRowsAndRatios) {
   if (access("/usr/bin/cyclictest", X_OK) != 0) GTEST_SKIP() << "cyclictest not installed";
   const std::string dir = temp_dir("latency-vs");
   ASSERT_EQ(std::system(("mkdir -p " + dir).c_str()), 0);
-  const Result r = run_capstep(
+  const CliResult r = run_capstep(
       "latency --period 1ms --duration 0.2s --slices 2 --no-mlock "
       "--vs-cyclictest --out " +
       dir + " --json " + dir + "/vs.json");
-  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("cyclictest"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("ratio"), std::string::npos) << r.output;
   const std::string json = read_file(dir + "/vs.json");

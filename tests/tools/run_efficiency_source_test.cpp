@@ -17,28 +17,19 @@
 #include "control/cycle/robot_cycle.hpp"
 #include "sim/experiment/push_analysis.hpp"
 #include "sim/experiment/push_segmenter.hpp"
+#include "tests/tools/cli.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
 std::string run(const std::string& args, int* status) {
-  std::string out;
-  FILE* p = popen((std::string(CAPSTEP_EXE) + " " + args + " 2>&1").c_str(), "r");
-  if (!p) return out;
-  char buf[512];
-  while (std::fgets(buf, sizeof buf, p)) out += buf;
-  const int rc = pclose(p);
-  *status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-  return out;
+  const capstep::test::CliResult r = capstep::test::run_capstep(args);
+  *status = r.status;
+  return r.output;
 }
 
-std::string read_file(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string read_file(const fs::path& p) { return capstep::test::read_text(p); }
 
 std::string json_field(const std::string& json, const std::string& key) {
   const std::regex re("\"" + key + "\": (\"[^\"]*\"|[^,\\n}]+)");
