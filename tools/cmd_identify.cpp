@@ -18,6 +18,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -244,15 +245,14 @@ void run_step_size_sweep(const IdentifyArgs& a) {
   using namespace capstep::control;
   IdentifySetup setup = load_setup(a);
   const CaptureStepParams& cp = setup.balance.controller;
-  for (const double S : a.step_sizes)
-    if (S < cp.min_step_size || S > cp.max_step_size)
-    {
-      char v[32];
-      std::snprintf(v, sizeof v, "%.4f", S);
-      throw std::invalid_argument(std::string("--step-sizes: ") + v +
-                                  " m lies outside [controller.min_step_size, max_step_size] of " +
-                                  a.balance_config + "; choose sizes inside or widen the limits");
-    }
+  for (const double S : a.step_sizes) {
+    if (S >= cp.min_step_size && S <= cp.max_step_size) continue;
+    char v[32];
+    std::snprintf(v, sizeof v, "%.4f", S);
+    throw std::invalid_argument(std::string("--step-sizes: ") + v +
+                                " m lies outside [controller.min_step_size, max_step_size] of " +
+                                a.balance_config + "; choose sizes inside or widen the limits");
+  }
   if (*std::min_element(a.step_sizes.begin(), a.step_sizes.end()) ==
       *std::max_element(a.step_sizes.begin(), a.step_sizes.end()))
     throw std::invalid_argument("--step-sizes: give at least two different step sizes for a slope");

@@ -2,12 +2,9 @@
 // writes the CSV, the plot script and a JSON summary with the documented keys; --vs-cyclictest
 // adds the cyclictest row and the ratios.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <cstdio>
-#include <fstream>
-#include <sstream>
+#include <cstdlib>
 #include <string>
 
 #include "tests/tools/cli.hpp"
@@ -15,9 +12,8 @@
 namespace {
 
 using capstep::test::CliResult;
+using capstep::test::read_text;
 using capstep::test::run_capstep;
-
-std::string read_file(const std::string& path) { return capstep::test::read_text(path); }
 
 std::string temp_dir(const std::string& name) {
   return std::string(CAPSTEP_BINARY_DIR) + "/test-out/" + name + "-" + std::to_string(getpid());
@@ -55,12 +51,12 @@ TEST(ToolsLatencyCli, ShortRunWritesCsvPlotAndJson) {
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("p99.9_us"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("0 heap allocations in the loop"), std::string::npos) << r.output;
-  const std::string csv = read_file(dir + "/latency_histogram.csv");
+  const std::string csv = read_text(dir + "/latency_histogram.csv");
   EXPECT_EQ(csv.rfind("latency_us,capstep_count,capstep_fraction_at_or_above\n0,", 0), 0U)
       << csv.substr(0, 80);
-  EXPECT_NE(read_file(dir + "/latency_histogram.png.gp").find("pngcairo"), std::string::npos);
-  EXPECT_NE(read_file(dir + "/latency_tail.png.gp").find("logscale y"), std::string::npos);
-  const std::string json = read_file(dir + "/summary.json");
+  EXPECT_NE(read_text(dir + "/latency_histogram.png.gp").find("pngcairo"), std::string::npos);
+  EXPECT_NE(read_text(dir + "/latency_tail.png.gp").find("logscale y"), std::string::npos);
+  const std::string json = read_text(dir + "/summary.json");
   for (const char* key :
        {"\"capstep\"", "\"samples\": 600", "\"min_us\"", "\"mean_us\"", "\"p50_us\"", "\"p99_us\"",
         "\"p99_9_us\"", "\"max_us\"", "\"overruns\"", "\"loop_allocations\": 0"}) {
@@ -85,7 +81,7 @@ TEST(ToolsLatencyCli, CycleWorkloadReportsItsComputeTime) {
   EXPECT_NE(r.output.find("cycle compute (us)"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("over 500 cycles"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("0 heap allocations in the loop"), std::string::npos) << r.output;
-  const std::string json = read_file(dir + "/summary.json");
+  const std::string json = read_text(dir + "/summary.json");
   EXPECT_NE(json.find("\"stages\": {\"cycle\": {\"count\": 500"), std::string::npos) << json;
   EXPECT_NE(json.find("\"p99_9_us\""), std::string::npos) << json;
 }
@@ -101,12 +97,12 @@ TEST(ToolsLatencyCli, VsCyclictestReportsBothRowsAndRatios) {
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("cyclictest"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("ratio"), std::string::npos) << r.output;
-  const std::string json = read_file(dir + "/vs.json");
+  const std::string json = read_text(dir + "/vs.json");
   for (const char* key : {"\"capstep\"", "\"cyclictest\"", "\"ratio\"", "\"p99\"", "\"p99_9\"",
                           "\"max\"", "\"samples\": 200"}) {
     EXPECT_NE(json.find(key), std::string::npos) << key << "\n" << json;
   }
-  EXPECT_EQ(read_file(dir + "/latency_histogram.csv")
+  EXPECT_EQ(read_text(dir + "/latency_histogram.csv")
                 .rfind("latency_us,capstep_count,cyclictest_count,capstep_fraction_at_or_above,"
                        "cyclictest_fraction_at_or_above\n",
                        0),

@@ -22,14 +22,13 @@
 namespace {
 
 namespace fs = std::filesystem;
+using capstep::test::read_text;
 
 std::string run(const std::string& args, int* status) {
   const capstep::test::CliResult r = capstep::test::run_capstep(args);
   *status = r.status;
   return r.output;
 }
-
-std::string read_file(const fs::path& p) { return capstep::test::read_text(p); }
 
 std::string json_field(const std::string& json, const std::string& key) {
   const std::regex re("\"" + key + "\": (\"[^\"]*\"|[^,\\n}]+)");
@@ -100,7 +99,7 @@ TEST(ToolsRunEfficiency, SimSummaryMeasuresStepEfficiencyOnTheGroundTruth) {
                      out.string(),
                  &status);
     ASSERT_EQ(status, 0) << output;
-    js = read_file(out / "summary.json");
+    js = read_text(out / "summary.json");
     if (json_field(js, "step_efficiency_pushes") != "0") break;
   }
   EXPECT_EQ(json_field(js, "step_efficiency_source"), "\"ground_truth\"") << js;
@@ -131,7 +130,7 @@ TEST(ToolsRunEfficiency, HilSummaryLabelsTheEstimate) {
       run("run --hw hil --duration 3 --no-png --no-status --no-learner-file --out " + out.string(),
           &status);
   ASSERT_EQ(status, 0) << output;
-  const std::string js = read_file(out / "summary.json");
+  const std::string js = read_text(out / "summary.json");
   EXPECT_EQ(json_field(js, "step_efficiency_source"), "\"estimate\"") << js;
   EXPECT_NE(output.find("on the estimate)"), std::string::npos) << output;
   auto log = read_run_log(out / "run_log.csv");
