@@ -80,3 +80,6 @@ gait:
   # Pull back to the spot where stepping started (leg odometry), as a fraction of the distance.
   sagittal_position_gain: 0.1
   trunk_lean: 0.0          # rad, trunk roll toward the stance leg at mid-step
+  # How the trunk moves over the stance foot: sine (a kinematic sway of sway_amplitude) or lip
+  # (the pendulum's own orbit between the exchanges, omega and open_loop_step_time above).
+  sway_profile: sine

@@ -89,7 +89,7 @@ OpenLoopWalk walk_open_loop(const IdentifyArgs& a, const capstep::control::Robot
     if (!trace) throw std::runtime_error(a.trace + ": cannot create the trace file");
     std::fprintf(trace,
                  "t,support_sign,phase,y,ydot,T,step_size,case,com_world_y,tilt,fall,swing_sole_y,"
-                 "swing_sole_z,swing_err_y,swing_err_z,support_err_y,support_err_z\n");
+                 "swing_sole_z,swing_err_y,swing_err_z,support_err_y,support_err_z,true_y,true_ydot\n");
   }
   // Stand (the estimator converges), then step open-loop.
   const double t_walk = sim.time_s() + a.settle_s;
@@ -127,12 +127,17 @@ OpenLoopWalk walk_open_loop(const IdentifyArgs& a, const capstep::control::Robot
       }
       const sim::GroundTruth gt = sim.ground_truth();
       const Eigen::Vector3d& swing = cycle.support().swing_sole_in_support;
+      // Ground truth of the CoM relative to the gait's support sole (not mirrored), beside the
+      // robot's own estimate (y, ydot).
+      const sim::LateralState truth = rig.true_lateral_state();
       std::fprintf(
-          trace, "%.4f,%d,%.4f,%.5f,%.5f,%.4f,%.4f,%s,%.5f,%.4f,%d,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f\n",
+          trace,
+          "%.4f,%d,%.4f,%.5f,%.5f,%.4f,%.4f,%s,%.5f,%.4f,%d,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,"
+          "%.5f\n",
           r.t_s, l, double{r.phase}, double{r.y_m}, double{r.ydot_m_s}, double{r.T_s},
           double{r.step_size_m}, to_string(static_cast<CaptureStepCase>(r.controller_case)),
           gt.com_in_world.y(), gt.trunk_tilt_rad, static_cast<int>(sim.fall()), swing.y(),
-          swing.z(), err[0].y(), err[0].z(), err[1].y(), err[1].z());
+          swing.z(), err[0].y(), err[0].z(), err[1].y(), err[1].z(), truth.y_m, truth.ydot_m_s);
     }
     rig.actuate();
     if (rig.fell()) {

@@ -165,6 +165,17 @@ BalanceConfig parse_balance_config(const std::string& yaml_text, const std::stri
   g.sagittal_max_step = gait.number("sagittal_max_step");
   g.sagittal_position_gain = gait.number("sagittal_position_gain");
   g.trunk_lean = gait.number("trunk_lean");
+  const std::string profile = gait.text("sway_profile");
+  if (profile == "sine") {
+    g.sway_profile = SwayProfile::sine;
+  } else if (profile == "lip") {
+    g.sway_profile = SwayProfile::lip;
+  } else {
+    fail(name, root["gait"]["sway_profile"], "gait.sway_profile",
+         "'" + profile + "' is not sine or lip");
+  }
+  g.lip_omega = p.omega;
+  g.lip_step_time = p.open_loop_step_time;
   gait.finish();
   check(name, root["gait"], "gait", validate(g));
 

@@ -18,6 +18,9 @@ std::string validate(const SteppingGaitParams& p) {
   if (!(p.sway_amplitude >= 0.0 && p.sway_amplitude < p.hip_width)) {
     err << "sway_amplitude must be in [0, hip_width); ";
   }
+  if (p.sway_profile == SwayProfile::lip && !(p.lip_omega > 0.0 && p.lip_step_time > 0.0)) {
+    err << "the lip sway profile needs omega > 0 and a step time > 0; ";
+  }
   if (!(p.min_step_time > 0.0)) err << "min_step_time must be > 0; ";
   if (!(p.max_step_time > p.min_step_time)) err << "max_step_time must exceed min_step_time; ";
   if (!(p.touchdown_hysteresis >= 0.0)) err << "touchdown_hysteresis must be >= 0; ";
@@ -107,8 +110,17 @@ void SteppingGait::write_feet() noexcept {
   const double s = phase_;
   const double b = 0.5 * (1.0 - std::cos(M_PI * s));
   const double bump = std::sin(M_PI * s);
-  y_support_ = y_support0_ + (-l * 0.5 * params_.hip_width - y_support0_) * b +
-               l * params_.sway_amplitude * bump;
+  if (params_.sway_profile == SwayProfile::lip) {
+    // Distance of the trunk from the support foot on the swing side (mirrored), LIP-shaped from
+    // where the step began to midway to the commanded touchdown.
+    const double k = params_.lip_omega * params_.lip_step_time;
+    const double d0 = -l * y_support0_, d1 = 0.5 * l * step_size_;
+    const double d = (d0 * std::sinh(k * (1.0 - s)) + d1 * std::sinh(k * s)) / std::sinh(k);
+    y_support_ = -l * d;
+  } else {
+    y_support_ = y_support0_ + (-l * 0.5 * params_.hip_width - y_support0_) * b +
+                 l * params_.sway_amplitude * bump;
+  }
   y_swing_ = y_support_ + offset0_ + (step_size_ - offset0_) * b;
   x_support_ = x_support0_ * (1.0 - b);
   x_swing_ = x_support_ + x_offset0_ + (x_step_ - x_offset0_) * b;

@@ -21,11 +21,24 @@
 /// that lateral weight shift is marginal (the CoM sits at the inner edge of the stance foot).
 /// update() is noexcept and allocation-free.
 #include <array>
+#include <cstdint>
 #include <string>
 
 #include "control/gait/leg_ik.hpp"
 
 namespace capstep::control {
+
+/// How the trunk moves over the stance foot within a step (gait.sway_profile).
+enum class SwayProfile : std::uint8_t {
+  /// y_s = y_s0 + (-l w/2 - y_s0) b(s) + l A sin(pi s): a fixed kinematic sway of amplitude A.
+  sine,
+  /// The trunk follows the linear inverted pendulum about the stance foot between the exchanges:
+  /// its distance from the support foot is d(s) = (d0 sinh(k (1 - s)) + d1 sinh(k s)) / sinh(k),
+  /// k = omega T_n, d0 where the step began, d1 = S / 2 (midway to the commanded touchdown). This
+  /// is the one motion with the pivot (the ZMP) fixed under the stance ankle, so a compliant ankle
+  /// carries no torque on the nominal orbit and the body swings as the controller's pendulum.
+  lip,
+};
 
 /// config/balance.yaml, section `gait`.
 struct SteppingGaitParams {
@@ -53,6 +66,11 @@ struct SteppingGaitParams {
   /// lean commands against that drop. The feet stay level and where the gait puts them; only the
   /// trunk turns about the hip centre (docs/capture_steps.md, "Trunk lean").
   double trunk_lean = 0.0;
+  SwayProfile sway_profile = SwayProfile::sine;
+  /// [1/s], [s] the pendulum of the lip profile: omega and the nominal step time T_n (the
+  /// controller's omega and open_loop_step_time, copied in by the balance config loader).
+  double lip_omega = 3.96;
+  double lip_step_time = 0.43;
 };
 
 /// Empty if usable, else a message naming the field.

@@ -293,6 +293,49 @@ TEST(SteppingGait, RejectsAnImplausibleTrunkLean) {
   EXPECT_THROW(SteppingGait{p}, std::invalid_argument);
 }
 
+// The lip profile: over a step of the nominal time the trunk's distance from the support foot is
+// the pendulum's own orbit, d'' = omega^2 d (the pivot under the stance foot), from where the
+// step began to midway to the commanded touchdown; apex (d0 + d1) / (2 cosh(omega T / 2)).
+TEST(SteppingGait, LipSwayMovesTheTrunkOnThePendulumsOrbit) {
+  SteppingGaitParams p = params();
+  p.sway_profile = SwayProfile::lip;
+  p.hip_width = 0.16;
+  p.lip_omega = 3.96;
+  p.lip_step_time = 0.43;
+  SteppingGait g(p);
+  const double dt = 0.0005, S = 0.17;
+  // Distance of the trunk (y = 0) from the support sole, on the swing side.
+  auto d = [&] { return -g.support_sign() * y_in_trunk(g, g.support_leg()); };
+  // Settle one step onto the commanded step size, then check the next one.
+  int exchanges = 0;
+  while (exchanges < 1) {
+    if (g.update(dt, {p.lip_step_time - g.time_in_step(), S * g.support_sign()}, kNaN)) ++exchanges;
+  }
+  const double d0 = d();
+  EXPECT_NEAR(d0, 0.5 * S, 1e-9);  // the trunk stands midway at the exchange
+  const double w2 = p.lip_omega * p.lip_omega;
+  double prev2 = d0, prev1 = d0, apex = d0;
+  int samples = 0;
+  while (!g.update(dt, {p.lip_step_time - g.time_in_step(), S * g.support_sign()}, kNaN)) {
+    const double now = d();
+    apex = std::min(apex, now);
+    if (samples++ >= 2) {  // second difference against the pendulum's acceleration
+      EXPECT_NEAR((now - 2.0 * prev1 + prev2) / (dt * dt), w2 * prev1, 2e-3 * w2 * prev1);
+    }
+    prev2 = prev1;
+    prev1 = now;
+  }
+  EXPECT_NEAR(apex, S / (2.0 * std::cosh(0.5 * p.lip_omega * p.lip_step_time)), 1e-5);
+  EXPECT_NEAR(d(), 0.5 * S, 1e-9);  // and midway again at the next exchange
+}
+
+TEST(SteppingGait, LipSwayNeedsThePendulum) {
+  SteppingGaitParams p = params();
+  p.sway_profile = SwayProfile::lip;
+  p.lip_omega = 0.0;
+  EXPECT_THROW(SteppingGait{p}, std::invalid_argument);
+}
+
 TEST(SteppingGait, UpdateDoesNotAllocate) {
   SteppingGait g(params());
   capstep::test::AllocationScope scope;
