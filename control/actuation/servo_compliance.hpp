@@ -2,7 +2,7 @@
 /// A P-controlled Dynamixel MX(2.0) servo in control terms: its position stiffness, its torque
 /// limit, the goal position that makes it produce a feed-forward torque, and the goal current of
 /// the current-based alternative. Written against the Protocol 2.0 control table
-/// (/work/shared/reference/protocols.md section 2; ROBOTIS e-manual MX-64(2.0)/MX-106(2.0)), not
+/// (ROBOTIS e-manual, MX-64(2.0)/MX-106(2.0) control table, addresses 36, 84, 102), not
 /// against the simulator.
 ///
 /// Stiffness. In position mode (Operating Mode 11 = 3) the firmware's P term gives the PWM output
@@ -19,7 +19,7 @@
 ///
 /// Compliance. ActuatorCommand::stiffness s in [0, 1] scales the P gain: the driver writes
 /// round(s P) (drivers/dxl/bus_master.cpp), so the servo's stiffness is K_s(round(s P)).
-/// Feed-forward by substitution (Schwarz and Behnke, RoboCup 2013; compliance.md): to produce
+/// Feed-forward by substitution (Schwarz and Behnke, RoboCup 2013 Symposium): to produce
 /// tau_ff while tracking q_ref, send
 ///   q_goal = q_ref + tau_ff / K_s(round(s P)).
 /// The offset is clamped to what the servo can produce, |tau_ff| <= servo_count tau_stall: a
