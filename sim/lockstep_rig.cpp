@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "sim/actuation_check.hpp"
 #include "sim/model_adapter.hpp"
 
 namespace capstep::sim {
@@ -41,11 +42,17 @@ LateralState SupportSoleTruth::operator()(const Simulation& sim, int support_sig
 
 LockstepRig::LockstepRig(const control::RobotModel& model, const control::BalanceConfig& balance,
                          const SimConfig& sim_config, std::uint64_t seed)
+    : LockstepRig(model, balance, control::neutral_actuation_config(model), sim_config, seed) {}
+
+LockstepRig::LockstepRig(const control::RobotModel& model, const control::BalanceConfig& balance,
+                         const control::ActuationConfig& actuation, const SimConfig& sim_config,
+                         std::uint64_t seed)
     : description_(describe_robot(model)),
       simulation_(description_, sim_config),
       hardware_(simulation_, {Pacing::lockstep, 1.0 / model.config().servo_rate_hz}),
-      cycle_(model, balance),
+      cycle_(model, balance, actuation),
       truth_(model, simulation_) {
+  check_actuation_gains(model, actuation, simulation_);
   simulation_.reset(seed);
   hardware_.configure();
   hardware_.activate();

@@ -63,6 +63,11 @@ class LockstepRig {
   /// std::runtime_error / std::invalid_argument on a model or config that does not fit.
   LockstepRig(const control::RobotModel& model, const control::BalanceConfig& balance,
               const SimConfig& sim_config, std::uint64_t seed);
+  /// With the compliant actuation of `actuation` (control/actuation) in the cycle; its P gains
+  /// must be the simulated servos' (sim/actuation_check.hpp).
+  LockstepRig(const control::RobotModel& model, const control::BalanceConfig& balance,
+              const control::ActuationConfig& actuation, const SimConfig& sim_config,
+              std::uint64_t seed);
   LockstepRig(const LockstepRig&) = delete;
   LockstepRig& operator=(const LockstepRig&) = delete;
 

@@ -125,6 +125,14 @@ void Simulation::step() noexcept {
     const double stiffness = j < commanded ? active_.stiffness[j] : 0.0;
     drives_[j] = servo_drive(servo_params_[j], servo_states_[j], goal, q_meas, stiffness, on,
                              supply_v_, h, implicit);
+    if (on && active_.use_goal_current) {
+      // Current-based position mode (Operating Mode 5): Goal Current (addr 102, per servo) caps
+      // the current, and with it the torque, of every servo of the joint.
+      const double cap = servo_params_[j].torque_constant_nm_a *
+                         std::max(0.0, active_.goal_current_a[j]) *
+                         static_cast<double>(hinge.servo.parallel_count);
+      drives_[j].torque_max_nm = std::min(drives_[j].torque_max_nm, cap);
+    }
     if (implicit) {
       world_.set_motor(j, drives_[j].v_star_rad_s, drives_[j].torque_max_nm,
                        world_.motor_cfm_for_damping(drives_[j].damping_nm_s_rad));

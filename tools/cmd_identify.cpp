@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "control/actuation/actuation_config.hpp"
 #include "control/balance/alpha_delta_identifier.hpp"
 #include "control/balance/balance_config.hpp"
 #include "control/balance/lateral_dynamics_fit.hpp"
@@ -46,6 +47,7 @@ struct IdentifyArgs {
   std::string robot_config = data_file("config/robot.yaml");
   std::string sim_config = data_file("config/sim.yaml");
   std::string balance_config = data_file("config/balance.yaml");
+  std::string actuation_config = data_file("config/actuation.yaml");
   long long seed = -1;
   bool dry_run = false;
   bool force = false;
@@ -72,7 +74,8 @@ OpenLoopWalk walk_open_loop(const IdentifyArgs& a, const capstep::control::Robot
   // see the robot (IMU samples at the IMU's rate, flagged fresh or stale, servo readings in
   // device units): the CoM is measured exactly as the controller measures it (IMU attitude,
   // kinematics rotated about the support foot).
-  sim::LockstepRig rig(model, bc, sim_cfg, sim_cfg.seed);
+  sim::LockstepRig rig(model, bc, load_actuation_config(a.actuation_config, model), sim_cfg,
+                       sim_cfg.seed);
   const sim::Simulation& sim = rig.simulation();
   const RobotCycle& cycle = rig.cycle();
   const ModelLegIk& ik = cycle.leg_ik();
@@ -336,6 +339,8 @@ const capstep::tools::CommandRegistration kIdentify{[](CLI::App& app) {
   cmd->add_option("--robot-config", args->robot_config, "Robot config")->capture_default_str();
   cmd->add_option("--sim-config", args->sim_config, "Simulator config")->capture_default_str();
   cmd->add_option("--config", args->balance_config, "Balance config to read and update")
+      ->capture_default_str();
+  cmd->add_option("--actuation-config", args->actuation_config, "Compliant actuation config")
       ->capture_default_str();
   cmd->add_option("--seed", args->seed, "Simulation seed (default: sim config)");
   cmd->add_option("--trace", args->trace, "Write a per-cycle CSV of the run to this file");

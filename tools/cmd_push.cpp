@@ -95,7 +95,7 @@ void run_push(const PushArgs& a) {
   const fs::path out(a.out);
   fs::create_directories(out / "jobs");
   const sim::PushJobFiles files{a.files.urdf, a.files.robot_config, a.files.sim_config,
-                                a.files.balance_config};
+                                a.files.balance_config, a.files.actuation_config};
   // Fail early, in this process, on a broken config.
   report_options(a.files, false);
 
@@ -137,6 +137,8 @@ void add_files(CLI::App* cmd, tools::RobotFiles& f) {
   cmd->add_option("--robot-config", f.robot_config, "Robot config")->capture_default_str();
   cmd->add_option("--sim-config", f.sim_config, "Simulator config")->capture_default_str();
   cmd->add_option("--config", f.balance_config, "Balance config")->capture_default_str();
+  cmd->add_option("--actuation-config", f.actuation_config, "Compliant actuation config")
+      ->capture_default_str();
 }
 
 const tools::CommandRegistration kPush{[](CLI::App& app) {

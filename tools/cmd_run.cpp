@@ -5,9 +5,11 @@
 #include <memory>
 #include <string>
 
+#include "control/actuation/actuation_config.hpp"
 #include "control/balance/balance_config.hpp"
 #include "control/cycle/robot_cycle.hpp"
 #include "control/model/robot_model.hpp"
+#include "sim/actuation_check.hpp"
 #include "sim/model_adapter.hpp"
 #include "sim/sim_config.hpp"
 #include "sim/simulated_hardware.hpp"
@@ -40,7 +42,9 @@ void run(RunArgs& a) {
   if (!a.controller.empty() && !control::parse_balance_mode(a.controller, balance.mode))
     throw std::invalid_argument("--controller " + a.controller +
                                 ": use open_loop, timing, timing_step or timing_step_learning");
-  control::RobotCycle cycle(model, balance);
+  const control::ActuationConfig actuation =
+      control::load_actuation_config(a.files.actuation_config, model);
+  control::RobotCycle cycle(model, balance, actuation);
 
   tools::RobotProcessOptions& o = a.process;
   o.pushes = !a.no_pushes;
@@ -58,6 +62,7 @@ void run(RunArgs& a) {
     if (o.seed != 0) sim_config.seed = o.seed;
     const sim::RobotDescription description = sim::describe_robot(model);
     auto simulation = std::make_unique<sim::Simulation>(description, sim_config);
+    sim::check_actuation_gains(model, actuation, *simulation);
     simulation->reset(sim_config.seed);
     sim::SimulatedHardware hw(*simulation,
                               {sim::Pacing::real_time, 1.0 / rate_hz});
@@ -144,6 +149,8 @@ const tools::CommandRegistration kRun{[](CLI::App& app) {
   cmd->add_option("--robot-config", a->files.robot_config, "Robot config")->capture_default_str();
   cmd->add_option("--sim-config", a->files.sim_config, "Simulator config")->capture_default_str();
   cmd->add_option("--config", a->files.balance_config, "Balance config")->capture_default_str();
+  cmd->add_option("--actuation-config", a->files.actuation_config, "Compliant actuation config")
+      ->capture_default_str();
   cmd->callback([a] { run(*a); });
 }};
 

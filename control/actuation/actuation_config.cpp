@@ -228,4 +228,16 @@ ActuationConfig load_actuation_config(const std::string& path, const RobotModel&
   return parse_actuation_config(s.str(), path, model);
 }
 
+ActuationConfig neutral_actuation_config(const RobotModel& model) {
+  ActuationConfig cfg;
+  cfg.gravity_scale = 0.0;
+  cfg.dof = model.dof();
+  for (std::size_t j = 0; j < model.dof(); ++j) {
+    JointActuation& a = cfg.joints[j];
+    a.stiffness = {1.0, 1.0, 1.0};
+    a.feed_forward = false;
+  }
+  return cfg;
+}
+
 }  // namespace capstep::control

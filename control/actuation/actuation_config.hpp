@@ -54,6 +54,9 @@ struct ActuationConfig {
 /// indices); `name` is used in error messages. Throws std::runtime_error.
 ActuationConfig parse_actuation_config(const std::string& yaml_text, const std::string& name,
                                        const RobotModel& model);
+/// The actuation that changes nothing: every joint at stiffness 1 in every role, no feed-forward,
+/// position mode. The ActuatorCommand then carries the references as goals, as before compliance.
+ActuationConfig neutral_actuation_config(const RobotModel& model);
 /// Same from a file. Throws std::runtime_error (also when the file cannot be read).
 ActuationConfig load_actuation_config(const std::string& path, const RobotModel& model);
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <type_traits>
 
+#include "control/physical_constants.hpp"
+
 namespace capstep::control {
 
 static_assert(std::is_trivially_copyable_v<CycleRecord>);
@@ -15,9 +17,14 @@ static_assert(kLargestPhaseBelowOne < 1.0F && kLargestPhaseBelowOne + 0x1p-24F =
 }  // namespace
 
 RobotCycle::RobotCycle(const RobotModel& model, const BalanceConfig& balance)
+    : RobotCycle(model, balance, neutral_actuation_config(model)) {}
+
+RobotCycle::RobotCycle(const RobotModel& model, const BalanceConfig& balance,
+                       const ActuationConfig& actuation)
     : model_(model),
       ik_(model),
       stage_(balance, ik_, ik_.leg_joints()),
+      actuation_(model, actuation),
       attitude_model_(make_attitude_estimator_model(model)),
       state_(model),
       kin_(model),
@@ -223,6 +230,22 @@ const CycleRecord& RobotCycle::update(const SensorFrame& frame, ActuatorCommand&
   } else {
     r.support_sign = static_cast<std::int8_t>(stage_.support_sign());
   }
+  // Compliant actuation: the references (the gait's, or the pose the robot stands in) become
+  // goals with each joint's stiffness for its role and the gravity feed-forward of the measured
+  // posture, the weight on the gait's support foot (shared while both feet carry it).
+  std::copy_n(out.q_goal_rad.begin(), dof, q_ref_.begin());
+  double share_left = 0.5;
+  if (walking_) {
+    const double a = stage_.gait().params().lift_start_phase;
+    const double phase = stage_.gait().phase();
+    const double share_support = a > 0.0 && phase < a ? 0.5 + 0.5 * phase / a : 1.0;
+    share_left = stage_.support_sign() < 0 ? share_support : 1.0 - share_support;
+  }
+  actuation_.set_standing(!walking_);
+  const Eigen::Vector3d g_in_trunk =
+      state_.R_world_trunk.transpose() * Eigen::Vector3d(0.0, 0.0, -kStandardGravity);
+  actuation_.update(kin_, g_in_trunk, share_left, q_ref_.data(), out);
+
   const Eigen::Matrix3d& R = state_.R_world_trunk;
   r.t_s = t;
   r.y_m = static_cast<float>(y);

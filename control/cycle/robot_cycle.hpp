@@ -4,7 +4,8 @@
 ///
 ///   SensorFrame -> attitude estimate (IMU) -> kinematics: CoM in the support frame, the chain
 ///   rotated about the support foot to the IMU attitude -> capture-step controller + learner ->
-///   stepping gait -> leg IK -> ActuatorCommand
+///   stepping gait -> leg IK -> compliant actuation (stiffness per role, gravity feed-forward,
+///   control/actuation) -> ActuatorCommand
 ///
 /// The support frame is the gait's support foot: BalanceStage expects the CoM state in the frame of
 /// the foot it stands on, and switches it at its own support exchange.
@@ -12,6 +13,8 @@
 /// in the constructor from the model and the balance config.
 #include <cstdint>
 
+#include "control/actuation/actuation_config.hpp"
+#include "control/actuation/actuation_stage.hpp"
 #include "control/balance/balance_config.hpp"
 #include "control/balance/balance_stage.hpp"
 #include "control/estimation/attitude_estimator.hpp"
@@ -67,6 +70,9 @@ class RobotCycle {
  public:
   /// Sizes everything; throws std::runtime_error / std::invalid_argument on a model or config that
   /// does not fit (a leg the analytic IK cannot solve, bad balance parameters).
+  RobotCycle(const RobotModel& model, const BalanceConfig& balance,
+             const ActuationConfig& actuation);
+  /// With neutral_actuation_config(model): every joint stiff, no feed-forward.
   RobotCycle(const RobotModel& model, const BalanceConfig& balance);
 
   /// Back to standing: estimator restarted, gait stopped, pending learner states dropped (the
@@ -93,6 +99,10 @@ class RobotCycle {
   BalanceStage& balance() noexcept { return stage_; }
   const BalanceStage& balance() const noexcept { return stage_; }
   const AttitudeEstimatorData& attitude() const noexcept { return attitude_; }
+  const ActuationStage& actuation() const noexcept { return actuation_; }
+  /// The joint references of the last cycle (gait or standing pose) before the actuation stage
+  /// turned them into goals.
+  const std::array<double, kMaxDof>& q_ref() const noexcept { return q_ref_; }
   const SupportFrameData& support() const noexcept { return support_; }
   const KinematicsData& kinematics() const noexcept { return kin_; }
   const CycleRecord& record() const noexcept { return record_; }
@@ -108,6 +118,8 @@ class RobotCycle {
   const RobotModel& model_;
   ModelLegIk ik_;
   BalanceStage stage_;
+  ActuationStage actuation_;
+  std::array<double, kMaxDof> q_ref_{};
   AttitudeEstimatorModel attitude_model_;
   AttitudeEstimatorData attitude_;
   RobotState state_;

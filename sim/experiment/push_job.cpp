@@ -6,6 +6,7 @@
 #include <random>
 #include <stdexcept>
 
+#include "control/actuation/actuation_config.hpp"
 #include "control/balance/balance_config.hpp"
 #include "control/cycle/robot_cycle.hpp"
 #include "sim/experiment/push_segmenter.hpp"
@@ -23,7 +24,10 @@ class PushJob {
         protocol_(protocol),
         model_(control::RobotModel::load(f.urdf, f.robot_config)),
         balance_(load_balance(f.balance_config, spec.controller)),
-        rig_(model_, balance_, load_sim_config(f.sim_config), spec.seed),
+        rig_(model_, balance_,
+             f.actuation_config.empty() ? control::neutral_actuation_config(model_)
+                                        : control::load_actuation_config(f.actuation_config, model_),
+             load_sim_config(f.sim_config), spec.seed),
         // The job ends each window itself (close() or a fall): at most max_window_s plus the
         // phase wait (at most the slowest step, run_to_random_phase).
         segmenter_({balance_.controller.omega, balance_.controller.alpha,

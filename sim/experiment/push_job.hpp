@@ -34,6 +34,7 @@ struct PushProtocol {
 /// Files the job reads (the same the robot process reads).
 struct PushJobFiles {
   std::string urdf, robot_config, sim_config, balance_config;
+  std::string actuation_config;  ///< empty: neutral actuation (every joint stiff, no feed-forward)
 };
 
 /// Summary numbers of a finished job (the records carry the rest).

@@ -88,7 +88,7 @@ TEST(IdentifyCli, RefusesAnOrbitOutsideTheStepLimitsUnlessForced) {
 
 TEST(IdentifyCli, AFallIsExitThreeAndLeavesTheConfigAlone) {
   // Steps far wider than this gait can swing: it tips over within 2 s.
-  const fs::path cfg = config_copy("capstep_identify_fall.yaml", "nominal_step_size", "0.3");
+  const fs::path cfg = config_copy("capstep_identify_fall.yaml", "nominal_step_size", "0.35");
   const std::string before = read_text(cfg);
   const auto r = run_capstep("identify" + kShort + " --config " + cfg.string());
   EXPECT_EQ(r.status, 3) << r.output;
