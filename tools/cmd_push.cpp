@@ -63,11 +63,13 @@ void print_table(const std::vector<sim::PushRecord>& records) {
     const auto e = sim::step_efficiency(rs, sim::kCaptureStep);
     // The capture step and the step after it together; its interval is in summary.json.
     const auto two = sim::energy_reduction(rs, sim::kPushedStep, sim::kCaptureStep + 1, 1, 0);
-    const auto fit = sim::fit_fall_probability(rs, 1, 0);  // the impulses; intervals in summary.json
-    std::printf("%-22s %7zu %6d %7.2f Ns %6.2f Ns %6.2f Ns %11.1f%% %10.1f%% .. %5.1f%%"
-                " %8.1f%%\n",
-                c.c_str(), rs.size(), falls, sim::minimal_fall_impulse(rs), fit.impulse_10_n_s,
-                fit.impulse_50_n_s, 100 * e.mean, 100 * e.ci_lo, 100 * e.ci_hi, 100 * two.mean);
+    const auto fit =
+        sim::fit_fall_probability(rs, 1, 0);  // the impulses; intervals in summary.json
+    std::printf(
+        "%-22s %7zu %6d %7.2f Ns %6.2f Ns %6.2f Ns %11.1f%% %10.1f%% .. %5.1f%%"
+        " %8.1f%%\n",
+        c.c_str(), rs.size(), falls, sim::minimal_fall_impulse(rs), fit.impulse_10_n_s,
+        fit.impulse_50_n_s, 100 * e.mean, 100 * e.ci_lo, 100 * e.ci_hi, 100 * two.mean);
   }
 }
 
@@ -76,7 +78,8 @@ void report(const fs::path& out, const std::vector<sim::PushRecord>& records,
   const auto result = sim::write_push_report(out, records, report_options(files, png));
   print_table(records);
   std::printf("\nfigures and summary.json in %s\n", out.c_str());
-  if (png && !result.png_rendered) std::fprintf(stderr, "warning: %s\n", result.png_message.c_str());
+  if (png && !result.png_rendered)
+    std::fprintf(stderr, "warning: %s\n", result.png_message.c_str());
 }
 
 std::vector<sim::PushRecord> read_all(const std::vector<fs::path>& roots) {
@@ -104,7 +107,8 @@ void run_push(const PushArgs& a) {
     pool.push_back({spec.name(), static_cast<std::uint64_t>(spec.pushes),
                     [spec, files, protocol = a.protocol, out](const auto& progress) {
                       sim::PushJobStats stats;
-                      const auto records = sim::run_push_job(spec, files, protocol, progress, &stats);
+                      const auto records =
+                          sim::run_push_job(spec, files, protocol, progress, &stats);
                       sim::write_push_records(out / "jobs" / spec.name(), records);
                       return 0;
                     }});
@@ -120,13 +124,15 @@ void run_push(const PushArgs& a) {
     if (r.exit_status != 0) ++failed;
   }
   if (failed) {
-    std::fprintf(stderr, "capstep push: %d job(s) failed; their folders were not written\n", failed);
+    std::fprintf(stderr, "capstep push: %d job(s) failed; their folders were not written\n",
+                 failed);
     throw tools::ExitCode{1};
   }
   if (shard.count > 1) {
-    std::printf("shard %d/%d written to %s/jobs; after all shards: capstep push merge <dirs> --out "
-                "<dir>\n",
-                shard.index + 1, shard.count, out.c_str());
+    std::printf(
+        "shard %d/%d written to %s/jobs; after all shards: capstep push merge <dirs> --out "
+        "<dir>\n",
+        shard.index + 1, shard.count, out.c_str());
     return;
   }
   report(out, read_all({out / "jobs"}), a.files, a.png);
@@ -140,8 +146,9 @@ void add_files(CLI::App* cmd, tools::RobotFiles& f) {
 }
 
 const tools::CommandRegistration kPush{[](CLI::App& app) {
-  auto* cmd = app.add_subcommand("push", "The paper's push experiment: four controllers, random "
-                                         "lateral pushes, fall curves, heat maps, step efficiency");
+  auto* cmd = app.add_subcommand("push",
+                                 "The paper's push experiment: four controllers, random "
+                                 "lateral pushes, fall curves, heat maps, step efficiency");
   auto a = std::make_shared<PushArgs>();
   cmd->add_option("--pushes", a->pushes, "Pushes per controller and run")
       ->check(CLI::Range(1, 1000000))
@@ -164,16 +171,16 @@ const tools::CommandRegistration kPush{[](CLI::App& app) {
   cmd->add_option("--max-impulse", a->protocol.max_impulse_n_s, "Largest |J| (N s)")
       ->check(CLI::Range(0.0, 100.0))
       ->capture_default_str();
-  cmd->add_option("--recovery", a->protocol.recovery_s,
-                  "Shortest recovery window after a push (s)")
+  cmd->add_option("--recovery", a->protocol.recovery_s, "Shortest recovery window after a push (s)")
       ->check(CLI::Range(0.5, 60.0))
       ->capture_default_str();
   cmd->add_option("--max-window", a->protocol.max_window_s,
                   "Longest wait for the robot to recover before the next push (s)")
       ->check(CLI::Range(0.5, 600.0))
       ->capture_default_str();
-  cmd->add_option("--settle", a->protocol.settle_s, "Stepping before the first push after a "
-                                                    "reset (s)")
+  cmd->add_option("--settle", a->protocol.settle_s,
+                  "Stepping before the first push after a "
+                  "reset (s)")
       ->check(CLI::Range(0.5, 60.0))
       ->capture_default_str();
   cmd->add_flag("--serial", a->serial, "One worker process (same results, for comparison)");
@@ -183,8 +190,9 @@ const tools::CommandRegistration kPush{[](CLI::App& app) {
 
   auto* merge = cmd->add_subcommand("merge", "Merge shard folders and write the figures");
   auto m = std::make_shared<MergeArgs>();
-  merge->add_option("inputs", m->inputs, "Shard output folders")->required()->check(
-      CLI::ExistingDirectory);
+  merge->add_option("inputs", m->inputs, "Shard output folders")
+      ->required()
+      ->check(CLI::ExistingDirectory);
   merge->add_option("--out,-o", m->out, "Output folder")->capture_default_str();
   merge->add_flag("!--no-png", m->png, "Skip rendering the PNG plots");
   add_files(merge, m->files);

@@ -83,9 +83,7 @@ bool logistic_fit(const std::vector<double>& x, const std::vector<char>& y, doub
   return false;
 }
 
-double impulse_at(double a, double b, double p) {
-  return (std::log(p / (1.0 - p)) - a) / b;
-}
+double impulse_at(double a, double b, double p) { return (std::log(p / (1.0 - p)) - a) / b; }
 
 }  // namespace
 

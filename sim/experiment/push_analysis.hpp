@@ -7,12 +7,12 @@
 /// 4. the step efficiency of the capture step, 1 - e_capture / e_pushed, with a bootstrap 95 %
 ///    interval, and its learning curve over the push index.
 /// Offline code: allocates freely, never runs in the loop.
-#include "sim/experiment/push_record.hpp"
-
 #include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include "sim/experiment/push_record.hpp"
 
 namespace capstep::sim {
 
@@ -81,8 +81,8 @@ std::vector<Distribution> energy_per_step(const std::vector<PushRecord>& records
 
 /// Step efficiency 1 - e_s / e_{s-1} of step `step` (kCaptureStep for the paper's figure).
 struct StepEfficiency {
-  int pushes = 0;             ///< non-falling pushes with both energies recorded
-  double mean = 0.0;          ///< 1 - mean(e_s) / mean(e_{s-1}) (ratio of means)
+  int pushes = 0;                   ///< non-falling pushes with both energies recorded
+  double mean = 0.0;                ///< 1 - mean(e_s) / mean(e_{s-1}) (ratio of means)
   double ci_lo = 0.0, ci_hi = 0.0;  ///< bootstrap percentile interval, 95 %
   double median_per_push = 0.0;     ///< median of the per-push ratios, for comparison
 };

@@ -53,7 +53,8 @@ std::string gnuplot_header(const std::string& png, const std::string& title, int
 
 /// Boundary segments between cells with counts >= level and cells below it.
 void write_contour(std::ostream& out, const PhaseGrid& g, int level) {
-  const double dy = (g.y_max_m - g.y_min_m) / g.ny, dv = (g.ydot_max_m_s - g.ydot_min_m_s) / g.nydot;
+  const double dy = (g.y_max_m - g.y_min_m) / g.ny,
+               dv = (g.ydot_max_m_s - g.ydot_min_m_s) / g.nydot;
   auto in = [&](int iy, int iv) {
     return iy >= 0 && iy < g.ny && iv >= 0 && iv < g.nydot && g.counts[iv * g.ny + iy] >= level;
   };
@@ -115,11 +116,13 @@ PushReportResult write_push_report(const fs::path& dir, const std::vector<PushRe
   {
     Out csv(dir / "fall_probability.csv");
     csv.stream << "impulse_lo_n_s,impulse_hi_n_s,impulse_mid_n_s";
-    for (const auto& c : present) csv.stream << ',' << c << "_pushes," << c << "_falls," << c
-                                             << "_p," << c << "_ci_lo," << c << "_ci_hi";
+    for (const auto& c : present)
+      csv.stream << ',' << c << "_pushes," << c << "_falls," << c << "_p," << c << "_ci_lo," << c
+                 << "_ci_hi";
     csv.stream << '\n';
     std::vector<std::vector<FallBin>> curves;
-    for (const auto& c : present) curves.push_back(fall_probability(by[c], o.bin_n_s, o.max_impulse_n_s));
+    for (const auto& c : present)
+      curves.push_back(fall_probability(by[c], o.bin_n_s, o.max_impulse_n_s));
     const std::size_t bins = curves.empty() ? 0 : curves[0].size();
     for (std::size_t b = 0; b < bins; ++b) {
       csv.stream << curves[0][b].impulse_lo_n_s << ',' << curves[0][b].impulse_hi_n_s << ','
@@ -146,8 +149,8 @@ PushReportResult write_push_report(const fs::path& dir, const std::vector<PushRe
     for (std::size_t i = 0; i < present.size(); ++i) {
       const FallFit f = fit_fall_probability(by[present[i]], 1, 0);  // the curve, no interval
       if (!f.ok) continue;
-      gp.stream << ", \\\n     1/(1+exp(-(" << f.a << "+" << f.b << "*x))) with lines dt 2 lw 1 lc rgb '"
-                << colour(present[i]) << "' notitle";
+      gp.stream << ", \\\n     1/(1+exp(-(" << f.a << "+" << f.b
+                << "*x))) with lines dt 2 lw 1 lc rgb '" << colour(present[i]) << "' notitle";
     }
     gp.stream << '\n';
     gp.close(result.files);
@@ -200,8 +203,9 @@ PushReportResult write_push_report(const fs::path& dir, const std::vector<PushRe
     }
     Out csv(dir / "energy_after_impact.csv");
     csv.stream << "t_s";
-    for (const auto& c : present) csv.stream << ',' << c << "_n," << c << "_mean," << c << "_q1,"
-                                             << c << "_median," << c << "_q3";
+    for (const auto& c : present)
+      csv.stream << ',' << c << "_n," << c << "_mean," << c << "_q1," << c << "_median," << c
+                 << "_q3";
     csv.stream << '\n';
     std::vector<std::vector<Distribution>> series;
     for (const auto& c : present) series.push_back(energy_after_impact(by[c], samples));
@@ -219,9 +223,10 @@ PushReportResult write_push_report(const fs::path& dir, const std::vector<PushRe
               << "set xlabel 'time after impact (s)'\nset ylabel '|E - E_nom| (J/kg), median'\n"
               << "set key top right\nplot ";
     for (std::size_t i = 0; i < present.size(); ++i)
-      gp.stream << (i ? ", \\\n     " : "") << "'energy_after_impact.csv' skip 1 using 1:"
-                << 2 + 5 * static_cast<int>(i) + 3 << " with lines lw 2 lc rgb '"
-                << colour(present[i]) << "' title '" << present[i] << "'";
+      gp.stream << (i ? ", \\\n     " : "")
+                << "'energy_after_impact.csv' skip 1 using 1:" << 2 + 5 * static_cast<int>(i) + 3
+                << " with lines lw 2 lc rgb '" << colour(present[i]) << "' title '" << present[i]
+                << "'";
     gp.stream << '\n';
     gp.close(result.files);
     scripts.push_back(gp.path);
@@ -247,11 +252,12 @@ PushReportResult write_push_report(const fs::path& dir, const std::vector<PushRe
     gp.stream << gnuplot_header("energy_per_step.png",
                                 "Excess energy per step (0 = pushed step, 1 = capture step)")
               << "set xlabel 'step after the push'\nset ylabel '|E - E_nom| (J/kg)'\n"
-              << "set boxwidth 0.2\nset style fill solid 0.4\nset xtics 1\nset xrange [-0.6:" << o.steps_after_push - 0.4 << "]\nplot ";
+              << "set boxwidth 0.2\nset style fill solid 0.4\nset xtics 1\nset xrange [-0.6:"
+              << o.steps_after_push - 0.4 << "]\nplot ";
     for (std::size_t i = 0; i < feedback.size(); ++i) {
       const double shift = (static_cast<double>(i) - 1.0) * 0.25;
-      gp.stream << (i ? ", \\\n     " : "") << "'energy_per_step.csv' index " << i
-                << " using ($2+" << shift << "):5:4:8:7 with candlesticks whiskerbars lc rgb '"
+      gp.stream << (i ? ", \\\n     " : "") << "'energy_per_step.csv' index " << i << " using ($2+"
+                << shift << "):5:4:8:7 with candlesticks whiskerbars lc rgb '"
                 << colour(feedback[i]) << "' title '" << feedback[i] << "', \\\n"
                 << "     '' index " << i << " using ($2+" << shift
                 << "):6:6:6:6 with candlesticks lc rgb 'black' notitle";
@@ -323,8 +329,8 @@ PushReportResult write_push_report(const fs::path& dir, const std::vector<PushRe
   {
     Out js(dir / "summary.json");
     js.stream << "{\n  \"model\": {\"omega_1_s\": " << json_num(o.omega_1_s)
-              << ", \"alpha_m\": " << json_num(o.alpha_m) << ", \"delta_m\": " << json_num(o.delta_m)
-              << "},\n  \"controllers\": {";
+              << ", \"alpha_m\": " << json_num(o.alpha_m)
+              << ", \"delta_m\": " << json_num(o.delta_m) << "},\n  \"controllers\": {";
     for (std::size_t i = 0; i < present.size(); ++i) {
       const auto& rs = by[present[i]];
       int falls = 0, unrecovered = 0;
@@ -346,11 +352,12 @@ PushReportResult write_push_report(const fs::path& dir, const std::vector<PushRe
                 << ", \"min_fall_impulse_n_s\": " << json_num(minimal_fall_impulse(rs))
                 << ", \"fall_impulse_10_n_s\": " << json_num(fit.impulse_10_n_s)
                 << ", \"fall_impulse_10_ci\": [" << json_num(fit.impulse_10_ci_lo) << ", "
-                << json_num(fit.impulse_10_ci_hi) << "], \"fall_impulse_50_n_s\": "
-                << json_num(fit.impulse_50_n_s) << ", \"fall_impulse_50_ci\": ["
-                << json_num(fit.impulse_50_ci_lo) << ", " << json_num(fit.impulse_50_ci_hi) << "]"
-                << ", \"step_efficiency\": " << json_num(e.mean)
-                << ", \"step_efficiency_ci\": [" << json_num(e.ci_lo) << ", " << json_num(e.ci_hi)
+                << json_num(fit.impulse_10_ci_hi)
+                << "], \"fall_impulse_50_n_s\": " << json_num(fit.impulse_50_n_s)
+                << ", \"fall_impulse_50_ci\": [" << json_num(fit.impulse_50_ci_lo) << ", "
+                << json_num(fit.impulse_50_ci_hi) << "]"
+                << ", \"step_efficiency\": " << json_num(e.mean) << ", \"step_efficiency_ci\": ["
+                << json_num(e.ci_lo) << ", " << json_num(e.ci_hi)
                 << "], \"step_efficiency_median_per_push\": " << json_num(e.median_per_push)
                 << ", \"step_efficiency_pushes\": " << e.pushes
                 << ", \"next_step_efficiency\": " << json_num(next.mean)

@@ -7,23 +7,23 @@
 ///   energy_per_step.{csv,gp,png}       excess energy per step after the push (box plots)
 ///   step_efficiency.{csv,gp,png}       capture-step efficiency with 95 % intervals
 ///   learning_curve.{csv,gp,png}        capture-step efficiency over the push index
-#include "sim/experiment/push_analysis.hpp"
-
 #include <filesystem>
 #include <string>
 #include <vector>
 
+#include "sim/experiment/push_analysis.hpp"
+
 namespace capstep::sim {
 
 struct PushReportOptions {
-  double omega_1_s = 0.0;   ///< LIP omega of the model, for the zero-energy lines
-  double alpha_m = 0.0;     ///< nominal apex distance, reported in the summary
-  double delta_m = 0.0;     ///< nominal support exchange location, reported in the summary
-  double bin_n_s = 0.5;     ///< |J| bin width of the fall curve
+  double omega_1_s = 0.0;  ///< LIP omega of the model, for the zero-energy lines
+  double alpha_m = 0.0;    ///< nominal apex distance, reported in the summary
+  double delta_m = 0.0;    ///< nominal support exchange location, reported in the summary
+  double bin_n_s = 0.5;    ///< |J| bin width of the fall curve
   double max_impulse_n_s = 9.0;
-  std::size_t steps_after_push = 6;   ///< steps shown in the per-step box plots
-  int learning_window = 50;           ///< pushes per point of the learning curve
-  bool render_png = true;             ///< run gnuplot on the scripts
+  std::size_t steps_after_push = 6;  ///< steps shown in the per-step box plots
+  int learning_window = 50;          ///< pushes per point of the learning curve
+  bool render_png = true;            ///< run gnuplot on the scripts
 };
 
 /// What the report wrote, and whether every PNG was rendered.

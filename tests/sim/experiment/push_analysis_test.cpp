@@ -146,7 +146,8 @@ TEST(PushAnalysis, LogisticFitRecoversTheFallThresholdOfAKnownLaw) {
   std::vector<PushRecord> shallow;
   for (int i = 0; i < 2000; ++i) {
     const double j = impulse(rng);
-    shallow.push_back(make("a", i, j, u(rng) < 1.0 / (1.0 + std::exp(-(-1.5 + 0.05 * std::abs(j))))));
+    shallow.push_back(
+        make("a", i, j, u(rng) < 1.0 / (1.0 + std::exp(-(-1.5 + 0.05 * std::abs(j))))));
   }
   const FallFit s = fit_fall_probability(shallow, 1, 0);
   ASSERT_TRUE(s.ok);

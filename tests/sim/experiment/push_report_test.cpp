@@ -55,11 +55,11 @@ TEST(PushReport, WritesEveryFigureAndASummaryWithTheRequiredKeys) {
   std::stringstream ss;
   ss << js.rdbuf();
   const std::string s = ss.str();
-  for (const char* key : {"\"controllers\"", "\"open_loop\"", "\"timing\"", "\"timing_step\"",
-                          "\"timing_step_learning\"", "\"pushes\": 120", "\"falls\"",
-                          "\"step_efficiency\"", "\"step_efficiency_ci\"",
-                          "\"next_step_efficiency\"", "\"two_step_efficiency_ci\"",
-                          "\"min_fall_impulse_n_s\""})
+  for (const char* key :
+       {"\"controllers\"", "\"open_loop\"", "\"timing\"", "\"timing_step\"",
+        "\"timing_step_learning\"", "\"pushes\": 120", "\"falls\"", "\"step_efficiency\"",
+        "\"step_efficiency_ci\"", "\"next_step_efficiency\"", "\"two_step_efficiency_ci\"",
+        "\"min_fall_impulse_n_s\""})
     EXPECT_NE(s.find(key), std::string::npos) << key;
   // The synthetic steps shrink e by 0.4 then 0.5 (e_1 : e_2 : e_3 = 1 : 0.4 : 0.2): the step after
   // the capture step takes 50 %, both together 80 % (first controller's values).
