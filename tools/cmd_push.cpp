@@ -52,31 +52,47 @@ sim::PushReportOptions report_options(const tools::RobotFiles& files, bool png) 
   return o;
 }
 
-void print_table(const std::vector<sim::PushRecord>& records) {
-  std::printf("\n%-22s %7s %6s %9s %9s %9s %12s %22s %9s\n", "controller", "pushes", "falls",
-              "min J", "J@10%", "J@50%", "efficiency", "95% interval", "2 steps");
+// "  16.3% (  10.9 ..   21.4)": a reading and its 95 % interval in percent, 26 characters.
+std::string reading_cell(const sim::EfficiencyReading& r) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%6.1f%% (%6.1f .. %6.1f)", 100 * r.value, 100 * r.ci_lo,
+                100 * r.ci_hi);
+  return buf;
+}
+
+void print_table(const std::vector<sim::PushRecord>& records, const sim::PushReportResult& result) {
+  std::printf("\n%-22s %7s %6s %9s %9s %9s\n", "controller", "pushes", "falls", "min J", "J@10%",
+              "J@50%");
   for (const auto& c : sim::canonical_controllers()) {
     const auto rs = sim::select_controller(records, c);
     if (rs.empty()) continue;
     int falls = 0;
     for (const auto& r : rs) falls += r.fell ? 1 : 0;
-    const auto e = sim::step_efficiency(rs, sim::kCaptureStep);
-    // The capture step and the step after it together; its interval is in summary.json.
-    const auto two = sim::energy_reduction(rs, sim::kPushedStep, sim::kCaptureStep + 1, 1, 0);
     const auto fit =
         sim::fit_fall_probability(rs, 1, 0);  // the impulses; intervals in summary.json
-    std::printf(
-        "%-22s %7zu %6d %7.2f Ns %6.2f Ns %6.2f Ns %11.1f%% %10.1f%% .. %5.1f%%"
-        " %8.1f%%\n",
-        c.c_str(), rs.size(), falls, sim::minimal_fall_impulse(rs), fit.impulse_10_n_s,
-        fit.impulse_50_n_s, 100 * e.mean, 100 * e.ci_lo, 100 * e.ci_hi, 100 * two.mean);
+    std::printf("%-22s %7zu %6d %7.2f Ns %6.2f Ns %6.2f Ns\n", c.c_str(), rs.size(), falls,
+                sim::minimal_fall_impulse(rs), fit.impulse_10_n_s, fit.impulse_50_n_s);
   }
+  // The three readings of the capture step's efficiency (docs/push_experiment.md); the capture
+  // step and the step after it together in the headline reading.
+  std::printf(
+      "\nstep efficiency, %% (95 %% bootstrap interval), over the pushes that did not fall"
+      "\n%-30s %-80s %s\n%-22s %7s %-26s %-26s %-26s %s\n",
+      "", "capture step, 1 - e_1 / e_0", "two steps, 1 - e_2 / e_0", "controller", "stood",
+      "ratio of means*", "ratio of medians", "median of ratios", "ratio of means*");
+  for (const auto& e : result.efficiencies)
+    std::printf("%-22s %7d %-26s %-26s %-26s %s\n", e.controller.c_str(), e.capture.pushes,
+                reading_cell(e.capture.ratio_of_means).c_str(),
+                reading_cell(e.capture.ratio_of_medians).c_str(),
+                reading_cell(e.capture.median_of_ratios).c_str(),
+                reading_cell(e.two_steps.ratio_of_means).c_str());
+  std::printf("* the headline reading; all readings, and the next step's, in summary.json\n");
 }
 
 void report(const fs::path& out, const std::vector<sim::PushRecord>& records,
             const tools::RobotFiles& files, bool png) {
   const auto result = sim::write_push_report(out, records, report_options(files, png));
-  print_table(records);
+  print_table(records, result);
   std::printf("\nfigures and summary.json in %s\n", out.c_str());
   if (png && !result.png_rendered)
     std::fprintf(stderr, "warning: %s\n", result.png_message.c_str());

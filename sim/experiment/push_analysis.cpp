@@ -211,49 +211,88 @@ StepEfficiency step_efficiency(const std::vector<PushRecord>& records, std::size
   return energy_reduction(records, step - 1, step, seed, resamples);
 }
 
+namespace {
+
+// The three readings of 1 - e_to / e_from on one sample of pushes (before[i], after[i]; ratio[i]
+// is 1 - after[i] / before[i], NaN where before[i] is 0). Sorts its scratch copies.
+struct Readings {
+  double ratio_of_means, ratio_of_medians, median_of_ratios;
+};
+Readings read_efficiency(const std::vector<double>& before, const std::vector<double>& after,
+                         const std::vector<double>& ratio, std::vector<double>& scratch) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  double sb = 0.0, sa = 0.0;
+  for (double v : before) sb += v;
+  for (double v : after) sa += v;
+  const auto median = [&](const std::vector<double>& v) {
+    scratch.clear();
+    for (double x : v)
+      if (!std::isnan(x)) scratch.push_back(x);
+    std::sort(scratch.begin(), scratch.end());
+    return quantile_sorted(scratch, 0.5);
+  };
+  const double mb = median(before), ma = median(after);
+  return {sb > 0.0 ? 1.0 - sa / sb : nan, mb > 0.0 ? 1.0 - ma / mb : nan, median(ratio)};
+}
+
+EfficiencyReading percentile_interval(double value, std::vector<double>& boot) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  if (!std::isfinite(value)) return {nan, nan, nan};
+  std::sort(boot.begin(), boot.end());
+  return {value, quantile_sorted(boot, 0.025), quantile_sorted(boot, 0.975)};
+}
+
+}  // namespace
+
 StepEfficiency energy_reduction(const std::vector<PushRecord>& records, std::size_t from,
                                 std::size_t to, std::uint64_t seed, int resamples) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
   StepEfficiency eff;
+  eff.ratio_of_means = eff.ratio_of_medians = eff.median_of_ratios = {nan, nan, nan};
+  eff.mean = eff.ci_lo = eff.ci_hi = eff.median_per_push = nan;
   if (from >= to) return eff;
-  std::vector<double> before, after, ratios;
+  std::vector<double> before, after, ratio;
   for (const auto& r : records) {
     if (r.fell || r.step_excess_energy.size() <= to) continue;
     const double e0 = r.step_excess_energy[from], e1 = r.step_excess_energy[to];
     if (!std::isfinite(e0) || !std::isfinite(e1)) continue;
     before.push_back(e0);
     after.push_back(e1);
-    if (e0 > 0.0) ratios.push_back(1.0 - e1 / e0);
+    // Per-push ratios are undefined for a push that left no excess energy in the earlier step.
+    ratio.push_back(e0 > 0.0 ? 1.0 - e1 / e0 : nan);
+    eff.ratio_pushes += e0 > 0.0 ? 1 : 0;
   }
   eff.pushes = static_cast<int>(before.size());
-  const auto ratio_of_means = [](const std::vector<double>& b, const std::vector<double>& a) {
-    double sb = 0.0, sa = 0.0;
-    for (double v : b) sb += v;
-    for (double v : a) sa += v;
-    return sb > 0.0 ? 1.0 - sa / sb : std::numeric_limits<double>::quiet_NaN();
-  };
-  if (before.empty()) {
-    eff.mean = eff.ci_lo = eff.ci_hi = eff.median_per_push =
-        std::numeric_limits<double>::quiet_NaN();
-    return eff;
-  }
-  eff.mean = ratio_of_means(before, after);
-  eff.median_per_push = describe(ratios).median;
+  if (before.empty()) return eff;
+  std::vector<double> scratch;
+  const Readings point = read_efficiency(before, after, ratio, scratch);
+  // Resample pushes with replacement, all three readings from the same resamples (the draws
+  // are those the ratio of means has always used, so its interval is unchanged).
   std::mt19937_64 rng(seed);
   std::uniform_int_distribution<std::size_t> pick(0, before.size() - 1);
-  std::vector<double> boot, b(before.size()), a(before.size());
-  boot.reserve(static_cast<std::size_t>(resamples));
+  std::vector<double> b(before.size()), a(before.size()), q(before.size());
+  std::vector<double> boot_means, boot_medians, boot_ratios;
+  for (auto* v : {&boot_means, &boot_medians, &boot_ratios})
+    v->reserve(static_cast<std::size_t>(std::max(resamples, 0)));
   for (int k = 0; k < resamples; ++k) {
     for (std::size_t i = 0; i < before.size(); ++i) {
       const std::size_t j = pick(rng);
       b[i] = before[j];
       a[i] = after[j];
+      q[i] = ratio[j];
     }
-    const double v = ratio_of_means(b, a);
-    if (std::isfinite(v)) boot.push_back(v);
+    const Readings r = read_efficiency(b, a, q, scratch);
+    if (std::isfinite(r.ratio_of_means)) boot_means.push_back(r.ratio_of_means);
+    if (std::isfinite(r.ratio_of_medians)) boot_medians.push_back(r.ratio_of_medians);
+    if (std::isfinite(r.median_of_ratios)) boot_ratios.push_back(r.median_of_ratios);
   }
-  std::sort(boot.begin(), boot.end());
-  eff.ci_lo = quantile_sorted(boot, 0.025);
-  eff.ci_hi = quantile_sorted(boot, 0.975);
+  eff.ratio_of_means = percentile_interval(point.ratio_of_means, boot_means);
+  eff.ratio_of_medians = percentile_interval(point.ratio_of_medians, boot_medians);
+  eff.median_of_ratios = percentile_interval(point.median_of_ratios, boot_ratios);
+  eff.mean = eff.ratio_of_means.value;
+  eff.ci_lo = eff.ratio_of_means.ci_lo;
+  eff.ci_hi = eff.ratio_of_means.ci_hi;
+  eff.median_per_push = eff.median_of_ratios.value;
   return eff;
 }
 

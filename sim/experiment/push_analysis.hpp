@@ -4,8 +4,9 @@
 /// 2. the phase-space fall heat map: each falling trajectory, backtracked from the fall to the
 ///    first frame of its push, adds one to every (y, ydot) cell it touched;
 /// 3. lateral excess orbital energy after the push, synchronised at the impact and per step;
-/// 4. the step efficiency of the capture step, 1 - e_capture / e_pushed, with a bootstrap 95 %
-///    interval, and its learning curve over the push index.
+/// 4. the step efficiency of the capture step, 1 - e_capture / e_pushed, in three readings (the
+///    ratio of the means, the headline; the ratio of the medians; the median of the per-push
+///    ratios), each with a bootstrap 95 % interval, and its learning curve over the push index.
 /// Offline code: allocates freely, never runs in the loop.
 #include <array>
 #include <cstdint>
@@ -79,17 +80,35 @@ std::vector<Distribution> energy_after_impact(const std::vector<PushRecord>& rec
 std::vector<Distribution> energy_per_step(const std::vector<PushRecord>& records,
                                           std::size_t steps);
 
-/// Step efficiency 1 - e_s / e_{s-1} of step `step` (kCaptureStep for the paper's figure).
-struct StepEfficiency {
-  int pushes = 0;                   ///< non-falling pushes with both energies recorded
-  double mean = 0.0;                ///< 1 - mean(e_s) / mean(e_{s-1}) (ratio of means)
-  double ci_lo = 0.0, ci_hi = 0.0;  ///< bootstrap percentile interval, 95 %
-  double median_per_push = 0.0;     ///< median of the per-push ratios, for comparison
+/// One reading of a step efficiency with its bootstrap percentile interval (95 %, over pushes
+/// resampled with replacement); NaN where undefined (no pushes, a zero denominator).
+struct EfficiencyReading {
+  double value = 0.0, ci_lo = 0.0, ci_hi = 0.0;
 };
+
+/// Step efficiency 1 - e_s / e_{s-1} of step `step` (kCaptureStep for the paper's figure), over
+/// the N non-falling pushes with both energies recorded, read three ways:
+///   ratio_of_means   1 - mean(e_s) / mean(e_{s-1})        the headline (every push weighs by its
+///                                                         energy; small pushes at noise level
+///                                                         cannot blow it up);
+///   ratio_of_medians 1 - median(e_s) / median(e_{s-1})    what the paper's box plots show;
+///   median_of_ratios median_i (1 - e_{s,i} / e_{s-1,i})   over the pushes with e_{s-1,i} > 0.
+/// Medians are quantile_sorted(., 0.5) (linear interpolation); the three intervals come from the
+/// same resamples.
+struct StepEfficiency {
+  int pushes = 0;        ///< N, non-falling pushes with both energies recorded
+  int ratio_pushes = 0;  ///< of them, those with e_{s-1} > 0 (the median of ratios' sample)
+  EfficiencyReading ratio_of_means, ratio_of_medians, median_of_ratios;
+  /// The headline (ratio_of_means) under the names its earlier readers use.
+  double mean = 0.0, ci_lo = 0.0, ci_hi = 0.0;
+  double median_per_push = 0.0;  ///< median_of_ratios.value
+};
+/// Which reading the report leads with, as named in summary.json.
+inline constexpr const char* kHeadlineEfficiencyReading = "ratio_of_means";
 StepEfficiency step_efficiency(const std::vector<PushRecord>& records, std::size_t step,
                                std::uint64_t seed = 1, int resamples = 2000);
-/// The same over several steps: 1 - mean(e_to) / mean(e_from), from < to, over the non-falling
-/// pushes with both recorded. step_efficiency(r, s) is energy_reduction(r, s - 1, s).
+/// The same over several steps: 1 - e_to / e_from (three readings), from < to, over the
+/// non-falling pushes with both recorded. step_efficiency(r, s) is energy_reduction(r, s - 1, s).
 StepEfficiency energy_reduction(const std::vector<PushRecord>& records, std::size_t from,
                                 std::size_t to, std::uint64_t seed = 1, int resamples = 2000);
 

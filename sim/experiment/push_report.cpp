@@ -1,5 +1,6 @@
 #include "sim/experiment/push_report.hpp"
 
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -67,6 +68,26 @@ void write_contour(std::ostream& out, const PhaseGrid& g, int level) {
       if (in(iy, iv) != in(iy, iv - 1) && iy < g.ny)  // horizontal edge at v0
         out << x0 << ',' << v0 << '\n' << x0 + dy << ',' << v0 << "\n\n";
     }
+}
+
+// The step spans and readings of step_efficiency.csv, in its column order.
+constexpr const char* kSpans[] = {"capture", "next_step", "two_steps"};
+constexpr const char* kReadings[] = {"ratio_of_means", "ratio_of_medians", "median_of_ratios"};
+std::array<const EfficiencyReading*, 3> readings(const StepEfficiency& e) {
+  return {&e.ratio_of_means, &e.ratio_of_medians, &e.median_of_ratios};
+}
+
+/// {"headline": ..., "pushes": N, "ratio_of_means": {"value": v, "ci_lo": lo, "ci_hi": hi}, ...}
+std::string json_readings(const StepEfficiency& e) {
+  std::ostringstream s;
+  s << "{\"headline\": \"" << kHeadlineEfficiencyReading << "\", \"pushes\": " << e.pushes;
+  const auto rs = readings(e);
+  for (std::size_t k = 0; k < rs.size(); ++k)
+    s << ", \"" << kReadings[k] << "\": {\"value\": " << json_num(rs[k]->value)
+      << ", \"ci_lo\": " << json_num(rs[k]->ci_lo) << ", \"ci_hi\": " << json_num(rs[k]->ci_hi)
+      << '}';
+  s << '}';
+  return s.str();
 }
 
 }  // namespace
@@ -268,51 +289,85 @@ PushReportResult write_push_report(const fs::path& dir, const std::vector<PushRe
     scripts.push_back(gp.path);
   }
 
-  // 4. Step efficiency and learning curve.
-  // The capture step, the step after it, and both together (docs/push_experiment.md).
-  struct Efficiencies {
-    StepEfficiency capture, next, two;
-  };
-  std::map<std::string, Efficiencies> efficiency;
+  // 4. Step efficiency and learning curve: the capture step, the step after it, and both
+  // together, each in the three readings (docs/push_experiment.md, "Excess orbital energy").
+  std::map<std::string, ControllerEfficiency> efficiency;
   {
     Out csv(dir / "step_efficiency.csv");
-    csv.stream << "controller,index,pushes,efficiency,ci_lo,ci_hi,median_per_push,"
-                  "next_step_efficiency,two_step_efficiency\n";
+    csv.stream << "controller,index,headline";
+    for (const char* span : kSpans) {
+      csv.stream << ',' << span << "_pushes";
+      for (const char* reading : kReadings)
+        csv.stream << ',' << span << '_' << reading << ',' << span << '_' << reading << "_ci_lo,"
+                   << span << '_' << reading << "_ci_hi";
+    }
+    csv.stream << '\n';
+    bool finite = false;
     for (std::size_t i = 0; i < present.size(); ++i) {
       const auto& rs = by[present[i]];
-      const Efficiencies& eff = efficiency[present[i]] = {
-          step_efficiency(rs, kCaptureStep), step_efficiency(rs, kCaptureStep + 1),
+      const ControllerEfficiency& eff = efficiency[present[i]] = {
+          present[i], step_efficiency(rs, kCaptureStep), step_efficiency(rs, kCaptureStep + 1),
           energy_reduction(rs, kPushedStep, kCaptureStep + 1)};
-      const StepEfficiency& e = eff.capture;
-      csv.stream << present[i] << ',' << i << ',' << e.pushes << ',' << num(e.mean) << ','
-                 << num(e.ci_lo) << ',' << num(e.ci_hi) << ',' << num(e.median_per_push) << ','
-                 << num(eff.next.mean) << ',' << num(eff.two.mean) << '\n';
+      result.efficiencies.push_back(eff);
+      csv.stream << present[i] << ',' << i << ',' << kHeadlineEfficiencyReading;
+      for (const StepEfficiency* e : {&eff.capture, &eff.next_step, &eff.two_steps}) {
+        csv.stream << ',' << e->pushes;
+        for (const EfficiencyReading* r : readings(*e))
+          csv.stream << ',' << num(r->value) << ',' << num(r->ci_lo) << ',' << num(r->ci_hi);
+      }
+      csv.stream << '\n';
+      for (const EfficiencyReading* r : readings(eff.capture))
+        finite = finite || std::isfinite(r->value);
     }
     csv.close(result.files);
+    // Three bars per controller, the headline solid; columns 5, 8, 11 (+1, +2: the interval).
     Out gp(dir / "step_efficiency.gp");
     gp.stream << gnuplot_header("step_efficiency.png",
-                                "Capture-step efficiency 1 - e_1/e_0 (95 % bootstrap interval)")
-              << "set ylabel 'step efficiency'\nset boxwidth 0.6\nset style fill solid 0.5\n"
-              << "set xrange [-0.6:" << present.size() - 0.4 << "]\nset yrange [*:1]\n"
-              << "plot 'step_efficiency.csv' skip 1 using 2:4:xtic(1) with boxes lc rgb '#1f77b4'"
-              << " notitle, \\\n     '' skip 1 using 2:4:5:6 with yerrorbars lc rgb 'black' pt 0"
-              << " notitle\n";
+                                "Capture-step efficiency 1 - e_1/e_0, three readings (95 % "
+                                "bootstrap intervals; headline: ratio of means)")
+              << "set ylabel 'step efficiency'\nset boxwidth 0.26\n"
+              << "set xrange [-0.6:" << present.size() - 0.4 << "]\n"
+              << (finite ? "set yrange [*:1]\n" : "set yrange [-1:1]\n") << "set xtics (";
+    for (std::size_t i = 0; i < present.size(); ++i)
+      gp.stream << (i ? ", " : "") << "'" << present[i] << "' " << i;
+    gp.stream << ")\nset key bottom right\nplot ";
+    const char* fills[] = {"fs solid 0.7", "fs solid 0.3", "fs pattern 4"};
+    const char* titles[] = {"ratio of means (headline)", "ratio of medians",
+                            "median of per-push ratios"};
+    for (int k = 0; k < 3; ++k) {
+      const double shift = (k - 1) * 0.28;
+      const int col = 5 + 3 * k;
+      gp.stream << (k ? ", \\\n     " : "") << "'step_efficiency.csv' skip 1 using ($2+" << shift
+                << "):" << col << " with boxes " << fills[k] << " lc rgb '#1f77b4' title '"
+                << titles[k] << "', \\\n     '' skip 1 using ($2+" << shift << "):" << col << ':'
+                << col + 1 << ':' << col + 2 << " with yerrorbars lc rgb 'black' pt 0 notitle";
+    }
+    gp.stream << '\n';
     gp.close(result.files);
     scripts.push_back(gp.path);
   }
   {
     Out csv(dir / "learning_curve.csv");
-    csv.stream << "controller,first_push,last_push,pushes,efficiency,ci_lo,ci_hi,fall_rate\n";
+    // efficiency, ci_lo, ci_hi: the headline (ratio of means); the other readings after them.
+    csv.stream << "controller,first_push,last_push,pushes,efficiency,ci_lo,ci_hi,fall_rate,"
+                  "ratio_of_medians,ratio_of_medians_ci_lo,ratio_of_medians_ci_hi,"
+                  "median_of_ratios,median_of_ratios_ci_lo,median_of_ratios_ci_hi\n";
     for (const auto& c : present) {
-      for (const auto& p : learning_curve(by[c], o.learning_window))
-        csv.stream << c << ',' << p.first_push << ',' << p.last_push << ',' << p.efficiency.pushes
-                   << ',' << num(p.efficiency.mean) << ',' << num(p.efficiency.ci_lo) << ','
-                   << num(p.efficiency.ci_hi) << ',' << num(p.fall_rate) << '\n';
+      for (const auto& p : learning_curve(by[c], o.learning_window)) {
+        const StepEfficiency& e = p.efficiency;
+        csv.stream << c << ',' << p.first_push << ',' << p.last_push << ',' << e.pushes << ','
+                   << num(e.ratio_of_means.value) << ',' << num(e.ratio_of_means.ci_lo) << ','
+                   << num(e.ratio_of_means.ci_hi) << ',' << num(p.fall_rate);
+        for (const EfficiencyReading* r : {&e.ratio_of_medians, &e.median_of_ratios})
+          csv.stream << ',' << num(r->value) << ',' << num(r->ci_lo) << ',' << num(r->ci_hi);
+        csv.stream << '\n';
+      }
       csv.stream << "\n\n";
     }
     csv.close(result.files);
     Out gp(dir / "learning_curve.gp");
-    gp.stream << gnuplot_header("learning_curve.png", "Capture-step efficiency over the pushes")
+    gp.stream << gnuplot_header("learning_curve.png",
+                                "Capture-step efficiency over the pushes (ratio of means)")
               << "set xlabel 'push index'\nset ylabel 'step efficiency (window of "
               << o.learning_window << " pushes)'\nset key bottom right\nplot ";
     for (std::size_t i = 0; i < present.size(); ++i)
@@ -344,8 +399,8 @@ PushReportResult write_push_report(const fs::path& dir, const std::vector<PushRe
       const int stood = static_cast<int>(rs.size()) - falls;
       const FallFit fit = fit_fall_probability(rs);
       const auto& e = efficiency[present[i]].capture;
-      const auto& next = efficiency[present[i]].next;
-      const auto& two = efficiency[present[i]].two;
+      const auto& next = efficiency[present[i]].next_step;
+      const auto& two = efficiency[present[i]].two_steps;
       js.stream << (i ? "," : "") << "\n    \"" << present[i] << "\": {\"pushes\": " << rs.size()
                 << ", \"falls\": " << falls
                 << ", \"fall_rate\": " << json_num(static_cast<double>(falls) / rs.size())
@@ -365,7 +420,11 @@ PushReportResult write_push_report(const fs::path& dir, const std::vector<PushRe
                 << json_num(next.ci_hi) << "], \"two_step_efficiency\": " << json_num(two.mean)
                 << ", \"two_step_efficiency_ci\": [" << json_num(two.ci_lo) << ", "
                 << json_num(two.ci_hi) << "], \"two_step_efficiency_pushes\": " << two.pushes
-                << ", \"mean_window_s\": " << json_num(stood ? window_sum_s / stood : std::nan(""))
+                << ",\n      \"capture_step_efficiency\": " << json_readings(e)
+                << ",\n      \"next_step_efficiency_readings\": " << json_readings(next)
+                << ",\n      \"two_step_efficiency_readings\": " << json_readings(two)
+                << ",\n      \"mean_window_s\": "
+                << json_num(stood ? window_sum_s / stood : std::nan(""))
                 << ", \"unrecovered_windows\": " << unrecovered << "}";
     }
     js.stream << "\n  }\n}\n";

@@ -5,7 +5,7 @@
 ///   heatmap_<controller>.{csv,gp,png}  fall heat map, >=10 contour, LIP zero-energy lines
 ///   energy_after_impact.{csv,gp,png}   excess energy synchronised at the impact
 ///   energy_per_step.{csv,gp,png}       excess energy per step after the push (box plots)
-///   step_efficiency.{csv,gp,png}       capture-step efficiency with 95 % intervals
+///   step_efficiency.{csv,gp,png}       step efficiencies, three readings, 95 % intervals
 ///   learning_curve.{csv,gp,png}        capture-step efficiency over the push index
 #include <filesystem>
 #include <string>
@@ -26,8 +26,16 @@ struct PushReportOptions {
   bool render_png = true;            ///< run gnuplot on the scripts
 };
 
+/// One controller's step efficiencies as the report computed them (docs/push_experiment.md):
+/// the capture step (1 - e_1 / e_0), the step after it (1 - e_2 / e_1) and both (1 - e_2 / e_0).
+struct ControllerEfficiency {
+  std::string controller;
+  StepEfficiency capture, next_step, two_steps;
+};
+
 /// What the report wrote, and whether every PNG was rendered.
 struct PushReportResult {
+  std::vector<ControllerEfficiency> efficiencies;  ///< in canonical controller order
   std::vector<std::filesystem::path> files;
   bool png_rendered = false;
   std::string png_message;  ///< why PNGs are missing, when they are

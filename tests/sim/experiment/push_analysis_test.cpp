@@ -95,6 +95,109 @@ TEST(PushAnalysis, BootstrapIntervalBracketsTheEstimateAndShrinksWithData) {
   EXPECT_LT(l.ci_hi - l.ci_lo, s.ci_hi - s.ci_lo);
 }
 
+// Five pushes whose means, medians and per-push ratios disagree (e_0 ; e_1 ; e_2 = e_1 / 2):
+//   e_0 = 1, 2, 3, 4, 10   mean 4,   median 3
+//   e_1 = 0.5, 0.5, 3, 1, 1   mean 1.2, median 1
+//   1 - e_1 / e_0 = 0.5, 0.75, 0, 0.75, 0.9   median 0.75
+// ratio of means 1 - 1.2 / 4 = 0.7, ratio of medians 1 - 1 / 3, median of ratios 0.75.
+std::vector<PushRecord> disagreeing_pushes() {
+  const double e0[] = {1, 2, 3, 4, 10}, e1[] = {0.5, 0.5, 3, 1, 1};
+  std::vector<PushRecord> rs;
+  for (int i = 0; i < 5; ++i) rs.push_back(make("a", i, 4, false, {0.0, e0[i], e1[i], e1[i] / 2}));
+  rs.push_back(make("a", 5, 9, true, {0.0, 0.1, 100.0, 100.0}));  // falls are excluded
+  return rs;
+}
+
+TEST(PushAnalysis, StepEfficiencyHasThreeReadingsWithKnownValues) {
+  const auto rs = disagreeing_pushes();
+  const StepEfficiency e = step_efficiency(rs, kCaptureStep);
+  EXPECT_EQ(e.pushes, 5);
+  EXPECT_EQ(e.ratio_pushes, 5);
+  EXPECT_NEAR(e.ratio_of_means.value, 0.7, 1e-12);
+  EXPECT_NEAR(e.ratio_of_medians.value, 1.0 - 1.0 / 3.0, 1e-12);
+  EXPECT_NEAR(e.median_of_ratios.value, 0.75, 1e-12);
+  // The headline under its earlier names is the ratio of means.
+  EXPECT_STREQ(kHeadlineEfficiencyReading, "ratio_of_means");
+  EXPECT_EQ(e.mean, e.ratio_of_means.value);
+  EXPECT_EQ(e.ci_lo, e.ratio_of_means.ci_lo);
+  EXPECT_EQ(e.ci_hi, e.ratio_of_means.ci_hi);
+  EXPECT_EQ(e.median_per_push, e.median_of_ratios.value);
+
+  // The step after the capture step halves every push's energy: all three readings give 0.5.
+  const StepEfficiency next = step_efficiency(rs, kCaptureStep + 1);
+  for (const EfficiencyReading* r :
+       {&next.ratio_of_means, &next.ratio_of_medians, &next.median_of_ratios})
+    EXPECT_NEAR(r->value, 0.5, 1e-12);
+  // Both steps, 1 - e_2 / e_0: 1 - 0.6 / 4; 1 - 0.5 / 3; ratios 0.75, 0.875, 0.5, 0.875, 0.95.
+  const StepEfficiency two = energy_reduction(rs, kPushedStep, kCaptureStep + 1);
+  EXPECT_NEAR(two.ratio_of_means.value, 0.85, 1e-12);
+  EXPECT_NEAR(two.ratio_of_medians.value, 1.0 - 0.5 / 3.0, 1e-12);
+  EXPECT_NEAR(two.median_of_ratios.value, 0.875, 1e-12);
+}
+
+TEST(PushAnalysis, StepEfficiencyMediansInterpolateAndSkipUndefinedRatios) {
+  // Four pushes: e_0 = 1, 2, 3, 4 (median 2.5), e_1 = 1, 1, 1, 3 (median 1); ratios 0, 0.5, 2/3,
+  // 0.25 (median (0.25 + 0.5) / 2). A fifth push without excess energy in the pushed step counts
+  // in the means and medians but has no ratio.
+  const double e0[] = {1, 2, 3, 4}, e1[] = {1, 1, 1, 3};
+  std::vector<PushRecord> rs;
+  for (int i = 0; i < 4; ++i) rs.push_back(make("a", i, 4, false, {0.0, e0[i], e1[i]}));
+  StepEfficiency e = step_efficiency(rs, kCaptureStep);
+  EXPECT_NEAR(e.ratio_of_means.value, 1.0 - 1.5 / 2.5, 1e-12);
+  EXPECT_NEAR(e.ratio_of_medians.value, 1.0 - 1.0 / 2.5, 1e-12);
+  EXPECT_NEAR(e.median_of_ratios.value, 0.375, 1e-12);
+  rs.push_back(make("a", 4, 4, false, {0.0, 0.0, 0.5}));
+  e = step_efficiency(rs, kCaptureStep);
+  EXPECT_EQ(e.pushes, 5);
+  EXPECT_EQ(e.ratio_pushes, 4);
+  EXPECT_NEAR(e.ratio_of_means.value, 1.0 - 6.5 / 10.0, 1e-12);
+  EXPECT_NEAR(e.ratio_of_medians.value, 1.0 - 1.0 / 2.0, 1e-12);
+  EXPECT_NEAR(e.median_of_ratios.value, 0.375, 1e-12);
+  // No pushes: every reading and interval is NaN.
+  const StepEfficiency none = step_efficiency({make("a", 0, 9, true, {0, 1, 1})}, kCaptureStep);
+  EXPECT_EQ(none.pushes, 0);
+  EXPECT_TRUE(std::isnan(none.ratio_of_medians.value));
+  EXPECT_TRUE(std::isnan(none.median_of_ratios.ci_hi));
+}
+
+// Every reading's bootstrap interval contains its value, is a real interval on scattered data,
+// collapses on identical pushes, and is reproducible from the seed.
+TEST(PushAnalysis, BootstrapIntervalsOfAllThreeReadingsContainTheirValues) {
+  std::mt19937_64 rng(11);
+  std::lognormal_distribution<double> energy(-3.0, 1.0);
+  std::uniform_real_distribution<double> kept(0.2, 1.1);
+  std::vector<PushRecord> rs, same;
+  for (int i = 0; i < 300; ++i) {
+    const double e0 = energy(rng);
+    rs.push_back(make("a", i, 4, false, {0.0, e0, e0 * kept(rng)}));
+    same.push_back(make("a", i, 4, false, {0.0, 2.0, 0.5}));
+  }
+  const StepEfficiency e = step_efficiency(rs, kCaptureStep);
+  for (const EfficiencyReading* r : {&e.ratio_of_means, &e.ratio_of_medians, &e.median_of_ratios}) {
+    EXPECT_LT(r->ci_lo, r->value);
+    EXPECT_GT(r->ci_hi, r->value);
+    EXPECT_GT(r->ci_hi - r->ci_lo, 0.01);
+    EXPECT_LT(r->ci_hi - r->ci_lo, 0.5);
+  }
+  // Per push 1 - kept, kept ~ U(0.2, 1.1): the median of the ratios is near 1 - 0.65.
+  EXPECT_NEAR(e.median_of_ratios.value, 0.35, 0.06);
+  const StepEfficiency again = step_efficiency(rs, kCaptureStep);
+  EXPECT_EQ(again.ratio_of_medians.ci_lo, e.ratio_of_medians.ci_lo);
+  EXPECT_EQ(again.median_of_ratios.ci_hi, e.median_of_ratios.ci_hi);
+  const StepEfficiency other = step_efficiency(rs, kCaptureStep, 2);
+  EXPECT_NE(other.ratio_of_means.ci_lo, e.ratio_of_means.ci_lo) << "the seed is not used";
+  const StepEfficiency flat = step_efficiency(same, kCaptureStep);
+  for (const EfficiencyReading* r :
+       {&flat.ratio_of_means, &flat.ratio_of_medians, &flat.median_of_ratios}) {
+    EXPECT_NEAR(r->value, 0.75, 1e-12);
+    EXPECT_NEAR(r->ci_lo, 0.75, 1e-12);
+    EXPECT_NEAR(r->ci_hi, 0.75, 1e-12);
+  }
+  const StepEfficiency no_resamples = step_efficiency(rs, kCaptureStep, 1, 0);
+  EXPECT_EQ(no_resamples.ratio_of_medians.value, e.ratio_of_medians.value);
+  EXPECT_TRUE(std::isnan(no_resamples.ratio_of_medians.ci_lo)) << "no resamples, no interval";
+}
+
 TEST(PushAnalysis, LearningCurveWindowsByPushIndex) {
   std::vector<PushRecord> rs;
   for (int i = 0; i < 100; ++i)

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <regex>
 #include <sstream>
 
 namespace capstep::sim {
@@ -76,6 +77,122 @@ TEST(PushReport, WritesEveryFigureAndASummaryWithTheRequiredKeys) {
                           "step_efficiency.png", "learning_curve.png", "energy_after_impact.png"})
       EXPECT_GT(std::filesystem::file_size(dir / f), 1000u) << f;
   }
+}
+
+std::string read_text(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+/// A CSV as its header and rows (blank lines skipped), cells as text.
+struct Csv {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  std::size_t column(const std::string& name) const {
+    for (std::size_t i = 0; i < header.size(); ++i)
+      if (header[i] == name) return i;
+    ADD_FAILURE() << "no column " << name;
+    return 0;
+  }
+};
+Csv read_csv(const std::filesystem::path& p) {
+  Csv csv;
+  std::ifstream in(p);
+  std::string line;
+  bool first = true;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    if (first)
+      csv.header = cells;
+    else
+      csv.rows.push_back(cells);
+    first = false;
+  }
+  return csv;
+}
+
+// 30 pushes of `controller` that did not fall (their energies five values each six times over,
+// so the readings are those of the five: ratio of means 0.7, of medians 2/3, median of ratios
+// 0.75), the first ten with 2 s energy series, the others with 1 s; and `falls` falls with long
+// series.
+std::vector<PushRecord> uneven_windows(const std::string& controller, int stood, int falls) {
+  const double e0[] = {1, 2, 3, 4, 10}, e1[] = {0.5, 0.5, 3, 1, 1};
+  std::vector<PushRecord> rs;
+  for (int i = 0; i < stood + falls; ++i) {
+    PushRecord r;
+    r.controller = controller;
+    r.push = i;
+    r.impulse_n_s = i < stood ? 2.0 : 8.0;
+    r.fell = i >= stood;
+    r.step_excess_energy = {0.001, e0[i % 5], e1[i % 5], e1[i % 5] / 2};
+    r.excess_energy_series.assign(r.fell ? 300 : (i < 10 ? 200 : 100), 0.01 * (i + 1));
+    rs.push_back(std::move(r));
+  }
+  return rs;
+}
+
+TEST(PushReport, StepEfficiencyReadingsReachTheCsvTheSummaryAndTheCaller) {
+  const auto dir = std::filesystem::temp_directory_path() / "capstep_push_report_readings";
+  std::filesystem::remove_all(dir);
+  PushReportOptions o;
+  o.render_png = false;
+  const auto result = write_push_report(dir, uneven_windows("timing", 30, 5), o);
+  ASSERT_EQ(result.efficiencies.size(), 1u);
+  EXPECT_EQ(result.efficiencies[0].controller, "timing");
+  EXPECT_NEAR(result.efficiencies[0].capture.ratio_of_medians.value, 1.0 - 1.0 / 3.0, 1e-12);
+
+  const Csv csv = read_csv(dir / "step_efficiency.csv");
+  ASSERT_EQ(csv.rows.size(), 1u);
+  const auto& row = csv.rows[0];
+  EXPECT_EQ(row[csv.column("headline")], "ratio_of_means");
+  EXPECT_EQ(row[csv.column("capture_pushes")], "30");
+  EXPECT_NEAR(std::stod(row[csv.column("capture_ratio_of_means")]), 0.7, 1e-9);
+  EXPECT_NEAR(std::stod(row[csv.column("capture_ratio_of_medians")]), 1.0 - 1.0 / 3.0, 1e-9);
+  EXPECT_NEAR(std::stod(row[csv.column("capture_median_of_ratios")]), 0.75, 1e-9);
+  EXPECT_LE(std::stod(row[csv.column("capture_median_of_ratios_ci_lo")]), 0.75);
+  EXPECT_GE(std::stod(row[csv.column("capture_median_of_ratios_ci_hi")]), 0.75);
+  EXPECT_NEAR(std::stod(row[csv.column("next_step_ratio_of_medians")]), 0.5, 1e-9);
+  EXPECT_NEAR(std::stod(row[csv.column("two_steps_median_of_ratios")]), 0.875, 1e-9);
+  // The figure plots the three capture-step readings: columns 5, 8 and 11.
+  EXPECT_EQ(csv.column("capture_ratio_of_means"), 4u);
+  EXPECT_EQ(csv.column("capture_ratio_of_medians"), 7u);
+  EXPECT_EQ(csv.column("capture_median_of_ratios"), 10u);
+
+  const std::string js = read_text(dir / "summary.json");
+  const auto number = [&](const std::string& pattern) {
+    std::smatch m;
+    if (!std::regex_search(js, m, std::regex(pattern + "(-?[0-9.eE+-]+)"))) return -1e300;
+    return std::stod(m[1]);
+  };
+  EXPECT_NE(js.find("\"capture_step_efficiency\": {\"headline\": \"ratio_of_means\", "
+                    "\"pushes\": 30"),
+            std::string::npos)
+      << js;
+  EXPECT_NEAR(number("\"capture_step_efficiency\": \\{.*?\"ratio_of_means\": \\{\"value\": "), 0.7,
+              1e-9)
+      << js;
+  EXPECT_NEAR(number("\"capture_step_efficiency\": \\{.*?\"ratio_of_medians\": \\{\"value\": "),
+              1.0 - 1.0 / 3.0, 1e-9);
+  EXPECT_NEAR(number("\"capture_step_efficiency\": \\{.*?\"median_of_ratios\": \\{\"value\": "),
+              0.75, 1e-9);
+  EXPECT_NEAR(
+      number("\"two_step_efficiency_readings\": \\{.*?\"ratio_of_medians\": \\{\"value\": "),
+      1.0 - 0.5 / 3.0, 1e-9);
+  EXPECT_NE(js.find("\"next_step_efficiency_readings\": {\"headline\""), std::string::npos);
+  // The earlier keys carry the headline.
+  EXPECT_NEAR(number("\"step_efficiency\": "), 0.7, 1e-9);
+  EXPECT_NEAR(number("\"step_efficiency_median_per_push\": "), 0.75, 1e-9);
+
+  const Csv lc = read_csv(dir / "learning_curve.csv");
+  ASSERT_EQ(lc.rows.size(), 1u);
+  EXPECT_NEAR(std::stod(lc.rows[0][lc.column("efficiency")]), 0.7, 1e-9);
+  EXPECT_NEAR(std::stod(lc.rows[0][lc.column("ratio_of_medians")]), 1.0 - 1.0 / 3.0, 1e-9);
+  EXPECT_NEAR(std::stod(lc.rows[0][lc.column("median_of_ratios")]), 0.75, 1e-9);
 }
 
 }  // namespace
