@@ -180,16 +180,27 @@ Distribution describe(std::vector<double> values) {
 }
 
 std::vector<Distribution> energy_after_impact(const std::vector<PushRecord>& records,
-                                              std::size_t samples) {
+                                              std::size_t samples, int min_pushes) {
   std::vector<Distribution> out(samples);
   std::vector<double> column;
   for (std::size_t i = 0; i < samples; ++i) {
     column.clear();
     for (const auto& r : records)
       if (!r.fell && i < r.excess_energy_series.size()) column.push_back(r.excess_energy_series[i]);
-    out[i] = describe(column);
+    if (static_cast<int>(column.size()) >= min_pushes) {
+      out[i] = describe(column);
+    } else {
+      out[i] = describe({});
+      out[i].n = static_cast<int>(column.size());
+    }
   }
   return out;
+}
+
+int energy_after_impact_min_pushes(const std::vector<PushRecord>& records) {
+  int stood = 0;
+  for (const auto& r : records) stood += r.fell ? 0 : 1;
+  return std::max(kEnergyMinPushes, static_cast<int>(std::ceil(kEnergyMinFraction * stood)));
 }
 
 std::vector<Distribution> energy_per_step(const std::vector<PushRecord>& records,

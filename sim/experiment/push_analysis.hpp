@@ -72,9 +72,18 @@ struct Distribution {
 };
 Distribution describe(std::vector<double> values);
 
-/// Excess energy after the impact, per time sample, over the pushes that did not fall.
+/// Excess energy after the impact, per time sample, over the pushes that did not fall. `n` is the
+/// number of pushes contributing to the sample (their series reach it). Samples with fewer than
+/// `min_pushes` contributing keep `n` but have NaN statistics: the tail of the figure, where only
+/// the longest windows remain, is cut rather than drawn from a handful of pushes.
 std::vector<Distribution> energy_after_impact(const std::vector<PushRecord>& records,
-                                              std::size_t samples);
+                                              std::size_t samples, int min_pushes = 0);
+
+/// The figure's rule for `min_pushes`: a time sample is drawn where at least
+/// max(20, ceil(25 % of the non-falling pushes)) contribute (docs/push_experiment.md).
+inline constexpr int kEnergyMinPushes = 20;
+inline constexpr double kEnergyMinFraction = 0.25;
+int energy_after_impact_min_pushes(const std::vector<PushRecord>& records);
 
 /// Excess energy per step index (kPrePushStep...), over the pushes that did not fall.
 std::vector<Distribution> energy_per_step(const std::vector<PushRecord>& records,

@@ -214,7 +214,9 @@ PushReportResult write_push_report(const fs::path& dir, const std::vector<PushRe
     scripts.push_back(gp.path);
   }
 
-  // 3a. Energy synchronised at the impact.
+  // 3a. Energy synchronised at the impact. Late samples come only from the longest windows, so
+  // each controller's curve is drawn only where enough of its pushes still contribute
+  // (energy_after_impact_min_pushes); below that its statistics are NaN, which gnuplot skips.
   {
     std::size_t samples = 0;
     double dt = 0.01;
@@ -225,29 +227,49 @@ PushReportResult write_push_report(const fs::path& dir, const std::vector<PushRe
     Out csv(dir / "energy_after_impact.csv");
     csv.stream << "t_s";
     for (const auto& c : present)
-      csv.stream << ',' << c << "_n," << c << "_mean," << c << "_q1," << c << "_median," << c
-                 << "_q3";
+      csv.stream << ',' << c << "_pushes," << c << "_min_pushes," << c << "_mean," << c << "_q1,"
+                 << c << "_median," << c << "_q3";
     csv.stream << '\n';
     std::vector<std::vector<Distribution>> series;
-    for (const auto& c : present) series.push_back(energy_after_impact(by[c], samples));
+    std::vector<int> min_pushes;
+    for (const auto& c : present) {
+      min_pushes.push_back(energy_after_impact_min_pushes(by[c]));
+      series.push_back(energy_after_impact(by[c], samples, min_pushes.back()));
+    }
     for (std::size_t i = 0; i < samples; ++i) {
       csv.stream << num(static_cast<double>(i) * dt);
-      for (const auto& s : series)
-        csv.stream << ',' << s[i].n << ',' << num(s[i].mean) << ',' << num(s[i].q1) << ','
-                   << num(s[i].median) << ',' << num(s[i].q3);
+      for (std::size_t k = 0; k < series.size(); ++k) {
+        const Distribution& d = series[k][i];
+        csv.stream << ',' << d.n << ',' << min_pushes[k] << ',' << num(d.mean) << ',' << num(d.q1)
+                   << ',' << num(d.median) << ',' << num(d.q3);
+      }
       csv.stream << '\n';
     }
     csv.close(result.files);
     Out gp(dir / "energy_after_impact.gp");
     gp.stream << gnuplot_header("energy_after_impact.png",
-                                "Excess lateral orbital energy after the push (no falls)")
+                                "Excess lateral orbital energy after the push (no falls; drawn "
+                                "where >= max(" +
+                                    std::to_string(kEnergyMinPushes) + ", " +
+                                    std::to_string(static_cast<int>(100 * kEnergyMinFraction)) +
+                                    " % of the pushes) contribute)")
               << "set xlabel 'time after impact (s)'\nset ylabel '|E - E_nom| (J/kg), median'\n"
-              << "set key top right\nplot ";
+              << "set key top right\n";
+    bool drawn = false;
+    for (const auto& sr : series)
+      for (const auto& d : sr) drawn = drawn || std::isfinite(d.median);
+    // gnuplot refuses to autoscale a plot without a point.
+    if (!drawn)
+      gp.stream << "set xrange [0:" << num(samples > 1 ? (samples - 1) * dt : 1.0)
+                << "]\nset yrange [0:1]\nset label 1 'no time sample has enough pushes' at graph "
+                   "0.5, 0.5 center\n";
+    gp.stream << "plot ";
     for (std::size_t i = 0; i < present.size(); ++i)
       gp.stream << (i ? ", \\\n     " : "")
-                << "'energy_after_impact.csv' skip 1 using 1:" << 2 + 5 * static_cast<int>(i) + 3
+                << "'energy_after_impact.csv' skip 1 using 1:" << 2 + 6 * static_cast<int>(i) + 4
                 << " with lines lw 2 lc rgb '" << colour(present[i]) << "' title '" << present[i]
-                << "'";
+                << ", drawn where >= " << min_pushes[i] << " pushes contribute'";
+    if (present.empty()) gp.stream << "NaN notitle";
     gp.stream << '\n';
     gp.close(result.files);
     scripts.push_back(gp.path);

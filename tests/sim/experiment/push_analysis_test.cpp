@@ -198,6 +198,52 @@ TEST(PushAnalysis, BootstrapIntervalsOfAllThreeReadingsContainTheirValues) {
   EXPECT_TRUE(std::isnan(no_resamples.ratio_of_medians.ci_lo)) << "no resamples, no interval";
 }
 
+// The energy figure draws a time sample only where at least max(20, 25 % of the controller's
+// non-falling pushes) contribute; the count stays with the cut samples.
+TEST(PushAnalysis, EnergyAfterImpactCutsSamplesWithTooFewPushes) {
+  std::vector<PushRecord> rs;
+  for (int i = 0; i < 30; ++i) {
+    PushRecord r = make("a", i, 2, false);
+    r.excess_energy_series.assign(i < 10 ? 200 : 100, 0.01 * (i + 1));
+    rs.push_back(r);
+  }
+  for (int i = 30; i < 35; ++i) {  // falls contribute nothing, however long their series
+    PushRecord r = make("a", i, 8, true);
+    r.excess_energy_series.assign(300, 5.0);
+    rs.push_back(r);
+  }
+  EXPECT_EQ(energy_after_impact_min_pushes(rs), 20);  // 25 % of 30 is 7.5: the floor of 20
+  const auto d = energy_after_impact(rs, 300, energy_after_impact_min_pushes(rs));
+  ASSERT_EQ(d.size(), 300u);
+  EXPECT_EQ(d[0].n, 30);
+  EXPECT_EQ(d[99].n, 30);
+  EXPECT_NEAR(d[99].median, 0.155, 1e-12);  // the median of 0.01 .. 0.30
+  EXPECT_EQ(d[100].n, 10);
+  EXPECT_TRUE(std::isnan(d[100].median));
+  EXPECT_TRUE(std::isnan(d[100].mean));
+  EXPECT_TRUE(std::isnan(d[100].q3));
+  EXPECT_EQ(d[250].n, 0);
+  EXPECT_TRUE(std::isnan(d[250].median));
+  // Uncut, the ten long windows alone would make the tail.
+  const auto raw = energy_after_impact(rs, 300);
+  EXPECT_EQ(raw[150].n, 10);
+  EXPECT_NEAR(raw[150].median, 0.055, 1e-12);
+
+  // 25 % of 200 non-falling pushes is 50: 49 contributing is too few.
+  std::vector<PushRecord> many;
+  for (int i = 0; i < 200; ++i) {
+    PushRecord r = make("a", i, 2, false);
+    r.excess_energy_series.assign(i < 49 ? 80 : (i < 50 ? 60 : 40), 1.0);
+    many.push_back(r);
+  }
+  EXPECT_EQ(energy_after_impact_min_pushes(many), 50);
+  const auto m = energy_after_impact(many, 80, energy_after_impact_min_pushes(many));
+  EXPECT_EQ(m[59].n, 50);
+  EXPECT_NEAR(m[59].median, 1.0, 1e-12);
+  EXPECT_EQ(m[60].n, 49);
+  EXPECT_TRUE(std::isnan(m[60].median));
+}
+
 TEST(PushAnalysis, LearningCurveWindowsByPushIndex) {
   std::vector<PushRecord> rs;
   for (int i = 0; i < 100; ++i)

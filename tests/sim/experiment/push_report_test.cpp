@@ -136,6 +136,49 @@ std::vector<PushRecord> uneven_windows(const std::string& controller, int stood,
   return rs;
 }
 
+TEST(PushReport, EnergyFigureIsCutWhereTooFewPushesContributeAndSaysSo) {
+  const auto dir = std::filesystem::temp_directory_path() / "capstep_push_report_cut";
+  std::filesystem::remove_all(dir);
+  PushReportOptions o;
+  o.omega_1_s = 5.0;
+  auto rs = uneven_windows("timing", 30, 5);
+  for (auto& r : uneven_windows("timing_step", 100, 0)) rs.push_back(std::move(r));
+  const auto result = write_push_report(dir, rs, o);
+  const Csv csv = read_csv(dir / "energy_after_impact.csv");
+  ASSERT_EQ(csv.rows.size(), 300u);
+  const std::size_t n = csv.column("timing_pushes"), min = csv.column("timing_min_pushes"),
+                    med = csv.column("timing_median"), mean = csv.column("timing_mean");
+  // timing: 30 stood, so max(20, 7.5) = 20; only the first ten reach past 1 s.
+  EXPECT_EQ(csv.rows[99][n], "30");
+  EXPECT_EQ(csv.rows[99][min], "20");
+  EXPECT_NEAR(std::stod(csv.rows[99][med]), 0.155, 1e-9);
+  EXPECT_EQ(csv.rows[100][n], "10");
+  EXPECT_EQ(csv.rows[100][med], "NaN");
+  EXPECT_EQ(csv.rows[100][mean], "NaN");
+  EXPECT_EQ(csv.rows[299][n], "0");
+  // timing_step: 100 stood, so 25; 10 pushes reach past 1 s.
+  EXPECT_EQ(csv.rows[0][csv.column("timing_step_min_pushes")], "25");
+  EXPECT_NE(csv.rows[99][csv.column("timing_step_median")], "NaN");
+  EXPECT_EQ(csv.rows[100][csv.column("timing_step_median")], "NaN");
+  const std::string gp = read_text(dir / "energy_after_impact.gp");
+  EXPECT_NE(gp.find("timing, drawn where >= 20 pushes contribute"), std::string::npos) << gp;
+  EXPECT_NE(gp.find("timing_step, drawn where >= 25 pushes contribute"), std::string::npos) << gp;
+  // The plotted column is the cut median.
+  EXPECT_NE(gp.find("using 1:" + std::to_string(med + 1) + " "), std::string::npos) << gp;
+
+  // A controller with fewer pushes than the floor draws nothing; the plot still renders.
+  const auto thin = std::filesystem::temp_directory_path() / "capstep_push_report_thin";
+  std::filesystem::remove_all(thin);
+  const auto thin_result = write_push_report(thin, uneven_windows("timing", 12, 2), o);
+  const Csv t = read_csv(thin / "energy_after_impact.csv");
+  for (const auto& row : t.rows) EXPECT_EQ(row[t.column("timing_median")], "NaN");
+  if (std::system("command -v gnuplot >/dev/null 2>&1") == 0) {
+    EXPECT_TRUE(result.png_rendered) << result.png_message;
+    EXPECT_TRUE(thin_result.png_rendered) << thin_result.png_message;
+    EXPECT_GT(std::filesystem::file_size(thin / "energy_after_impact.png"), 1000u);
+  }
+}
+
 TEST(PushReport, StepEfficiencyReadingsReachTheCsvTheSummaryAndTheCaller) {
   const auto dir = std::filesystem::temp_directory_path() / "capstep_push_report_readings";
   std::filesystem::remove_all(dir);
