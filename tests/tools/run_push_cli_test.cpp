@@ -42,7 +42,8 @@ TEST(ToolsRunCli, ShortRunStandsStepsWithoutFallAllocationOrDroppedRecord) {
   EXPECT_EQ(json_number(js, "loop_allocations_after_warmup"), 0) << js;
   EXPECT_EQ(json_number(js, "log_dropped"), 0) << js;
   EXPECT_EQ(json_number(js, "thermal_holds"), 0) << js;
-  EXPECT_GT(json_number(js, "max_servo_temperature_c"), 20.0) << "no servo temperature read: " << js;
+  EXPECT_GT(json_number(js, "max_servo_temperature_c"), 20.0)
+      << "no servo temperature read: " << js;
   EXPECT_GT(json_number(js, "steps"), 5) << js;
   EXPECT_GT(json_number(js, "log_records"), 5000) << js;
   EXPECT_TRUE(fs::exists(out / "run_log.csv"));
@@ -80,16 +81,16 @@ TEST(ToolsPushCli, SmokeRunSerialParallelAndShardsGiveIdenticalRecords) {
       const std::string p = read_text(par / job / f);
       EXPECT_FALSE(p.empty()) << job << "/" << f;
       EXPECT_EQ(p, read_text(ser / job / f)) << "parallel and serial differ: " << job << "/" << f;
-      const std::string sh = fs::exists(s1 / job / f) ? read_text(s1 / job / f)
-                                                      : read_text(s2 / job / f);
+      const std::string sh =
+          fs::exists(s1 / job / f) ? read_text(s1 / job / f) : read_text(s2 / job / f);
       EXPECT_EQ(p, sh) << "sharded run differs: " << job << "/" << f;
     }
   }
   const std::string js = read_text(par / "summary.json");
   EXPECT_EQ(js, read_text(merged / "summary.json"));
-  for (const char* key : {"\"open_loop\"", "\"timing\"", "\"timing_step\"",
-                          "\"timing_step_learning\"", "\"pushes\": 3", "\"step_efficiency\"",
-                          "\"fall_impulse_50_n_s\"", "\"mean_window_s\""})
+  for (const char* key :
+       {"\"open_loop\"", "\"timing\"", "\"timing_step\"", "\"timing_step_learning\"",
+        "\"pushes\": 3", "\"step_efficiency\"", "\"fall_impulse_50_n_s\"", "\"mean_window_s\""})
     EXPECT_NE(js.find(key), std::string::npos) << key << "\n" << js;
 }
 
@@ -119,8 +120,9 @@ TEST(ToolsPushCli, NextPushWaitsUntilTheRobotHasRecovered) {
   // steps under feedback run up to 10 % longer than the nominal 2 tau.
   constexpr double kUndisturbedWindow = 3 * 1.1 * kStep;
   const fs::path calm = fresh_path("capstep_push_calm"), pushed = fresh_path("capstep_push_pushed");
-  const std::string common = "push --controllers timing_step --pushes 8 --settle 1.5 --recovery 0.5 "
-                             "--max-window 5 --seed 3 --no-png ";
+  const std::string common =
+      "push --controllers timing_step --pushes 8 --settle 1.5 --recovery 0.5 "
+      "--max-window 5 --seed 3 --no-png ";
   ASSERT_EQ(run_capstep(common + "--max-impulse 0 --out " + calm.string()).status, 0);
   const CliResult r = run_capstep(common + "--max-impulse 4 --out " + pushed.string());
   ASSERT_EQ(r.status, 0) << r.output;
@@ -155,13 +157,14 @@ TEST(ToolsPushCli, NextPushWaitsUntilTheRobotHasRecovered) {
 // Pushes land at a gait phase drawn uniformly: the phases a feedback controller's pushes hit
 // are uniform (Kolmogorov-Smirnov distance below the 1 % critical value 1.63 / sqrt(n)), although
 // its gait does not run through the step at a constant rate. A uniformly random time instead
-// gave D = 0.175 here (limit 0.129) (46 / 86 / 28 pushes in the thirds of the step), and timing_step 20 / 32 /
-// 48 % over a 1600-push campaign.
+// gave D = 0.175 here (limit 0.129) (46 / 86 / 28 pushes in the thirds of the step), and
+// timing_step 20 / 32 / 48 % over a 1600-push campaign.
 TEST(ToolsPushCli, PushesHitEveryPartOfTheStepEquallyOften) {
   const fs::path out = fresh_path("capstep_push_phase");
-  const CliResult r =
-      run_capstep("push --controllers timing_step --pushes 160 --settle 1.5 --recovery 0.5 "
-                  "--max-window 3 --max-impulse 0 --seed 5 --no-png --out " + out.string());
+  const CliResult r = run_capstep(
+      "push --controllers timing_step --pushes 160 --settle 1.5 --recovery 0.5 "
+      "--max-window 3 --max-impulse 0 --seed 5 --no-png --out " +
+      out.string());
   ASSERT_EQ(r.status, 0) << r.output;
   std::vector<double> phase;
   for (const auto& c : csv_rows(out / "jobs" / "timing_step-run0" / "pushes.csv")) {
