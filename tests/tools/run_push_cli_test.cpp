@@ -92,6 +92,15 @@ TEST(ToolsPushCli, SmokeRunSerialParallelAndShardsGiveIdenticalRecords) {
        {"\"open_loop\"", "\"timing\"", "\"timing_step\"", "\"timing_step_learning\"",
         "\"pushes\": 3", "\"step_efficiency\"", "\"fall_impulse_50_n_s\"", "\"mean_window_s\""})
     EXPECT_NE(js.find(key), std::string::npos) << key << "\n" << js;
+  // The capture step's three readings, in summary.json and in the printed table, the headline
+  // marked.
+  for (const char* key : {"\"capture_step_efficiency\": {\"headline\": \"ratio_of_means\"",
+                          "\"ratio_of_medians\": {\"value\": ",
+                          "\"median_of_ratios\": {\"value\": ", "\"two_step_efficiency_readings\""})
+    EXPECT_NE(js.find(key), std::string::npos) << key << "\n" << js;
+  for (const char* column :
+       {"ratio of means*", "ratio of medians", "median of ratios", "* the headline reading"})
+    EXPECT_NE(a.output.find(column), std::string::npos) << column << "\n" << a.output;
 }
 
 // Rows of a job's pushes.csv as columns (controller,run,push,impulse_n_s,gait_phase,fell,
