@@ -17,6 +17,11 @@ controller:
   # the LIP's nominal step 2 tau matches the open-loop step time. `capstep identify` measures them
   # on the simulated robot (see docs/capture_steps.md for what it finds today).
   omega: 3.96              # 1/s
+  # C of the single-support dynamics ydd = C (y - p) fitted on the robot by `capstep identify`
+  # (1/s^2). When > 0 the controller, the learner's energies and the lip sway use
+  # omega = sqrt(identified_c) instead of sqrt(g/h) above; 0: not identified (or the fit found no
+  # pendulum: C <= 0), the controller uses sqrt(g/h).
+  identified_c: 0.0
   alpha: 0.058             # m
   delta: 0.08              # m; nominal step = 2 tau = 2 acosh(delta/alpha)/omega = 0.43 s
   open_loop_step_time: 0.43  # s, step duration of the open-loop gait (2.3 steps/s)

@@ -204,14 +204,14 @@ void run_identify(const IdentifyArgs& a) {
               static_cast<unsigned long long>(walk.landed.n), walk.landed.mean,
               walk.landed.stddev(), bc.controller.nominal_step_size);
   const LateralDynamics& d = walk.dynamics;
-  const double w2 = bc.controller.omega * bc.controller.omega;
+  const double w2 = bc.controller.omega_gravity * bc.controller.omega_gravity;
   std::printf(
-      "single support: ydd = k (y - c) with k = %+.1f 1/s^2, c = %.4f m, R^2 = %.2f (%llu samples);"
-      " the controller's LIP has k = +omega^2 = %+.1f 1/s^2, c = 0\n",
+      "single support: ydd = C (y - p) with C = %+.1f 1/s^2, p = %.4f m, R^2 = %.2f (%llu samples);"
+      " the pendulum of the model's CoM height has C = g/h = %+.1f 1/s^2, p = 0\n",
       d.k_1_s2, d.centre_m, d.r2, static_cast<unsigned long long>(d.samples), w2);
   if (d.samples > 0 && d.k_1_s2 < 0.0)
     std::printf(
-        "  k < 0: the CoM is carried along the gait's sway, not falling away from the foot like "
+        "  C < 0: the CoM is carried along the gait's sway, not falling away from the foot like "
         "the controller's pendulum (docs/capture_steps.md, \"Known problems\")\n");
   if (e.apex.n < 4 || e.delta_out.n < 4 || !(e.delta > e.alpha) || !(e.alpha > 0.0)) {
     std::fprintf(stderr,
@@ -242,9 +242,13 @@ void run_identify(const IdentifyArgs& a) {
     std::printf("--dry-run: %s not changed\n", a.balance_config.c_str());
     return;
   }
-  write_alpha_delta(a.balance_config, e.alpha, e.delta);
-  std::printf("wrote alpha = %.4f, delta = %.4f to %s\n", e.alpha, e.delta,
-              a.balance_config.c_str());
+  // C is written only where the fit found a pendulum (C > 0); otherwise 0, and the controller
+  // keeps omega = sqrt(g/h).
+  const double c_written = d.samples > 0 && d.k_1_s2 > 0.0 ? d.k_1_s2 : 0.0;
+  write_identified(a.balance_config, e.alpha, e.delta, c_written);
+  std::printf("wrote alpha = %.4f, delta = %.4f, identified_c = %.2f to %s%s\n", e.alpha, e.delta,
+              c_written, a.balance_config.c_str(),
+              c_written > 0.0 ? "" : " (no pendulum fitted: the controller keeps sqrt(g/h))");
 }
 
 // The commanded step size against the measured landing and apex (the learner's premise).
@@ -269,7 +273,7 @@ void run_step_size_sweep(const IdentifyArgs& a) {
       "step time %.3f s:\n",
       a.step_sizes.size(), a.duration_s, a.skip_steps, cp.open_loop_step_time);
   std::printf("  commanded S [m]  landed [m]  alpha [m]  delta [m]\n");
-  std::vector<double> s_ok, landed, alpha;
+  std::vector<double> s_ok, landed, alpha, fitted_c;
   std::size_t falls = 0;
   for (const double S : a.step_sizes) {
     setup.balance.controller.nominal_step_size = S;
@@ -288,6 +292,7 @@ void run_step_size_sweep(const IdentifyArgs& a) {
     s_ok.push_back(S);
     landed.push_back(w.landed.mean);
     alpha.push_back(e.alpha);
+    if (w.dynamics.samples > 0 && w.dynamics.k_1_s2 > 0.0) fitted_c.push_back(w.dynamics.k_1_s2);
   }
   const std::size_t n = s_ok.size();
   if (n < 2 || *std::min_element(s_ok.begin(), s_ok.end()) ==
@@ -316,6 +321,17 @@ void run_step_size_sweep(const IdentifyArgs& a) {
   if (*std::max_element(landed.begin(), landed.end()) >
       *std::min_element(landed.begin(), landed.end()))
     print_fit("alpha per landed step:    ", fit_line(landed.data(), alpha.data(), n), lip_text);
+  // The apex slope of the pendulum fitted to this robot (the median C of the walks that found
+  // one), at the open loop's step time.
+  if (fitted_c.size() == n) {
+    std::sort(fitted_c.begin(), fitted_c.end());
+    const double c_med = fitted_c[n / 2];
+    std::printf("the fitted pendulum (median C = %.1f 1/s^2) gives an apex slope of %+.2f\n", c_med,
+                lip_apex_per_step_size(std::sqrt(c_med), cp.open_loop_step_time));
+  } else {
+    std::printf("the fit found no pendulum (C > 0) in %zu of %zu walks: no fitted apex slope\n",
+                n - fitted_c.size(), n);
+  }
   if (std::isfinite(fa.slope_se) && fa.slope + 2.0 * fa.slope_se < lip)
     std::printf(
         "  the apex answers the commanded step less than the LIP says (by more than two standard "

@@ -4,6 +4,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -111,7 +112,13 @@ BalanceConfig parse_balance_config(const std::string& yaml_text, const std::stri
 
   Section ctl(name, root, "controller");
   CaptureStepParams& p = c.controller;
-  p.omega = ctl.number("omega");
+  p.omega_gravity = ctl.number("omega");
+  p.identified_c = ctl.number("identified_c");
+  if (!(p.identified_c >= 0.0 && p.identified_c <= 400.0)) {
+    fail(name, root["controller"]["identified_c"], "controller.identified_c",
+         "must be in [0, 400] 1/s^2 (0: not identified, the controller uses omega)");
+  }
+  p.omega = p.identified_c > 0.0 ? std::sqrt(p.identified_c) : p.omega_gravity;
   p.alpha = ctl.number("alpha");
   p.delta = ctl.number("delta");
   p.open_loop_step_time = ctl.number("open_loop_step_time");
@@ -192,6 +199,11 @@ BalanceConfig load_balance_config(const std::string& path) {
 }
 
 void write_alpha_delta(const std::string& path, double alpha, double delta) {
+  write_identified(path, alpha, delta, std::nullopt);
+}
+
+void write_identified(const std::string& path, double alpha, double delta,
+                      std::optional<double> identified_c) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open: " + std::strerror(errno));
   std::ostringstream out;
@@ -208,10 +220,16 @@ void write_alpha_delta(const std::string& path, double alpha, double delta) {
         indent != std::string::npos && indent > 0 && line.compare(indent, 6, "alpha:") == 0;
     const bool is_delta =
         indent != std::string::npos && indent > 0 && line.compare(indent, 6, "delta:") == 0;
-    if (in_controller && (is_alpha || is_delta)) {
+    const bool is_c = identified_c && indent != std::string::npos && indent > 0 &&
+                      line.compare(indent, 13, "identified_c:") == 0;
+    if (in_controller && (is_alpha || is_delta || is_c)) {
       char value[32];
-      std::snprintf(value, sizeof value, "%.4f", is_alpha ? alpha : delta);
-      std::string head = line.substr(0, indent + 6) + " " + value;
+      if (is_c)
+        std::snprintf(value, sizeof value, "%.2f", *identified_c);
+      else
+        std::snprintf(value, sizeof value, "%.4f", is_alpha ? alpha : delta);
+      const std::size_t key_len = is_c ? 13 : 6;
+      std::string head = line.substr(0, indent + key_len) + " " + value;
       // Keep a comment where it was, at least one space after the value.
       const std::size_t hash = line.find('#', indent);
       if (hash != std::string::npos) {
@@ -222,10 +240,10 @@ void write_alpha_delta(const std::string& path, double alpha, double delta) {
     }
     out << line << "\n";
   }
-  if (replaced != 2) {
+  if (replaced != (identified_c ? 3 : 2)) {
     throw std::runtime_error(path +
-                             ": controller.alpha / controller.delta lines not found; restore "
-                             "the file from config/balance.yaml");
+                             ": controller.alpha / controller.delta / controller.identified_c "
+                             "lines not found; restore the file from config/balance.yaml");
   }
   const std::string text = out.str();
   parse_balance_config(text, path);  // refuse to write something we could not load back

@@ -1,6 +1,7 @@
 #pragma once
 /// config/balance.yaml: controller, learner and gait parameters plus the selected mode. Loading is
 /// configure-time only (allocates, throws).
+#include <optional>
 #include <string>
 
 #include "control/balance/capture_step_controller.hpp"
@@ -26,5 +27,9 @@ BalanceConfig parse_balance_config(const std::string& yaml_text, const std::stri
 /// Writes alpha and delta into an existing balance config file in place (keeping comments and
 /// every other line), atomically (temp file + rename). Used by `capstep identify`.
 void write_alpha_delta(const std::string& path, double alpha, double delta);
+/// Same, and controller.identified_c (C of ydd = C (y - p), 1/s^2; 0: the controller keeps
+/// omega = sqrt(g/h)) when given.
+void write_identified(const std::string& path, double alpha, double delta,
+                      std::optional<double> identified_c);
 
 }  // namespace capstep::control

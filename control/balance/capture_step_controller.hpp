@@ -57,7 +57,12 @@ bool parse_balance_mode(const std::string& name, BalanceMode& mode) noexcept;
 
 /// Immutable controller parameters (config/balance.yaml, section `controller`).
 struct CaptureStepParams {
-  double omega = 4.0;                 ///< sqrt(g/h) [1/s], h the CoM height from the model
+  /// [1/s] the pendulum the controller computes with: sqrt(identified_c) when the lateral dynamics
+  /// were identified on the robot (capstep identify), else omega_gravity.
+  double omega = 4.0;
+  double omega_gravity = 4.0;  ///< sqrt(g/h) [1/s], h the CoM height from the model
+  /// [1/s^2] C of the fitted single-support dynamics ydd = C (y - p); 0: not identified.
+  double identified_c = 0.0;
   double alpha = 0.04;                ///< nominal apex distance [m]
   double delta = 0.055;               ///< support exchange location [m], delta > alpha
   double open_loop_step_time = 0.33;  ///< [s] step duration of the open-loop gait (1 / step rate)

@@ -242,8 +242,17 @@ const CycleRecord& RobotCycle::update(const SensorFrame& frame, ActuatorCommand&
     share_left = stage_.support_sign() < 0 ? share_support : 1.0 - share_support;
   }
   actuation_.set_standing(!walking_);
-  const Eigen::Vector3d g_in_trunk =
+  // In single support the body falls as the controller's pendulum, ydd = omega^2 y about the
+  // support sole, and the feed-forward holds the posture in the CoM's accelerating frame: gravity
+  // minus that acceleration. Static gravity alone would make the stance ankle hold the whole
+  // body's weight moment, i.e. stop the pendulum the capture step is computed for.
+  Eigen::Vector3d g_in_trunk =
       state_.R_world_trunk.transpose() * Eigen::Vector3d(0.0, 0.0, -kStandardGravity);
+  if (walking_) {
+    const double w = stage_.config().controller.omega;
+    const Eigen::Vector3d y_support_in_trunk = support_.R_support_trunk.row(1).transpose();
+    g_in_trunk -= (w * w * support_.com_in_support.y()) * y_support_in_trunk;
+  }
   actuation_.update(kin_, g_in_trunk, share_left, q_ref_.data(), out);
 
   const Eigen::Matrix3d& R = state_.R_world_trunk;

@@ -61,8 +61,11 @@ TEST(IdentifyCli, WritesAlphaAndDeltaIntoTheConfigAndKeepsEverythingElse) {
   const capstep::control::BalanceConfig c = capstep::control::load_balance_config(cfg.string());
   EXPECT_NEAR(c.controller.alpha, alpha, 5e-5);
   EXPECT_NEAR(c.controller.delta, delta, 5e-5);
-  // Only the two values changed: every other line, comments included, is as it was.
-  const std::regex values("\n  (alpha|delta): [^ \n]+ *");
+  // C is written beside them: the fitted C where the fit found a pendulum, else 0.
+  EXPECT_GE(c.controller.identified_c, 0.0);
+  EXPECT_NE(r.output.find("identified_c = "), std::string::npos) << r.output;
+  // Only the three values changed: every other line, comments included, is as it was.
+  const std::regex values("\n  (alpha|delta|identified_c): [^ \n]+ *");
   EXPECT_EQ(std::regex_replace(read_text(cfg), values, "\n  $1: X"),
             std::regex_replace(before, values, "\n  $1: X"));
 }

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -113,6 +114,34 @@ TEST(BalanceConfig, WriteAlphaDeltaKeepsEverythingElse) {
   // Refuses values that would not load back, and leaves the file unchanged.
   EXPECT_THROW(write_alpha_delta(path, 0.08, 0.07), std::runtime_error);
   EXPECT_DOUBLE_EQ(load_balance_config(path).controller.alpha, 0.0512);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(BalanceConfig, IdentifiedCReplacesTheGravityPendulum) {
+  const BalanceConfig plain = parse_balance_config(repo_text(), "balance.yaml");
+  EXPECT_EQ(plain.controller.identified_c, 0.0);
+  EXPECT_DOUBLE_EQ(plain.controller.omega, plain.controller.omega_gravity);
+  const BalanceConfig fitted =
+      parse_balance_config(with_line("  identified_c:", "  identified_c: 12.25"), "balance.yaml");
+  EXPECT_DOUBLE_EQ(fitted.controller.omega, 3.5);
+  EXPECT_DOUBLE_EQ(fitted.controller.omega_gravity, plain.controller.omega_gravity);
+  EXPECT_DOUBLE_EQ(fitted.gait.lip_omega, 3.5);  // the lip sway swings the same pendulum
+  expect_error(with_line("  identified_c:", "  identified_c: -3"), "controller.identified_c");
+}
+
+TEST(BalanceConfig, WriteIdentifiedWritesCBesideAlphaAndDelta) {
+  const auto dir = std::filesystem::temp_directory_path() / "capstep_balance_config_c_test";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "balance.yaml").string();
+  std::filesystem::copy_file(kRepoConfig, path, std::filesystem::copy_options::overwrite_existing);
+  write_identified(path, 0.0512, 0.0734, 13.7);
+  const BalanceConfig c = load_balance_config(path);
+  EXPECT_DOUBLE_EQ(c.controller.alpha, 0.0512);
+  EXPECT_DOUBLE_EQ(c.controller.identified_c, 13.7);
+  EXPECT_NEAR(c.controller.omega, std::sqrt(13.7), 1e-12);
+  write_identified(path, 0.0512, 0.0734, 0.0);  // no pendulum fitted: back to sqrt(g/h)
+  EXPECT_DOUBLE_EQ(load_balance_config(path).controller.omega,
+                   load_balance_config(path).controller.omega_gravity);
   std::filesystem::remove_all(dir);
 }
 

@@ -24,7 +24,7 @@ TEST(BalanceModelConsistency, OmegaMatchesTheModelsComHeight) {
   const Eigen::Vector3d& com = center_of_mass(model, kin);
   const Transform& sole = kin.X_trunk_link[static_cast<std::size_t>(model.sole_link(Foot::left))];
   const double h = com.z() - sole.p.z();
-  EXPECT_NEAR(c.controller.omega, lip_omega(h, 9.81), 0.01 * c.controller.omega) << "h = " << h;
+  EXPECT_NEAR(c.controller.omega_gravity, lip_omega(h, 9.81), 0.01 * c.controller.omega_gravity) << "h = " << h;
 }
 
 }  // namespace

@@ -1,0 +1,183 @@
+// `capstep walk`: undisturbed stepping on the spot in the lockstep simulation, per controller and
+// seed: does the robot fall, how hot do its servos get, how often does the thermal guard stop
+// it. The check that a robot and its gait walk at all before the push experiment pushes them,
+// and that no servo is driven past what it sustains.
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "control/actuation/actuation_config.hpp"
+#include "control/balance/balance_config.hpp"
+#include "control/cycle/robot_cycle.hpp"
+#include "control/model/robot_model.hpp"
+#include "sim/lockstep_rig.hpp"
+#include "sim/sim_config.hpp"
+#include "tools/command_registry.hpp"
+#include "tools/data_files.hpp"
+
+namespace {
+
+using namespace capstep;
+
+struct WalkArgs {
+  tools::RobotFiles files;
+  std::vector<std::string> controllers{"open_loop", "timing", "timing_step",
+                                       "timing_step_learning"};
+  std::vector<long long> seeds{1, 2, 3, 4, 5, 6};
+  double duration_s = 60.0;
+  double stand_s = 0.5;
+  std::string csv;    // one row per controller and seed
+  std::string trace;  // per-cycle CSV of a single run
+};
+
+struct WalkResult {
+  bool fell = false;
+  double fell_after_s = 0.0;  // of stepping
+  double hottest_c = 0.0;
+  std::size_t hottest_joint = 0;
+  double max_current_a = 0.0;  // largest |current| of any joint (all its servos)
+  std::size_t max_current_joint = 0;
+  int thermal_stops = 0;
+  std::uint64_t steps = 0;
+};
+
+WalkResult walk(const control::RobotModel& model, const control::BalanceConfig& balance,
+                const control::ActuationConfig& actuation, const sim::SimConfig& sim_cfg,
+                std::uint64_t seed, const WalkArgs& a) {
+  sim::LockstepRig rig(model, balance, actuation, sim_cfg, seed);
+  WalkResult r;
+  const long stand = rig.periods(a.stand_s), total = rig.periods(a.duration_s);
+  for (long i = 0; i < stand; ++i) rig.step();
+  rig.cycle().set_walking(true);
+  std::FILE* trace = nullptr;
+  if (!a.trace.empty()) {
+    trace = std::fopen(a.trace.c_str(), "w");
+    if (!trace) throw std::runtime_error(a.trace + ": cannot create the trace file");
+    std::fprintf(trace,
+                 "t,support_sign,phase,y,ydot,T,step_size,F_model,correction,apex_error,case,"
+                 "true_y,true_ydot\n");
+  }
+  bool held = false;
+  for (long i = 0; i < total; ++i) {
+    const control::CycleRecord& rec = rig.sense();
+    if (trace) {
+      const sim::LateralState truth = rig.true_lateral_state();
+      std::fprintf(trace, "%.4f,%d,%.4f,%.5f,%.5f,%.4f,%.4f,%.4f,%.5f,%.5f,%d,%.5f,%.5f\n",
+                   rec.t_s, rec.support_sign, double{rec.phase}, double{rec.y_m},
+                   double{rec.ydot_m_s}, double{rec.T_s}, double{rec.step_size_m},
+                   double{rec.F_model_m}, double{rec.correction_m}, double{rec.apex_error_m},
+                   static_cast<int>(rec.controller_case), truth.y_m, truth.ydot_m_s);
+    }
+    rig.actuate();
+    r.steps = std::max<std::uint64_t>(r.steps, rec.steps);
+    const bool hold = (rec.flags & control::kCycleThermalHold) != 0;
+    if (hold && !held) ++r.thermal_stops;
+    held = hold;
+    const SensorFrame& f = rig.frame();
+    for (std::size_t j = 0; j < model.dof(); ++j) {
+      if (f.temperature_c[j] > r.hottest_c) {
+        r.hottest_c = f.temperature_c[j];
+        r.hottest_joint = j;
+      }
+      if (std::abs(f.current_a[j]) > r.max_current_a) {
+        r.max_current_a = std::abs(f.current_a[j]);
+        r.max_current_joint = j;
+      }
+    }
+    if (rig.fell()) {
+      r.fell = true;
+      r.fell_after_s = static_cast<double>(i + 1) * rig.period_s();
+      break;
+    }
+  }
+  if (trace) std::fclose(trace);
+  return r;
+}
+
+void run_walk(const WalkArgs& a) {
+  const control::RobotModel model = control::RobotModel::load(a.files.urdf, a.files.robot_config);
+  const control::BalanceConfig base = control::load_balance_config(a.files.balance_config);
+  const control::ActuationConfig actuation =
+      control::load_actuation_config(a.files.actuation_config, model);
+  const sim::SimConfig sim_base = sim::load_sim_config(a.files.sim_config);
+  std::ofstream csv;
+  if (!a.csv.empty()) {
+    csv.open(a.csv);
+    if (!csv) throw std::runtime_error(a.csv + ": cannot create the file; check the folder");
+    csv << "controller,seed,duration_s,fell,fell_after_s,steps,hottest_c,hottest_joint,"
+           "max_current_a,max_current_joint,thermal_stops\n";
+  }
+  std::printf("undisturbed stepping, %.0f s per run (after %.1f s standing), lockstep simulation\n",
+              a.duration_s, a.stand_s);
+  std::printf("%-22s %5s  %-16s %6s  %-24s %-24s %s\n", "controller", "seed", "fell", "steps",
+              "hottest servo", "largest current", "thermal stops");
+  int falls = 0;
+  double hottest = 0.0;
+  for (const std::string& c : a.controllers) {
+    control::BalanceConfig balance = base;
+    if (!control::parse_balance_mode(c, balance.mode))
+      throw std::invalid_argument("--controllers " + c +
+                                  ": use open_loop, timing, timing_step or timing_step_learning");
+    for (const long long seed : a.seeds) {
+      sim::SimConfig sim_cfg = sim_base;
+      sim_cfg.seed = static_cast<std::uint64_t>(seed);
+      const WalkResult r = walk(model, balance, actuation, sim_cfg, sim_cfg.seed, a);
+      falls += r.fell ? 1 : 0;
+      hottest = std::max(hottest, r.hottest_c);
+      char fell[32];
+      if (r.fell)
+        std::snprintf(fell, sizeof fell, "after %.2f s", r.fell_after_s);
+      else
+        std::snprintf(fell, sizeof fell, "no");
+      std::printf("%-22s %5lld  %-16s %6llu  %5.1f C %-16s %4.2f A %-17s %d\n", c.c_str(), seed,
+                  fell, static_cast<unsigned long long>(r.steps), r.hottest_c,
+                  model.joint(r.hottest_joint).name.c_str(), r.max_current_a,
+                  model.joint(r.max_current_joint).name.c_str(), r.thermal_stops);
+      if (csv) {
+        csv << c << "," << seed << "," << a.duration_s << "," << (r.fell ? 1 : 0) << ","
+            << r.fell_after_s << "," << r.steps << "," << r.hottest_c << ","
+            << model.joint(r.hottest_joint).name << "," << r.max_current_a << ","
+            << model.joint(r.max_current_joint).name << "," << r.thermal_stops << "\n";
+      }
+    }
+  }
+  std::printf("%d falls in %zu runs; hottest servo %.1f C\n", falls,
+              a.controllers.size() * a.seeds.size(), hottest);
+  if (falls > 0) throw tools::ExitCode{3};
+}
+
+const tools::CommandRegistration kWalk{[](CLI::App& app) {
+  auto* cmd = app.add_subcommand(
+      "walk", "Undisturbed stepping on the spot per controller and seed: falls, servo heat");
+  auto a = std::make_shared<WalkArgs>();
+  cmd->add_option("--controllers", a->controllers, "Controllers to walk")
+      ->check(CLI::IsMember({"open_loop", "timing", "timing_step", "timing_step_learning"}))
+      ->capture_default_str();
+  cmd->add_option("--seeds", a->seeds, "Simulation seeds, comma-separated")
+      ->delimiter(',')
+      ->check(CLI::Range(0LL, 1LL << 62))
+      ->capture_default_str();
+  cmd->add_option("--duration", a->duration_s, "Simulated seconds of stepping per run")
+      ->check(CLI::Range(1.0, 36000.0))
+      ->capture_default_str();
+  cmd->add_option("--csv", a->csv, "Write one row per run to this CSV file");
+  cmd->add_option("--trace", a->trace, "Write a per-cycle CSV of the run (one controller, one seed)");
+  cmd->add_option("--urdf", a->files.urdf, "Robot URDF")->capture_default_str();
+  cmd->add_option("--robot-config", a->files.robot_config, "Robot config")->capture_default_str();
+  cmd->add_option("--sim-config", a->files.sim_config, "Simulator config")->capture_default_str();
+  cmd->add_option("--config", a->files.balance_config, "Balance config")->capture_default_str();
+  cmd->add_option("--actuation-config", a->files.actuation_config, "Compliant actuation config")
+      ->capture_default_str();
+  cmd->callback([a] {
+    if (!a->trace.empty() && a->controllers.size() * a->seeds.size() != 1)
+      throw CLI::ValidationError("--trace", "one trace per run: give one controller and one seed");
+    run_walk(*a);
+  });
+}};
+
+}  // namespace
