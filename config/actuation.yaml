@@ -30,11 +30,18 @@ single_support_share: 0.9
 #                    arms and head always; stance for a leg carrying weight; swing for a leg in
 #                    the air
 #   feed_forward     send the gravity feed-forward (true) or not (false)
+#
+# Shipped: stiff, no feed-forward, which sends the gait's references unchanged. On this robot (one
+# MX-106 per hip roll, sine sway) the gravity feed-forward, held in the pendulum's accelerating
+# frame, made the open loop and timing fall more: capstep push, 400 pushes, seed 1, falls
+# 223 / 160 / 148 / 137 with it against 185 / 146 / 133 / 142 without (docs/capture_steps.md,
+# "The pendulum robot"). With two hip-roll servos and the lip sway it puts the feet within 2 mm of
+# the command.
 servo_models:
   MX-106-2.0: {position_p_gain: 6000, stall_current_a: 5.2, stand: 1.0, stance: 1.0, swing: 1.0,
-               feed_forward: true}
+               feed_forward: false}
   MX-64-2.0:  {position_p_gain: 850, stall_current_a: 4.1, stand: 1.0, stance: 1.0, swing: 1.0,
-               feed_forward: true}
+               feed_forward: false}
 
 # Per joint by name: overrides of any of the keys above, e.g. a compliant stance ankle roll (the
 # lateral pendulum's pivot): `left_ankle_roll: {stance: 0.3}`.

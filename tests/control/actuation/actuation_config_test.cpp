@@ -69,7 +69,7 @@ TEST(ActuationConfig, RepositoryConfigLoadsAndResolvesPerJoint) {
     // The nominal gains the drivers and the simulator use (config/sim.yaml).
     EXPECT_DOUBLE_EQ(c.joints[j].position_p_gain, mx106 ? 6000.0 : 850.0) << m.joint(j).name;
     EXPECT_DOUBLE_EQ(c.joints[j].stall_current_a, mx106 ? 5.2 : 4.1);
-    EXPECT_TRUE(c.joints[j].feed_forward);
+    EXPECT_FALSE(c.joints[j].feed_forward);  // shipped off (config/actuation.yaml says why)
   }
 }
 
@@ -77,7 +77,7 @@ TEST(ActuationConfig, JointOverridesApplyToThatJointOnly) {
   const RobotModel& m = robot();
   const ActuationConfig c = parse_actuation_config(
       replaced("joints: {}",
-               "joints:\n  left_ankle_roll: {stance: 0.3, feed_forward: false}\n"
+               "joints:\n  left_ankle_roll: {stance: 0.3, feed_forward: true}\n"
                "  head_pitch: {position_p_gain: 400}"),
       "t.yaml", m);
   const std::size_t ankle = m.joint_index("left_ankle_roll");
@@ -86,7 +86,7 @@ TEST(ActuationConfig, JointOverridesApplyToThatJointOnly) {
     const JointActuation& a = c.joints[j];
     EXPECT_DOUBLE_EQ(a.stiffness[static_cast<std::size_t>(ActuationRole::stance)],
                      j == ankle ? 0.3 : 1.0);
-    EXPECT_EQ(a.feed_forward, j != ankle);
+    EXPECT_EQ(a.feed_forward, j == ankle);
     EXPECT_DOUBLE_EQ(a.stiffness[static_cast<std::size_t>(ActuationRole::swing)], 1.0);
     EXPECT_DOUBLE_EQ(a.position_p_gain, j == head                                       ? 400.0
                                         : m.joint(j).servo.model == ServoModel::mx106_2 ? 6000.0
@@ -108,19 +108,19 @@ TEST(ActuationConfig, ErrorsNameFileLineKeyAndFix) {
   expect_error(replaced("single_support_share: 0.9", "single_support_share: 0.5"),
                "single_support_share: 0.5 leaves no double support");
   expect_error(replaced("mode: position_substitution", "mode: torque"), "mode: unknown mode");
-  expect_error(replaced("stance: 1.0, swing: 1.0,\n               feed_forward: true}\n  MX-64",
-                        "stance: 1.7, swing: 1.0,\n               feed_forward: true}\n  MX-64"),
+  expect_error(replaced("stance: 1.0, swing: 1.0,\n               feed_forward: false}\n  MX-64",
+                        "stance: 1.7, swing: 1.0,\n               feed_forward: false}\n  MX-64"),
                "servo_models.MX-106-2.0.stance: value 1.7 out of range");
   expect_error(replaced("position_p_gain: 6000", "position_p_gain: 60000"),
                "servo_models.MX-106-2.0.position_p_gain: value 60000 out of range");
   expect_error(replaced("position_p_gain: 6000", "position_p_gain: 600.5"), "not a whole number");
-  expect_error(replaced("feed_forward: true}\n  MX-64", "feed_forward: maybe}\n  MX-64"),
+  expect_error(replaced("feed_forward: false}\n  MX-64", "feed_forward: maybe}\n  MX-64"),
                "servo_models.MX-106-2.0.feed_forward: expected true or false");
   expect_error(replaced("position_p_gain: 6000, ", ""),
                "servo_models.MX-106-2.0.position_p_gain: missing key");
   expect_error(replaced("MX-64-2.0:  {", "MX-65-2.0:  {"), "servo_models.MX-65-2.0: unknown servo");
   expect_error(replaced("  MX-64-2.0:  {position_p_gain: 850, stall_current_a: 4.1, stand: 1.0, "
-                        "stance: 1.0, swing: 1.0,\n               feed_forward: true}\n",
+                        "stance: 1.0, swing: 1.0,\n               feed_forward: false}\n",
                         ""),
                "servo_models.MX-64-2.0: missing (joint 'left_shoulder_pitch' uses it)");
   expect_error(replaced("joints: {}", "joints:\n  left_ankel_roll: {stance: 0.3}"),

@@ -36,10 +36,12 @@ std::string replace_all(std::string s, const std::string& from, const std::strin
   return s;
 }
 
-// The shipped config with distinct scales per role (stand 0.9, stance 0.7, swing 0.4).
+// The shipped config with distinct scales per role (stand 0.9, stance 0.7, swing 0.4) and the
+// gravity feed-forward on (shipped off).
 ActuationConfig role_config(const std::string& extra_from = "", const std::string& extra_to = "") {
   std::string text = replace_all(repo_text(), "stand: 1.0, stance: 1.0, swing: 1.0",
                                  "stand: 0.9, stance: 0.7, swing: 0.4");
+  text = replace_all(text, "feed_forward: false}", "feed_forward: true}");
   if (!extra_from.empty()) text = replace_all(text, extra_from, extra_to);
   return parse_actuation_config(text, "actuation.yaml", robot());
 }
