@@ -14,73 +14,12 @@
 #include <stdexcept>
 #include <string_view>
 
+#include "control/model/yaml_checks.hpp"
+
 namespace capstep::control {
 namespace {
 
-struct Ctx {
-  const std::string& file;
-  [[noreturn]] void fail(const YAML::Node& n, const std::string& path, const std::string& what,
-                         const std::string& fix) const {
-    std::ostringstream s;
-    s << file;
-    if (n.IsDefined() && n.Mark().line >= 0) s << ":" << n.Mark().line + 1;
-    s << ": " << path << ": " << what << "; " << fix;
-    throw std::runtime_error(s.str());
-  }
-};
-
-std::string join(const std::string& path, const std::string& key) {
-  return path.empty() ? key : path + "." + key;
-}
-
-void check_keys(const Ctx& c, const YAML::Node& map, const std::string& path,
-                std::initializer_list<std::string_view> required,
-                std::initializer_list<std::string_view> optional = {}) {
-  if (!map.IsMap()) c.fail(map, path, "expected a mapping", "write it as `key: value` pairs");
-  std::string allowed;
-  for (auto k : required) allowed += std::string(allowed.empty() ? "" : ", ") + std::string(k);
-  for (auto k : optional) allowed += std::string(allowed.empty() ? "" : ", ") + std::string(k);
-  for (const auto& kv : map) {
-    const auto key = kv.first.as<std::string>();
-    const bool known = std::find(required.begin(), required.end(), key) != required.end() ||
-                       std::find(optional.begin(), optional.end(), key) != optional.end();
-    if (!known)
-      c.fail(kv.first, join(path, key), "unknown key", "remove it or use one of: " + allowed);
-  }
-  for (auto k : required) {
-    if (!map[std::string(k)]) {
-      c.fail(map, join(path, std::string(k)), "missing key",
-             "add `" + std::string(k) + ":` (see config/actuation.yaml)");
-    }
-  }
-}
-
-double get_double(const Ctx& c, const YAML::Node& n, const std::string& path, double lo,
-                  double hi) {
-  double v = 0.0;
-  if (!n.IsScalar()) c.fail(n, path, "expected a number", "write a plain number");
-  try {
-    v = n.as<double>();
-  } catch (const YAML::Exception&) {
-    c.fail(n, path, "expected a number, got '" + n.Scalar() + "'", "write a plain number");
-  }
-  if (!std::isfinite(v) || v < lo || v > hi) {
-    std::ostringstream s, f;
-    s << "value " << v << " out of range";
-    f << "use a value in [" << lo << ", " << hi << "]";
-    c.fail(n, path, s.str(), f.str());
-  }
-  return v;
-}
-
-bool get_bool(const Ctx& c, const YAML::Node& n, const std::string& path) {
-  if (!n.IsScalar()) c.fail(n, path, "expected true or false", "write true or false");
-  try {
-    return n.as<bool>();
-  } catch (const YAML::Exception&) {
-    c.fail(n, path, "expected true or false, got '" + n.Scalar() + "'", "write true or false");
-  }
-}
+using Ctx = YamlContext;
 
 // Reads the keys present in `n` into `j` (for a servo model all are required; for a joint each is
 // an override).
@@ -88,25 +27,25 @@ void read_settings(const Ctx& c, const YAML::Node& n, const std::string& path, d
                    JointActuation& j) {
   if (const YAML::Node v = n["position_p_gain"]) {
     // Position P Gain, addr 84: 0..16383; 0 would leave the servo limp at every stiffness.
-    j.position_p_gain = get_double(c, v, join(path, "position_p_gain"), 1.0, 16383.0);
+    j.position_p_gain = get_double(c, v, yaml_join(path, "position_p_gain"), 1.0, 16383.0);
     if (j.position_p_gain != std::round(j.position_p_gain)) {
-      c.fail(v, join(path, "position_p_gain"), "not a whole number",
+      c.fail(v, yaml_join(path, "position_p_gain"), "not a whole number",
              "the control table holds an integer gain (addr 84)");
     }
   }
   if (const YAML::Node v = n["stall_current_a"]) {
     // Given at 12 V; the stall current scales with the supply (I = V / R).
     j.stall_current_a =
-        get_double(c, v, join(path, "stall_current_a"), 0.1, 20.0) * supply_v / 12.0;
+        get_double(c, v, yaml_join(path, "stall_current_a"), 0.1, 20.0) * supply_v / 12.0;
   }
   const char* roles[kActuationRoles] = {"stand", "stance", "swing"};
   for (std::size_t r = 0; r < kActuationRoles; ++r) {
     if (const YAML::Node v = n[roles[r]]) {
-      j.stiffness[r] = get_double(c, v, join(path, roles[r]), 0.0, 1.0);
+      j.stiffness[r] = get_double(c, v, yaml_join(path, roles[r]), 0.0, 1.0);
     }
   }
   if (const YAML::Node v = n["feed_forward"]) {
-    j.feed_forward = get_bool(c, v, join(path, "feed_forward"));
+    j.feed_forward = get_bool(c, v, yaml_join(path, "feed_forward"));
   }
 }
 
@@ -114,19 +53,9 @@ void read_settings(const Ctx& c, const YAML::Node& n, const std::string& path, d
 
 ActuationConfig parse_actuation_config(const std::string& yaml_text, const std::string& name,
                                        const RobotModel& model) {
-  const Ctx c{name};
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::ParserException& e) {
-    std::ostringstream s;
-    s << name << ":" << e.mark.line + 1 << ": YAML syntax error: " << e.msg
-      << "; fix the YAML syntax at that line";
-    throw std::runtime_error(s.str());
-  }
-  if (!root || root.IsNull()) {
-    throw std::runtime_error(name + ": empty config; start from config/actuation.yaml");
-  }
+  const std::string example = "config/actuation.yaml";
+  const Ctx c{name, example};
+  const YAML::Node root = load_yaml_text(c, yaml_text);
   check_keys(c, root, "",
              {"mode", "gravity_scale", "limp_stiffness_below", "goal_current_margin_nm",
               "single_support_share", "servo_models", "joints"});

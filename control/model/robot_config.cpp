@@ -13,64 +13,15 @@
 #include <numbers>
 #include <string_view>
 
+#include "control/model/yaml_checks.hpp"
+
 namespace capstep::control {
 namespace {
 
 constexpr double kDegToRad = std::numbers::pi / 180.0;
 constexpr double kRpmToRadS = 2.0 * std::numbers::pi / 60.0;
 
-struct Ctx {
-  const std::string& file;
-  [[noreturn]] void fail(const YAML::Node& n, const std::string& path, const std::string& what,
-                         const std::string& fix) const {
-    std::ostringstream s;
-    s << file;
-    if (n.IsDefined() && n.Mark().line >= 0) s << ":" << n.Mark().line + 1;
-    s << ": " << path << ": " << what << "; " << fix;
-    throw std::runtime_error(s.str());
-  }
-};
-
-void check_keys(const Ctx& c, const YAML::Node& map, const std::string& path,
-                std::initializer_list<std::string_view> required,
-                std::initializer_list<std::string_view> optional = {}) {
-  if (!map.IsMap()) c.fail(map, path, "expected a mapping", "write it as `key: value` pairs");
-  for (const auto& kv : map) {
-    const auto key = kv.first.as<std::string>();
-    const bool known = std::find(required.begin(), required.end(), key) != required.end() ||
-                       std::find(optional.begin(), optional.end(), key) != optional.end();
-    if (!known) {
-      std::string allowed;
-      for (auto k : required) allowed += std::string(allowed.empty() ? "" : ", ") + std::string(k);
-      for (auto k : optional) allowed += std::string(allowed.empty() ? "" : ", ") + std::string(k);
-      c.fail(kv.first, path + (path.empty() ? "" : ".") + key, "unknown key",
-             "remove it or use one of: " + allowed);
-    }
-  }
-  for (auto k : required) {
-    if (!map[std::string(k)]) {
-      c.fail(map, path + (path.empty() ? "" : ".") + std::string(k), "missing key",
-             "add `" + std::string(k) + ":`");
-    }
-  }
-}
-
-double get_double(const Ctx& c, const YAML::Node& n, const std::string& path, double lo, double hi) {
-  double v = 0.0;
-  try {
-    v = n.as<double>();
-  } catch (const YAML::Exception&) {
-    c.fail(n, path, "expected a number", "write a plain number");
-  }
-  if (!std::isfinite(v) || v < lo || v > hi) {
-    std::ostringstream s;
-    s << "value " << v << " out of range";
-    std::ostringstream f;
-    f << "use a value in [" << lo << ", " << hi << "]";
-    c.fail(n, path, s.str(), f.str());
-  }
-  return v;
-}
+using Ctx = YamlContext;
 
 int get_int(const Ctx& c, const YAML::Node& n, const std::string& path, int lo, int hi) {
   long v = 0;
@@ -162,19 +113,9 @@ ServoRating servo_rating(ServoModel m, double supply_v) noexcept {
 }
 
 RobotConfig parse_robot_config(const std::string& yaml_text, const std::string& name) {
-  const Ctx c{name};
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml_text);
-  } catch (const YAML::ParserException& e) {
-    std::ostringstream s;
-    s << name << ":" << e.mark.line + 1 << ": YAML syntax error: " << e.msg
-      << "; fix the YAML syntax at that line";
-    throw std::runtime_error(s.str());
-  }
-  if (!root || root.IsNull()) {
-    throw std::runtime_error(name + ": empty config; start from config/robot.yaml");
-  }
+  const std::string example = "config/robot.yaml";
+  const Ctx c{name, example};
+  const YAML::Node root = load_yaml_text(c, yaml_text);
   check_keys(c, root, "",
              {"servo_rate_hz", "supply_voltage_v", "joints", "standing_pose_deg", "imu", "compass",
               "estimator", "kinematics"},
