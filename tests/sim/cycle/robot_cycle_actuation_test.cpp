@@ -1,0 +1,95 @@
+// The compliant actuation inside the robot cycle, on the simulated robot: the stance and swing
+// roles follow the gait's support foot, and the feed-forward moves the goals off the references
+// by the servo model's substitution.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "control/actuation/actuation_config.hpp"
+#include "control/balance/balance_config.hpp"
+#include "control/model/robot_model.hpp"
+#include "sim/lockstep_rig.hpp"
+#include "sim/sim_config.hpp"
+
+namespace capstep {
+namespace {
+
+const control::RobotModel& robot() {
+  static const control::RobotModel m = control::RobotModel::load(
+      CAPSTEP_SOURCE_DIR "/models/teensize.urdf", CAPSTEP_SOURCE_DIR "/config/robot.yaml");
+  return m;
+}
+
+std::string shipped_actuation() {
+  std::ifstream in(CAPSTEP_SOURCE_DIR "/config/actuation.yaml");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::string replace_all(std::string s, const std::string& from, const std::string& to) {
+  for (auto p = s.find(from); p != std::string::npos; p = s.find(from, p + to.size()))
+    s.replace(p, from.size(), to);
+  return s;
+}
+
+TEST(RobotCycleActuation, StanceAnkleComplianceFollowsTheSupportFoot) {
+  const control::RobotModel& m = robot();
+  const std::string text = replace_all(
+      shipped_actuation(), "joints: {}",
+      "joints:\n  left_ankle_roll: {stance: 0.3}\n  right_ankle_roll: {stance: 0.3}\n");
+  const control::ActuationConfig act = control::parse_actuation_config(text, "a.yaml", m);
+  sim::LockstepRig rig(m, control::load_balance_config(CAPSTEP_SOURCE_DIR "/config/balance.yaml"),
+                       act, sim::load_sim_config(CAPSTEP_SOURCE_DIR "/config/sim.yaml"), 3);
+  ASSERT_TRUE(rig.run_for(0.5));
+  const int left_ankle = m.leg_joints(control::Foot::left)[5];
+  const int right_ankle = m.leg_joints(control::Foot::right)[5];
+  // Standing: every joint at its stand scale.
+  EXPECT_DOUBLE_EQ(rig.command().stiffness[static_cast<std::size_t>(left_ankle)], 1.0);
+  rig.cycle().set_walking(true);
+  int checked = 0;
+  for (int i = 0; i < 3000 && !rig.fell(); ++i) {
+    rig.step();
+    const int l = rig.cycle().balance().support_sign();  // +1 right support
+    const auto stance = static_cast<std::size_t>(l > 0 ? right_ankle : left_ankle);
+    const auto swing = static_cast<std::size_t>(l > 0 ? left_ankle : right_ankle);
+    EXPECT_DOUBLE_EQ(rig.command().stiffness[stance], 0.3) << "cycle " << i;
+    EXPECT_DOUBLE_EQ(rig.command().stiffness[swing], 1.0) << "cycle " << i;
+    ++checked;
+  }
+  EXPECT_FALSE(rig.fell());
+  EXPECT_EQ(checked, 3000);
+}
+
+TEST(RobotCycleActuation, FeedForwardMovesTheGoalsOffTheReferencesAndNeutralDoesNot) {
+  const control::RobotModel& m = robot();
+  const control::BalanceConfig balance =
+      control::load_balance_config(CAPSTEP_SOURCE_DIR "/config/balance.yaml");
+  const sim::SimConfig sim_cfg = sim::load_sim_config(CAPSTEP_SOURCE_DIR "/config/sim.yaml");
+  const control::ActuationConfig ff = control::parse_actuation_config(
+      replace_all(shipped_actuation(), "feed_forward: false}", "feed_forward: true}"), "a.yaml", m);
+  sim::LockstepRig with(m, balance, ff, sim_cfg, 3);
+  sim::LockstepRig neutral(m, balance, sim_cfg, 3);
+  ASSERT_TRUE(with.run_for(0.5));
+  ASSERT_TRUE(neutral.run_for(0.5));
+  double largest = 0.0, neutral_largest = 0.0;
+  for (std::size_t j = 0; j < m.dof(); ++j) {
+    largest = std::max(largest, std::abs(with.command().q_goal_rad[j] - with.cycle().q_ref()[j]));
+    neutral_largest = std::max(
+        neutral_largest, std::abs(neutral.command().q_goal_rad[j] - neutral.cycle().q_ref()[j]));
+    // The substitution: K_s (goal - reference) is the joint's feed-forward torque.
+    const double k = with.cycle().actuation().servo(j).stiffness_nm_rad;
+    EXPECT_NEAR(k * (with.command().q_goal_rad[j] - with.cycle().q_ref()[j]),
+                with.cycle().actuation().tau_ff_nm()[j], 1e-6 + 1e-6 * k)
+        << m.joint(j).name;
+  }
+  EXPECT_GT(largest, 1e-3);  // standing: the arms' and legs' gravity torques move the goals
+  EXPECT_EQ(neutral_largest, 0.0);
+}
+
+}  // namespace
+}  // namespace capstep
