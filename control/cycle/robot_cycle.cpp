@@ -241,7 +241,12 @@ const CycleRecord& RobotCycle::update(const SensorFrame& frame, ActuatorCommand&
     const double share_support = a > 0.0 && phase < a ? 0.5 + 0.5 * phase / a : 1.0;
     share_left = stage_.support_sign() < 0 ? share_support : 1.0 - share_support;
   }
-  actuation_.set_standing(!walking_);
+  // Standing, and the start-up steps that launch the sway (the pendulum starts at rest midway
+  // between the feet and must be given its speed by the legs): every joint at its stand scale.
+  const bool launching =
+      walking_ && stage_.output().steps <
+                      static_cast<std::uint64_t>(stage_.config().startup_open_loop_steps);
+  actuation_.set_standing(!walking_ || launching);
   // In single support the body falls as the controller's pendulum, ydd = omega^2 y about the
   // support sole, and the feed-forward holds the posture in the CoM's accelerating frame: gravity
   // minus that acceleration. Static gravity alone would make the stance ankle hold the whole

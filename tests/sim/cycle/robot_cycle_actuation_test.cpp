@@ -51,18 +51,27 @@ TEST(RobotCycleActuation, StanceAnkleComplianceFollowsTheSupportFoot) {
   // Standing: every joint at its stand scale.
   EXPECT_DOUBLE_EQ(rig.command().stiffness[static_cast<std::size_t>(left_ankle)], 1.0);
   rig.cycle().set_walking(true);
-  int checked = 0;
+  const std::uint64_t launch =
+      static_cast<std::uint64_t>(rig.cycle().balance().config().startup_open_loop_steps);
+  int launched = 0, checked = 0;
   for (int i = 0; i < 3000 && !rig.fell(); ++i) {
-    rig.step();
+    const control::CycleRecord& r = rig.step();
     const int l = rig.cycle().balance().support_sign();  // +1 right support
     const auto stance = static_cast<std::size_t>(l > 0 ? right_ankle : left_ankle);
     const auto swing = static_cast<std::size_t>(l > 0 ? left_ankle : right_ankle);
-    EXPECT_DOUBLE_EQ(rig.command().stiffness[stance], 0.3) << "cycle " << i;
+    if (rig.cycle().balance().output().steps < launch) {
+      // The start-up steps launch the sway with every joint stiff.
+      EXPECT_DOUBLE_EQ(rig.command().stiffness[stance], 1.0) << "cycle " << i;
+      ++launched;
+      continue;
+    }
+    EXPECT_DOUBLE_EQ(rig.command().stiffness[stance], 0.3) << "cycle " << i << " t " << r.t_s;
     EXPECT_DOUBLE_EQ(rig.command().stiffness[swing], 1.0) << "cycle " << i;
     ++checked;
   }
   EXPECT_FALSE(rig.fell());
-  EXPECT_EQ(checked, 3000);
+  EXPECT_GT(launched, 300);   // two steps of ~0.43 s
+  EXPECT_GT(checked, 2000);
 }
 
 TEST(RobotCycleActuation, FeedForwardMovesTheGoalsOffTheReferencesAndNeutralDoesNot) {
