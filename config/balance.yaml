@@ -85,6 +85,10 @@ gait:
   # Pull back to the spot where stepping started (leg odometry), as a fraction of the distance.
   sagittal_position_gain: 0.1
   trunk_lean: 0.0          # rad, trunk roll toward the stance leg at mid-step
+  # s, first-order lag from the controller's T to the gait's phase rate; 0: none (the touchdown
+  # lands T from now). Where the phase carries the CoM (stiff joints, the lip sway) an immediate
+  # rate and the timing feed each other (docs/capture_steps.md, "The pendulum robot").
+  step_rate_filter_s: 0.0
   # How the trunk moves over the stance foot: sine (a kinematic sway of sway_amplitude) or lip
   # (the pendulum's own orbit between the exchanges, omega and open_loop_step_time above).
   sway_profile: sine

@@ -172,6 +172,7 @@ BalanceConfig parse_balance_config(const std::string& yaml_text, const std::stri
   g.sagittal_max_step = gait.number("sagittal_max_step");
   g.sagittal_position_gain = gait.number("sagittal_position_gain");
   g.trunk_lean = gait.number("trunk_lean");
+  g.step_rate_filter_s = gait.number("step_rate_filter_s");
   const std::string profile = gait.text("sway_profile");
   if (profile == "sine") {
     g.sway_profile = SwayProfile::sine;

@@ -21,6 +21,9 @@ std::string validate(const SteppingGaitParams& p) {
   if (p.sway_profile == SwayProfile::lip && !(p.lip_omega > 0.0 && p.lip_step_time > 0.0)) {
     err << "the lip sway profile needs omega > 0 and a step time > 0; ";
   }
+  if (!(p.step_rate_filter_s >= 0.0 && p.step_rate_filter_s <= 2.0)) {
+    err << "step_rate_filter_s must be in [0, 2] s; ";
+  }
   if (!(p.min_step_time > 0.0)) err << "min_step_time must be > 0; ";
   if (!(p.max_step_time > p.min_step_time)) err << "max_step_time must exceed min_step_time; ";
   if (!(p.touchdown_hysteresis >= 0.0)) err << "touchdown_hysteresis must be >= 0; ";
@@ -58,6 +61,7 @@ void SteppingGait::reset(int support_sign) noexcept {
   step_size_ = offset0_;
   x_support0_ = x_offset0_ = x_step_ = x_odometry_ = 0.0;
   phi_ = phi0_ = 0.0;
+  rate_ = -1.0;
   write_feet();
 }
 
@@ -86,6 +90,10 @@ bool SteppingGait::update(double dt, const GaitCommand& cmd, double swing_sole_h
   const double max_rate = 1.0 / params_.min_step_time;
   double rate = t > dt ? (1.0 - phase_) / t : (dt > 0.0 ? (1.0 - phase_) / dt : 0.0);
   rate = std::clamp(rate, 1.0 / params_.max_step_time, max_rate);
+  if (params_.step_rate_filter_s > 0.0) {
+    rate_ = rate_ < 0.0 ? rate : rate_ + (rate - rate_) * dt / (params_.step_rate_filter_s + dt);
+    rate = rate_;
+  }
   phase_ = std::min(phase_ + rate * dt, 1.0);
   time_in_step_ += dt;
 

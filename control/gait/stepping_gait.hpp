@@ -67,6 +67,12 @@ struct SteppingGaitParams {
   /// trunk turns about the hip centre (docs/capture_steps.md, "Trunk lean").
   double trunk_lean = 0.0;
   SwayProfile sway_profile = SwayProfile::sine;
+  /// [s] time constant of a first-order lag between the controller's T and the phase rate
+  /// (1 - s) / T; 0: none, the touchdown lands T from now. Where the gait's phase carries the CoM
+  /// (stiff joints, the lip sway), an immediate rate closes a positive loop with the timing: a CoM
+  /// ahead of the orbit shortens T, the faster phase moves the trunk faster, and the CoM gets
+  /// further ahead (docs/capture_steps.md, "The pendulum robot").
+  double step_rate_filter_s = 0.0;
   /// [1/s], [s] the pendulum of the lip profile: omega and the nominal step time T_n (the
   /// controller's omega and open_loop_step_time, copied in by the balance config loader).
   double lip_omega = 3.96;
@@ -131,6 +137,7 @@ class SteppingGait {
   // the swing foot blends from where it was to sagittal_step ahead of the support foot.
   double x_support0_ = 0.0, x_offset0_ = 0.0, x_step_ = 0.0;
   double phi_ = 0.0, phi0_ = 0.0;  // trunk lean now and at the start of the step [rad]
+  double rate_ = -1.0;             // filtered phase rate [1/s]; < 0: not yet set
   double x_support_ = 0.0, x_swing_ = 0.0;
   double x_odometry_ = 0.0;
   std::array<FootTarget, 2> feet_{};

@@ -336,6 +336,36 @@ TEST(SteppingGait, LipSwayNeedsThePendulum) {
   EXPECT_THROW(SteppingGait{p}, std::invalid_argument);
 }
 
+// With step_rate_filter_s the phase rate follows (1 - s) / T through a first-order lag: a T that
+// drops from the nominal to a tenth of it raises the rate by 1 - e^-1 of the jump after tau.
+TEST(SteppingGait, StepRateFilterLagsThePhaseRateBehindTheTiming) {
+  SteppingGaitParams p = params();
+  p.min_step_time = 0.01;
+  p.max_step_time = 2.0;
+  p.step_rate_filter_s = 0.05;
+  SteppingGait lagged(p);
+  p.step_rate_filter_s = 0.0;
+  SteppingGait direct(p);
+  const double dt = 0.001;
+  for (int i = 0; i < 100; ++i) {  // 0.1 s at the nominal rate 1 / 0.5 s
+    lagged.update(dt, {0.5 - lagged.time_in_step(), 0.11}, kNaN);
+    direct.update(dt, {0.5 - direct.time_in_step(), 0.11}, kNaN);
+  }
+  EXPECT_NEAR(lagged.phase(), direct.phase(), 1e-9);  // a steady rate passes unchanged
+  // T drops to 0.04 s: the direct rate jumps to (1 - s) / 0.04, the lagged one approaches it.
+  const double s0 = lagged.phase();
+  const double r_nominal = 1.0 / 0.5, r_target = (1.0 - s0) / 0.04;
+  double s_prev = s0;
+  for (int i = 0; i < 50; ++i) {
+    s_prev = lagged.phase();
+    lagged.update(dt, {(1.0 - lagged.phase()) / ((1.0 - s0) / 0.04)}, kNaN);
+  }
+  const double rate = (lagged.phase() - s_prev) / dt;
+  EXPECT_NEAR((rate - r_nominal) / (r_target - r_nominal), 1.0 - std::exp(-1.0), 0.03);
+  direct.update(dt, {0.04, 0.11}, kNaN);
+  EXPECT_NEAR((direct.phase() - s0) / dt, r_target, 1e-6);
+}
+
 TEST(SteppingGait, UpdateDoesNotAllocate) {
   SteppingGait g(params());
   capstep::test::AllocationScope scope;
