@@ -54,6 +54,9 @@ double servo_stall_current_a(control::ServoModel model, double supply_v) noexcep
     case control::ServoModel::mx28_2:
       at_12v = 1.4;
       break;
+    case control::ServoModel::xm540_w270:
+      at_12v = 4.4;  // e-manual: 10.6 N m at 12 V, 4.4 A
+      break;
   }
   return at_12v * supply_v / 12.0;
 }
@@ -69,6 +72,8 @@ double servo_reflected_inertia_kg_m2(control::ServoModel model) noexcept {
       return 0.6e-7 * 200.0 * 200.0;  // 2.4e-3
     case control::ServoModel::mx28_2:
       return 0.3e-7 * 193.0 * 193.0;  // 1.1e-3
+    case control::ServoModel::xm540_w270:
+      return 0.8e-7 * 272.5 * 272.5;  // 5.9e-3, gear ratio 272.5:1 (e-manual), MX-106-size rotor
   }
   return 0.0;
 }

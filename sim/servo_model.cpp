@@ -30,8 +30,13 @@ ServoParams make_servo_params(const ServoSpec& spec, const ServoConfig& cfg,
                                : spec.no_load_speed_rad_s;
   p.backlash_rad = cfg.backlash_rad;
   p.ambient_c = cfg.ambient_temperature_c;
-  p.thermal_resistance_k_w = cfg.thermal_resistance_k_w;
-  p.thermal_capacity_j_k = cfg.thermal_time_constant_s / cfg.thermal_resistance_k_w;
+  // Servos in parallel each heat by their own share of the current and cool through their own
+  // case: the lumped joint has n times the heat capacity and 1/n of the thermal resistance, so
+  // its temperature is each servo's (same time constant). Its current and winding resistance are
+  // already the pair's (n I, R / n), so the heat is n I^2 R, the sum of the servos'.
+  const double n = static_cast<double>(std::max(1, spec.parallel_count));
+  p.thermal_resistance_k_w = cfg.thermal_resistance_k_w / n;
+  p.thermal_capacity_j_k = n * cfg.thermal_time_constant_s / cfg.thermal_resistance_k_w;
   p.temperature_limit_c = cfg.temperature_limit_c;
   return p;
 }

@@ -88,17 +88,18 @@ ActuationConfig parse_actuation_config(const std::string& yaml_text, const std::
   if (!models.IsMap()) {
     c.fail(models, "servo_models", "expected a mapping", "write `MX-106-2.0: {...}` per model");
   }
-  std::array<JointActuation, 3> per_model{};
-  std::array<bool, 3> have_model{};
+  std::array<JointActuation, kServoModels> per_model{};
+  std::array<bool, kServoModels> have_model{};
   for (const auto& kv : models) {
     const std::string model_name = kv.first.as<std::string>();
     const std::string path = "servo_models." + model_name;
     int index = -1;
-    for (auto m : {ServoModel::mx106_2, ServoModel::mx64_2, ServoModel::mx28_2}) {
+    for (auto m : {ServoModel::mx106_2, ServoModel::mx64_2, ServoModel::mx28_2,
+                   ServoModel::xm540_w270}) {
       if (model_name == servo_model_name(m)) index = static_cast<int>(m);
     }
     if (index < 0) {
-      c.fail(kv.first, path, "unknown servo model", "use MX-106-2.0, MX-64-2.0 or MX-28-2.0");
+      c.fail(kv.first, path, "unknown servo model", "use MX-106-2.0, MX-64-2.0, MX-28-2.0 or XM540-W270");
     }
     check_keys(c, kv.second, path,
                {"position_p_gain", "stall_current_a", "stand", "stance", "swing", "feed_forward"});

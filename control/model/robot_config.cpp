@@ -54,10 +54,11 @@ Eigen::Vector3d get_vec3(const Ctx& c, const YAML::Node& n, const std::string& p
 
 ServoModel get_model(const Ctx& c, const YAML::Node& n, const std::string& path) {
   const auto s = get_string(c, n, path);
-  for (auto m : {ServoModel::mx106_2, ServoModel::mx64_2, ServoModel::mx28_2}) {
+  for (auto m : {ServoModel::mx106_2, ServoModel::mx64_2, ServoModel::mx28_2,
+                 ServoModel::xm540_w270}) {
     if (s == servo_model_name(m)) return m;
   }
-  c.fail(n, path, "unknown servo model '" + s + "'", "use MX-106-2.0, MX-64-2.0 or MX-28-2.0");
+  c.fail(n, path, "unknown servo model '" + s + "'", "use MX-106-2.0, MX-64-2.0, MX-28-2.0 or XM540-W270");
 }
 
 SensorConfig get_sensor(const Ctx& c, const YAML::Node& n, const std::string& path,
@@ -90,13 +91,14 @@ const char* servo_model_name(ServoModel m) noexcept {
     case ServoModel::mx106_2: return "MX-106-2.0";
     case ServoModel::mx64_2: return "MX-64-2.0";
     case ServoModel::mx28_2: return "MX-28-2.0";
+    case ServoModel::xm540_w270: return "XM540-W270";
   }
   return "?";
 }
 
 ServoRating servo_rating(ServoModel m, double supply_v) noexcept {
-  // ROBOTIS e-manual, MX series (2.0): stall torque (N m) and no-load speed (rev/min) at 11.1, 12
-  // and 14.8 V.
+  // ROBOTIS e-manual, MX series (2.0) and XM540-W270: stall torque (N m) and no-load speed
+  // (rev/min) at 11.1, 12 and 14.8 V.
   struct Row {
     double torque[3];
     double rpm[3];
@@ -105,7 +107,11 @@ ServoRating servo_rating(ServoModel m, double supply_v) noexcept {
   static constexpr Row kMx106{{8.0, 8.4, 10.0}, {41.0, 45.0, 55.0}};
   static constexpr Row kMx64{{5.5, 6.0, 7.3}, {58.0, 63.0, 78.0}};
   static constexpr Row kMx28{{2.3, 2.5, 3.1}, {50.0, 55.0, 67.0}};
-  const Row& r = m == ServoModel::mx106_2 ? kMx106 : m == ServoModel::mx64_2 ? kMx64 : kMx28;
+  static constexpr Row kXm540W270{{10.0, 10.6, 12.9}, {28.0, 30.0, 37.0}};
+  const Row& r = m == ServoModel::mx106_2  ? kMx106
+                 : m == ServoModel::mx64_2 ? kMx64
+                 : m == ServoModel::mx28_2 ? kMx28
+                                           : kXm540W270;
   const int seg = supply_v <= kVolts[1] ? 0 : 1;
   const double t = std::clamp((supply_v - kVolts[seg]) / (kVolts[seg + 1] - kVolts[seg]), 0.0, 1.0);
   return {r.torque[seg] + t * (r.torque[seg + 1] - r.torque[seg]),

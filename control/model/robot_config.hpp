@@ -13,7 +13,9 @@ namespace capstep::control {
 inline constexpr std::size_t kMaxServosPerJoint = 2;
 
 /// Servo models known to capstep (ROBOTIS MX series, Protocol 2.0 firmware).
-enum class ServoModel : std::uint8_t { mx106_2, mx64_2, mx28_2 };
+/// Protocol 2.0 servos with the X-series control table (MX(2.0) firmware and the X series share it).
+enum class ServoModel : std::uint8_t { mx106_2, mx64_2, mx28_2, xm540_w270 };
+inline constexpr std::size_t kServoModels = 4;
 
 /// Name as written in the config ("MX-106-2.0", ...).
 const char* servo_model_name(ServoModel m) noexcept;

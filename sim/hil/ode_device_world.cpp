@@ -13,6 +13,7 @@ std::uint16_t dynamixel_model_number(control::ServoModel model) noexcept {
     case control::ServoModel::mx106_2: return 321;
     case control::ServoModel::mx64_2: return 311;
     case control::ServoModel::mx28_2: return 30;
+    case control::ServoModel::xm540_w270: return 1120;
   }
   return 0;
 }

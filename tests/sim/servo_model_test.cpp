@@ -146,6 +146,25 @@ TEST(ServoModel, TemperatureFollowsTheFirstOrderThermalModel) {
   EXPECT_EQ(s.error_bits, 0);
 }
 
+// Two servos in parallel carrying a torque between them each heat like one servo carrying half
+// of it: the joint's temperature is each servo's, not that of one servo carrying both currents.
+TEST(ServoModel, ParallelServosEachHeatByTheirShare) {
+  ServoSpec pair;
+  pair.parallel_count = 2;
+  pair.stall_torque_nm = 2 * 8.4;
+  pair.stall_current_a = 2 * 5.2;
+  const ServoParams two = make_servo_params(pair, ServoConfig{}, PidGainsTicks{});
+  const ServoParams one = make_servo_params(ServoSpec{}, ServoConfig{}, PidGainsTicks{});
+  ServoState s2 = initial_servo_state(two), s1 = initial_servo_state(one);
+  for (int k = 0; k < 30000; ++k) {
+    servo_after_step(two, s2, 4.0, 12.0, 0.01);  // the pair carries 4 N m,
+    servo_after_step(one, s1, 2.0, 12.0, 0.01);  // each of its servos 2 N m
+  }
+  EXPECT_NEAR(s2.current_a, 2.0 * s1.current_a, 1e-12);
+  EXPECT_NEAR(s2.temperature_c, s1.temperature_c, 1e-9);
+  EXPECT_GT(s1.temperature_c, 30.0);
+}
+
 TEST(ServoModel, OverheatingShutsTheServoDown) {
   const ServoParams p = make_servo_params(ServoSpec{}, ServoConfig{}, PidGainsTicks{});
   ServoState s = initial_servo_state(p);

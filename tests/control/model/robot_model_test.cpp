@@ -71,6 +71,12 @@ TEST(RobotModel, ServoLimitsFollowTheEManual) {
   const ServoRating r = servo_rating(ServoModel::mx106_2, 14.8);
   EXPECT_NEAR(r.stall_torque_nm, 10.0, 1e-12);
   EXPECT_NEAR(r.no_load_speed_rad_s, 55 * rpm, 1e-12);
+  // XM540-W270 (e-manual): 10.6 N m and 30 rev/min at 12 V, 12.9 N m and 37 rev/min at 14.8 V.
+  const ServoRating x = servo_rating(ServoModel::xm540_w270, 12.0);
+  EXPECT_NEAR(x.stall_torque_nm, 10.6, 1e-12);
+  EXPECT_NEAR(x.no_load_speed_rad_s, 30 * rpm, 1e-12);
+  EXPECT_NEAR(servo_rating(ServoModel::xm540_w270, 14.8).stall_torque_nm, 12.9, 1e-12);
+  EXPECT_STREQ(servo_model_name(ServoModel::xm540_w270), "XM540-W270");
 }
 
 TEST(RobotModel, StandingPoseFromConfig) {
