@@ -52,6 +52,16 @@ TEST(WalkCli, AFallIsExitThree) {
   EXPECT_NE(r.output.find("1 falls in 1 runs"), std::string::npos) << r.output;
 }
 
+// The variant robot kept in config/variants (docs/capture_steps.md) still loads and walks.
+TEST(WalkCli, TheStrongHipLipVariantLoadsAndWalks) {
+  const std::string v = std::string(CAPSTEP_SOURCE_DIR) + "/config/variants/strong_hips_lip/";
+  const auto r = run_capstep("walk --controllers timing_step --seeds 1 --duration 4 --robot-config " +
+                             v + "robot.yaml --config " + v + "balance.yaml --actuation-config " +
+                             v + "actuation.yaml");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("0 falls in 1 runs"), std::string::npos) << r.output;
+}
+
 TEST(WalkCli, ATraceNeedsOneRun) {
   const auto r = run_capstep("walk --seeds 1,2 --duration 2 --trace " +
                              fresh_path("capstep_walk_trace.csv").string());
