@@ -101,7 +101,7 @@ void RobotCycle::guard_temperature(const SensorFrame& frame) noexcept {
     start_walking_ = false;
     stop_at_exchange_ = walking_;
   } else if (thermal_hold_ && hold_joint_ < n && frame.temperature_c[hold_joint_] <= p.resume_walking_c) {
-    // The servo that stopped the walk has cooled. (Standing warms the knees to ~70 C, so
+    // The servo that stopped the walk has cooled. (Standing warms the knees, so
     // waiting for every servo could keep the robot standing for good.)
     thermal_hold_ = false;
     stop_at_exchange_ = false;
