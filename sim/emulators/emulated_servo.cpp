@@ -109,6 +109,9 @@ void EmulatedServo::apply_write(std::uint16_t address, std::uint16_t length) {
     const auto ticks = static_cast<std::int32_t>(dxl::get_u32(&table_[116]));
     backend_.set_goal_position_rad(index_, dxl::ticks_to_rad(ticks));
   }
+  if (covers(dxl::addr::kPositionPGain)) {
+    backend_.set_position_p_gain(index_, dxl::get_u16(&table_[dxl::addr::kPositionPGain]));
+  }
 }
 
 std::uint8_t EmulatedServo::reg_write(std::uint16_t address, std::uint16_t length,

@@ -4,6 +4,7 @@
 /// SI units. Called from the emulator's thread (not real time); implementations synchronise
 /// with their own world (the ODE world steps on another thread).
 #include <cstddef>
+#include <cstdint>
 #include <mutex>
 #include <vector>
 
@@ -19,6 +20,8 @@ class ServoBackend {
   virtual double present_temperature_c(std::size_t i) = 0;
   virtual void set_goal_position_rad(std::size_t i, double goal_rad) = 0;
   virtual void set_torque_enable(std::size_t i, bool enabled) = 0;
+  /// Position P Gain (addr 84) written by the master; a world without servo physics ignores it.
+  virtual void set_position_p_gain(std::size_t /*i*/, std::uint16_t /*p*/) {}
 };
 
 /// A world without physics for tests and `capstep dxl emulate`: with torque on, a servo is at its

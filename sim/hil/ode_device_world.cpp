@@ -34,7 +34,10 @@ OdeDeviceWorld::OdeDeviceWorld(const control::RobotModel& model, const SimConfig
       c.direction = s.direction[k];
       c.zero_offset_rad = s.zero_offset_rad[k];
       c.joint_index = static_cast<std::uint32_t>(j);
-      c.nominal_p_gain = 850;  // MX(2.0) default Position P gain
+      // The driver scales the gain the simulated servo runs (config/sim.yaml), so stiffness 1
+      // is the simulation's own servo and the actuation config's P gain must equal it.
+      c.nominal_p_gain =
+          static_cast<std::uint16_t>(std::lround(sim_.servo_params(j).kp_pwm_per_tick * 128.0));
       configs_.push_back(c);
       joint_of_servo_.push_back(static_cast<std::uint32_t>(j));
       drives_joint_.push_back(k == 0);
@@ -135,6 +138,16 @@ void OdeDeviceWorld::set_goal_position_rad(std::size_t i, double goal_rad) {
   std::lock_guard lock(mutex_);
   const auto& c = configs_[i];
   command_.q_goal_rad[c.joint_index] = goal_rad * c.direction + c.zero_offset_rad;
+}
+void OdeDeviceWorld::set_position_p_gain(std::size_t i, std::uint16_t p) {
+  if (!drives_joint_[i] || configs_[i].nominal_p_gain == 0) return;
+  std::lock_guard lock(mutex_);
+  command_.stiffness[configs_[i].joint_index] =
+      static_cast<double>(p) / static_cast<double>(configs_[i].nominal_p_gain);
+}
+double OdeDeviceWorld::stiffness(std::size_t joint) {
+  std::lock_guard lock(mutex_);
+  return command_.stiffness[joint];
 }
 void OdeDeviceWorld::set_torque_enable(std::size_t i, bool enabled) {
   std::lock_guard lock(mutex_);

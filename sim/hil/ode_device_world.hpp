@@ -56,6 +56,11 @@ class OdeDeviceWorld final : public ServoBackend, public ImuBackend {
   double present_temperature_c(std::size_t i) override;
   void set_goal_position_rad(std::size_t i, double goal_rad) override;
   void set_torque_enable(std::size_t i, bool enabled) override;
+  /// The P gain the master wrote scales the simulated servo's own gain (its stiffness), so
+  /// compliance commanded through the driver reaches the physics.
+  void set_position_p_gain(std::size_t i, std::uint16_t p) override;
+  /// The stiffness scale the simulated servo of `joint` runs at (1: its configured gain).
+  double stiffness(std::size_t joint);
   // ImuBackend
   EmulatedImuSample imu_sample(std::int64_t t_ns) override;
 

@@ -55,8 +55,25 @@ TEST(OdeDeviceWorld, StandsOnTheStandingPoseSentOverTheBus) {
   bus.fill(frame);
   EXPECT_EQ(world.falls(), 0u);
   EXPECT_LT(world.ground_truth().trunk_tilt_rad, 0.05);
-  for (std::size_t j = 0; j < model.dof(); ++j)
+  for (std::size_t j = 0; j < model.dof(); ++j) {
     EXPECT_NEAR(frame.q_rad[j], cmd.q_goal_rad[j], 0.05) << model.joint(j).name;
+    // The driver's nominal P gain is the simulated servo's own: stiffness 1 is that servo.
+    EXPECT_DOUBLE_EQ(world.stiffness(j), 1.0) << model.joint(j).name;
+  }
+  // Compliance through the driver: stiffness 0.5 becomes Position P Gain 0.5 P on the bus, and
+  // the simulated servo behind it runs at half its gain.
+  const std::size_t last = model.dof() - 1;
+  cmd.stiffness[last] = 0.5;
+  for (int k = 0; k < 10; ++k) {
+    next = rt::monotonic_now_ns() + 4 * kNsPerMs;
+    bus.write(cmd, next);
+    bus.read(next);
+    rt::sleep_until_ns(next);
+  }
+  const double p_nominal = world.servo_configs()[0].nominal_p_gain;
+  EXPECT_GT(p_nominal, 0.0);
+  EXPECT_NEAR(world.stiffness(last), 0.5, 1.0 / p_nominal) << model.joint(last).name;
+  EXPECT_DOUBLE_EQ(world.stiffness(0), 1.0);
   emu.stop();
   world.stop();
 }
