@@ -21,6 +21,7 @@
 /// evaluated at the end of the step, K*e(q + h*omega) = K*e(q) - K*h*omega, which moves K*h into
 /// the damping: tau = (b + K h) * (v_star' - omega), v_star' = tau_stall*d*V/V_nom / (b + K h).
 /// Same continuous law, but stable for stiff gains on light links at 1 ms.
+#include "control/actuation/servo_compliance.hpp"
 #include "sim/robot_description.hpp"
 #include "sim/sim_config.hpp"
 
@@ -29,7 +30,7 @@
 namespace capstep::sim {
 
 inline constexpr double kTicksPerRev = 4096.0;
-inline constexpr double kPwmFull = 885.0;
+inline constexpr double kPwmFull = control::kDxlPwmFull;  // 100 % duty (addr 36)
 inline constexpr std::uint8_t kErrorInputVoltage = 1U << 0U;
 inline constexpr std::uint8_t kErrorOverheating = 1U << 2U;
 

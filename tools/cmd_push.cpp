@@ -154,14 +154,6 @@ void run_push(const PushArgs& a) {
   report(out, read_all({out / "jobs"}), a.files, a.png);
 }
 
-void add_files(CLI::App* cmd, tools::RobotFiles& f) {
-  cmd->add_option("--urdf", f.urdf, "Robot URDF")->capture_default_str();
-  cmd->add_option("--robot-config", f.robot_config, "Robot config")->capture_default_str();
-  cmd->add_option("--sim-config", f.sim_config, "Simulator config")->capture_default_str();
-  cmd->add_option("--config", f.balance_config, "Balance config")->capture_default_str();
-  cmd->add_option("--actuation-config", f.actuation_config, "Compliant actuation config")
-      ->capture_default_str();
-}
 
 const tools::CommandRegistration kPush{[](CLI::App& app) {
   auto* cmd = app.add_subcommand("push",
@@ -203,7 +195,7 @@ const tools::CommandRegistration kPush{[](CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--serial", a->serial, "One worker process (same results, for comparison)");
   cmd->add_flag("!--no-png", a->png, "Skip rendering the PNG plots");
-  add_files(cmd, a->files);
+  tools::add_robot_file_options(cmd, a->files);
   cmd->callback([a] { run_push(*a); });
 
   auto* merge = cmd->add_subcommand("merge", "Merge shard folders and write the figures");
@@ -213,7 +205,7 @@ const tools::CommandRegistration kPush{[](CLI::App& app) {
       ->check(CLI::ExistingDirectory);
   merge->add_option("--out,-o", m->out, "Output folder")->capture_default_str();
   merge->add_flag("!--no-png", m->png, "Skip rendering the PNG plots");
-  add_files(merge, m->files);
+  tools::add_robot_file_options(merge, m->files);
   merge->callback([m] {
     std::vector<fs::path> roots(m->inputs.begin(), m->inputs.end());
     const auto records = read_all(roots);

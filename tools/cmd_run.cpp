@@ -145,12 +145,7 @@ const tools::CommandRegistration kRun{[](CLI::App& app) {
   cmd->add_flag("!--no-status", a->process.status_line, "No status line every second");
   cmd->add_flag("--no-learner-file", a->no_learn_persist,
                 "Do not load/save the learned step corrections");
-  cmd->add_option("--urdf", a->files.urdf, "Robot URDF")->capture_default_str();
-  cmd->add_option("--robot-config", a->files.robot_config, "Robot config")->capture_default_str();
-  cmd->add_option("--sim-config", a->files.sim_config, "Simulator config")->capture_default_str();
-  cmd->add_option("--config", a->files.balance_config, "Balance config")->capture_default_str();
-  cmd->add_option("--actuation-config", a->files.actuation_config, "Compliant actuation config")
-      ->capture_default_str();
+  tools::add_robot_file_options(cmd, a->files);
   cmd->callback([a] { run(*a); });
 }};
 

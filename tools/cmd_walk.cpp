@@ -167,12 +167,7 @@ const tools::CommandRegistration kWalk{[](CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--csv", a->csv, "Write one row per run to this CSV file");
   cmd->add_option("--trace", a->trace, "Write a per-cycle CSV of the run (one controller, one seed)");
-  cmd->add_option("--urdf", a->files.urdf, "Robot URDF")->capture_default_str();
-  cmd->add_option("--robot-config", a->files.robot_config, "Robot config")->capture_default_str();
-  cmd->add_option("--sim-config", a->files.sim_config, "Simulator config")->capture_default_str();
-  cmd->add_option("--config", a->files.balance_config, "Balance config")->capture_default_str();
-  cmd->add_option("--actuation-config", a->files.actuation_config, "Compliant actuation config")
-      ->capture_default_str();
+  tools::add_robot_file_options(cmd, a->files);
   cmd->callback([a] {
     if (!a->trace.empty() && a->controllers.size() * a->seeds.size() != 1)
       throw CLI::ValidationError("--trace", "one trace per run: give one controller and one seed");

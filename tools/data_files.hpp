@@ -1,6 +1,8 @@
 #pragma once
 /// Where the `capstep` command finds the robot's URDF and configs: the source tree it was built
 /// from, else the installed data folder (share/capstep).
+#include <CLI/CLI.hpp>
+
 #include <filesystem>
 #include <string>
 
@@ -21,5 +23,15 @@ struct RobotFiles {
   std::string balance_config = data_file("config/balance.yaml");
   std::string actuation_config = data_file("config/actuation.yaml");
 };
+
+/// --urdf, --robot-config, --sim-config, --config and --actuation-config for `files`.
+inline void add_robot_file_options(CLI::App* cmd, RobotFiles& files) {
+  cmd->add_option("--urdf", files.urdf, "Robot URDF")->capture_default_str();
+  cmd->add_option("--robot-config", files.robot_config, "Robot config")->capture_default_str();
+  cmd->add_option("--sim-config", files.sim_config, "Simulator config")->capture_default_str();
+  cmd->add_option("--config", files.balance_config, "Balance config")->capture_default_str();
+  cmd->add_option("--actuation-config", files.actuation_config, "Compliant actuation config")
+      ->capture_default_str();
+}
 
 }  // namespace capstep::tools

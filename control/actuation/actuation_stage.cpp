@@ -16,14 +16,16 @@ ActuationStage::ActuationStage(const RobotModel& model, const ActuationConfig& c
   for (std::size_t j = 0; j < dof_; ++j) {
     servo_[j] = make_servo_joint_params(model.joint(j).servo, config.joints[j].position_p_gain,
                                         config.joints[j].stall_current_a);
+    any_feed_forward_ = any_feed_forward_ || config.joints[j].feed_forward;
   }
+  any_feed_forward_ = any_feed_forward_ && config.gravity_scale > 0.0;
   roles_.fill(ActuationRole::stand);
 }
 
 void ActuationStage::update(const KinematicsData& kin, const Eigen::Vector3d& g_in_trunk,
                             double share_left, const double* q_ref, ActuatorCommand& out) noexcept {
   const double s_left = std::clamp(share_left, 0.0, 1.0);
-  gravity_torque(ff_model_, kin, g_in_trunk, s_left, data_);
+  if (any_feed_forward_) gravity_torque(ff_model_, kin, g_in_trunk, s_left, data_);
   // Leg roles from the weight share: [left, right].
   ActuationRole leg_role[2] = {ActuationRole::stance, ActuationRole::stance};
   if (standing_) {
@@ -42,7 +44,8 @@ void ActuationStage::update(const KinematicsData& kin, const Eigen::Vector3d& g_
     const ActuationRole role = leg < 0 ? ActuationRole::stand : leg_role[leg];
     roles_[j] = role;
     const double s = cfg.stiffness[static_cast<std::size_t>(role)];
-    const double tau = cfg.feed_forward ? config_.gravity_scale * data_.tau_gravity_nm[j] : 0.0;
+    const double tau =
+        any_feed_forward_ && cfg.feed_forward ? config_.gravity_scale * data_.tau_gravity_nm[j] : 0.0;
     tau_ff_nm_[j] = tau;
     out.stiffness[j] = s;
     if (current_mode) {

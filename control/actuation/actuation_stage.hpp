@@ -61,6 +61,7 @@ class ActuationStage {
   std::array<double, kMaxDof> tau_ff_nm_{};
   std::array<ActuationRole, kMaxDof> roles_{};
   bool standing_ = false;
+  bool any_feed_forward_ = false;  // configure time: skip the gravity pass when no joint uses it
 };
 
 }  // namespace capstep::control
