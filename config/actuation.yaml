@@ -26,9 +26,10 @@ single_support_share: 0.9
 #   stall_current_a  one servo's stall current at 12 V (scaled by supply_voltage_v / 12), for
 #                    k_t = stall torque / stall current (the simulator's figures: MX-106 5.2 A,
 #                    MX-64 4.1 A, MX-28 1.4 A)
-#   stand, stance, swing  stiffness scales in [0, 1] per role: stand when standing still and for
-#                    arms and head always; stance for a leg carrying weight; swing for a leg in
-#                    the air
+#   stand, stance, swing, double_support  stiffness scales in [0, 1] per role: stand when
+#                    standing still and for arms and head always; stance for the leg carrying the
+#                    weight alone (single support); swing for a leg in the air; double_support for
+#                    both legs while they share the weight (the gait's lift_start_phase)
 #   feed_forward     send the gravity feed-forward (true) or not (false)
 #
 # Shipped: stiff, no feed-forward, which sends the gait's references unchanged. On this robot (one
@@ -38,9 +39,9 @@ single_support_share: 0.9
 # "The pendulum robot"). With two hip-roll servos and the lip sway it puts the feet within 2 mm of
 # the command.
 servo_models:
-  MX-106-2.0: {position_p_gain: 6000, stall_current_a: 5.2, stand: 1.0, stance: 1.0, swing: 1.0,
+  MX-106-2.0: {position_p_gain: 6000, stall_current_a: 5.2, stand: 1.0, stance: 1.0, swing: 1.0, double_support: 1.0,
                feed_forward: false}
-  MX-64-2.0:  {position_p_gain: 850, stall_current_a: 4.1, stand: 1.0, stance: 1.0, swing: 1.0,
+  MX-64-2.0:  {position_p_gain: 850, stall_current_a: 4.1, stand: 1.0, stance: 1.0, swing: 1.0, double_support: 1.0,
                feed_forward: false}
 
 # Per joint by name: overrides of any of the keys above, e.g. a compliant stance ankle roll (the

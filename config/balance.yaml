@@ -92,3 +92,7 @@ gait:
   # How the trunk moves over the stance foot: sine (a kinematic sway of sway_amplitude) or lip
   # (the pendulum's own orbit between the exchanges, omega and open_loop_step_time above).
   sway_profile: sine
+  # What the support leg does from the lift (lift_start_phase) to the touchdown: sway (follow the
+  # sway profile all step) or hold (keep the posture it had at the lift: the body above the stance
+  # ankle swings as one rigid pendulum; the sway acts only in double support).
+  single_support: sway

@@ -107,7 +107,8 @@ OpenLoopWalk walk_open_loop(const IdentifyArgs& a, const capstep::control::Robot
     const int l = r.support_sign;
     id.observe(l * double{r.y_m}, l * double{r.ydot_m_s}, r.t_s);
     if (id.steps() >= static_cast<std::uint64_t>(a.skip_steps))
-      dynamics.observe(l * double{r.y_m}, l * double{r.ydot_m_s}, r.t_s);
+      dynamics.observe(l * double{r.y_m}, l * double{r.ydot_m_s}, r.t_s,
+                       double{r.phase} >= bc.gait.lift_start_phase);
     if (r.flags & kCycleExchanged) {
       // This cycle's kinematics are the last of the old support: the swing sole has landed.
       if (id.steps() >= static_cast<std::uint64_t>(a.skip_steps))
@@ -242,13 +243,16 @@ void run_identify(const IdentifyArgs& a) {
     std::printf("--dry-run: %s not changed\n", a.balance_config.c_str());
     return;
   }
-  // C is written only where the fit found a pendulum (C > 0); otherwise 0, and the controller
-  // keeps omega = sqrt(g/h).
-  const double c_written = d.samples > 0 && d.k_1_s2 > 0.0 ? d.k_1_s2 : 0.0;
+  // C is written only where the fit found a pendulum (C > 0, R^2 >= kPendulumFitMinR2);
+  // otherwise 0, and the controller keeps omega = sqrt(g/h).
+  const double c_written =
+      d.samples > 0 && d.k_1_s2 > 0.0 && d.r2 >= kPendulumFitMinR2 ? d.k_1_s2 : 0.0;
   write_identified(a.balance_config, e.alpha, e.delta, c_written);
-  std::printf("wrote alpha = %.4f, delta = %.4f, identified_c = %.2f to %s%s\n", e.alpha, e.delta,
-              c_written, a.balance_config.c_str(),
-              c_written > 0.0 ? "" : " (no pendulum fitted: the controller keeps sqrt(g/h))");
+  std::printf("wrote alpha = %.4f, delta = %.4f, identified_c = %.2f to %s\n", e.alpha, e.delta,
+              c_written, a.balance_config.c_str());
+  if (!(c_written > 0.0))
+    std::printf("  no pendulum fitted (C <= 0 or R^2 below %.1f): the controller keeps sqrt(g/h)\n",
+                kPendulumFitMinR2);
 }
 
 // The commanded step size against the measured landing and apex (the learner's premise).

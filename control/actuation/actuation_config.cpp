@@ -38,7 +38,7 @@ void read_settings(const Ctx& c, const YAML::Node& n, const std::string& path, d
     j.stall_current_a =
         get_double(c, v, yaml_join(path, "stall_current_a"), 0.1, 20.0) * supply_v / 12.0;
   }
-  const char* roles[kActuationRoles] = {"stand", "stance", "swing"};
+  const char* roles[kActuationRoles] = {"stand", "stance", "swing", "double_support"};
   for (std::size_t r = 0; r < kActuationRoles; ++r) {
     if (const YAML::Node v = n[roles[r]]) {
       j.stiffness[r] = get_double(c, v, yaml_join(path, roles[r]), 0.0, 1.0);
@@ -102,7 +102,8 @@ ActuationConfig parse_actuation_config(const std::string& yaml_text, const std::
       c.fail(kv.first, path, "unknown servo model", "use MX-106-2.0, MX-64-2.0, MX-28-2.0 or XM540-W270");
     }
     check_keys(c, kv.second, path,
-               {"position_p_gain", "stall_current_a", "stand", "stance", "swing", "feed_forward"});
+               {"position_p_gain", "stall_current_a", "stand", "stance", "swing", "double_support",
+                "feed_forward"});
     read_settings(c, kv.second, path, supply_v, per_model[static_cast<std::size_t>(index)]);
     have_model[static_cast<std::size_t>(index)] = true;
   }
@@ -112,7 +113,8 @@ ActuationConfig parse_actuation_config(const std::string& yaml_text, const std::
     if (!have_model[m]) {
       c.fail(models, std::string("servo_models.") + servo_model_name(model.joint(j).servo.model),
              "missing (joint '" + model.joint(j).name + "' uses it)",
-             "add its position_p_gain, stall_current_a, stand, stance, swing and feed_forward");
+             "add its position_p_gain, stall_current_a, stand, stance, swing, double_support and "
+             "feed_forward");
     }
     cfg.joints[j] = per_model[m];
   }
@@ -137,7 +139,8 @@ ActuationConfig parse_actuation_config(const std::string& yaml_text, const std::
       }
       check_keys(
           c, kv.second, path, {},
-          {"position_p_gain", "stall_current_a", "stand", "stance", "swing", "feed_forward"});
+          {"position_p_gain", "stall_current_a", "stand", "stance", "swing", "double_support",
+           "feed_forward"});
       if (kv.second.size() == 0) {
         c.fail(kv.second, path, "no settings", "override at least one key or remove the entry");
       }
@@ -164,7 +167,7 @@ ActuationConfig neutral_actuation_config(const RobotModel& model) {
   cfg.dof = model.dof();
   for (std::size_t j = 0; j < model.dof(); ++j) {
     JointActuation& a = cfg.joints[j];
-    a.stiffness = {1.0, 1.0, 1.0};
+    a.stiffness = {1.0, 1.0, 1.0, 1.0};
     a.feed_forward = false;
   }
   return cfg;

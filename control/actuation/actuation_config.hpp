@@ -25,16 +25,17 @@ enum class ActuationMode : std::uint8_t {
 /// A joint's role in the current phase; indexes JointActuation::stiffness.
 enum class ActuationRole : std::uint8_t {
   stand = 0,   ///< standing still, and arms and head always
-  stance = 1,  ///< a leg carrying weight
+  stance = 1,  ///< the leg carrying the weight alone (single support)
   swing = 2,   ///< a leg in the air
+  double_support = 3,  ///< a leg sharing the weight with the other (the gait's double support)
 };
-inline constexpr std::size_t kActuationRoles = 3;
+inline constexpr std::size_t kActuationRoles = 4;
 
 /// One joint's resolved settings.
 struct JointActuation {
   double position_p_gain = 850.0;  ///< Position P Gain at stiffness 1 (control-table units)
   double stall_current_a = 5.2;    ///< one servo, at the configured supply voltage
-  std::array<double, kActuationRoles> stiffness{1.0, 1.0, 1.0};  ///< scale in [0, 1] per role
+  std::array<double, kActuationRoles> stiffness{1.0, 1.0, 1.0, 1.0};  ///< scale in [0, 1] per role
   bool feed_forward = true;
 };
 
@@ -44,7 +45,7 @@ struct ActuationConfig {
   double limp_stiffness_below = 0.02;   ///< effective stiffness below this: limp, no substitution
   double goal_current_margin_nm = 0.5;  ///< added to |tau_ff| for the goal current, per joint
   /// share_left >= this: left leg stance, right leg swing; <= 1 - this: the opposite; in between
-  /// both legs stance. In (0.5, 1].
+  /// both legs double_support. In (0.5, 1].
   double single_support_share = 0.9;
   std::size_t dof = 0;
   std::array<JointActuation, kMaxDof> joints{};  ///< model joint order

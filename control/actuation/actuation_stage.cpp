@@ -27,13 +27,15 @@ void ActuationStage::update(const KinematicsData& kin, const Eigen::Vector3d& g_
   const double s_left = std::clamp(share_left, 0.0, 1.0);
   if (any_feed_forward_) gravity_torque(ff_model_, kin, g_in_trunk, s_left, data_);
   // Leg roles from the weight share: [left, right].
-  ActuationRole leg_role[2] = {ActuationRole::stance, ActuationRole::stance};
+  ActuationRole leg_role[2] = {ActuationRole::double_support, ActuationRole::double_support};
   if (standing_) {
     leg_role[0] = leg_role[1] = ActuationRole::stand;
   } else if (s_left >= config_.single_support_share) {
+    leg_role[0] = ActuationRole::stance;
     leg_role[1] = ActuationRole::swing;
   } else if (s_left <= 1.0 - config_.single_support_share) {
     leg_role[0] = ActuationRole::swing;
+    leg_role[1] = ActuationRole::stance;
   }
   const bool current_mode = config_.mode == ActuationMode::goal_current;
   out.joint_count = static_cast<std::uint32_t>(dof_);

@@ -11,7 +11,7 @@
 /// Roles: arms and head (joints of neither leg, RobotModel::leg_joints) are always `stand`. While
 /// standing (set_standing(true)) every joint is `stand`. Otherwise, with c = single_support_share:
 /// share_left >= c: left leg stance, right leg swing; share_left <= 1 - c: right stance, left
-/// swing; in between both legs stance.
+/// swing; in between both legs double_support.
 #include <Eigen/Core>
 #include <array>
 

@@ -182,6 +182,15 @@ BalanceConfig parse_balance_config(const std::string& yaml_text, const std::stri
     fail(name, root["gait"]["sway_profile"], "gait.sway_profile",
          "'" + profile + "' is not sine or lip");
   }
+  const std::string single = gait.text("single_support");
+  if (single == "sway") {
+    g.single_support = SingleSupport::sway;
+  } else if (single == "hold") {
+    g.single_support = SingleSupport::hold;
+  } else {
+    fail(name, root["gait"]["single_support"], "gait.single_support",
+         "'" + single + "' is not sway or hold");
+  }
   g.lip_omega = p.omega;
   g.lip_step_time = p.open_loop_step_time;
   gait.finish();

@@ -104,7 +104,9 @@ const BalanceOutput& BalanceStage::update(const BalanceInput& in, double* q_targ
   const double x_step = std::isfinite(xi) ? config_.gait.sagittal_gain * xi -
                                                 config_.gait.sagittal_position_gain * x_from_spot
                                           : 0.0;
-  out_.exchanged = gait_.update(dt, {out_.command.T, out_.command.step_size, x_step},
+  const bool launching =
+      steps_since_reset_ < static_cast<std::uint64_t>(config_.startup_open_loop_steps);
+  out_.exchanged = gait_.update(dt, {out_.command.T, out_.command.step_size, x_step, !launching},
                                 in.swing_sole_height);
   if (out_.exchanged) {
     ++steps_since_reset_;

@@ -16,14 +16,16 @@ void LateralDynamicsFit::Sums::add(double xi, double yi, double w) noexcept {
 LateralDynamicsFit::LateralDynamicsFit(std::size_t guard) noexcept
     : guard_(std::min(guard, kMaxGuard)) {}
 
-void LateralDynamicsFit::observe(double ym, double ydm, double t) noexcept {
-  const bool usable = have_prev_ && t > prev_t_;
+void LateralDynamicsFit::observe(double ym, double ydm, double t, bool single_support) noexcept {
+  // Only a difference taken wholly within single support is fitted.
+  const bool usable = have_prev_ && t > prev_t_ && prev_single_;
   const double x = 0.5 * (ym + prev_y_), ydd = usable ? (ydm - prev_ydot_) / (t - prev_t_) : 0.0;
   have_prev_ = true;
   prev_y_ = ym;
   prev_ydot_ = ydm;
   prev_t_ = t;
-  if (!usable) return;
+  prev_single_ = single_support;
+  if (!usable || !single_support) return;
   // The first `guard` samples of a step are dropped at once; the last `guard` wait in a ring
   // until either the step ends (dropped) or newer samples push them out (kept).
   if (in_step_++ < guard_) return;

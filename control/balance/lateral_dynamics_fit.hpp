@@ -15,6 +15,10 @@
 
 namespace capstep::control {
 
+/// The least R^2 at which the fitted C is trusted to replace g/h (`capstep identify` writes 0
+/// below it): a line that explains less of ydd has a slope the noise sets, not the robot.
+inline constexpr double kPendulumFitMinR2 = 0.8;
+
 struct LateralDynamics {
   std::uint64_t samples = 0;
   double k_1_s2 = 0.0;    ///< [1/s^2] ydd per metre of y
@@ -27,8 +31,10 @@ class LateralDynamicsFit {
   static constexpr std::size_t kMaxGuard = 512;  ///< samples; larger guards are clamped
   explicit LateralDynamicsFit(std::size_t guard = 10) noexcept;
 
-  /// One cycle's mirrored state (support frame) at time t [s].
-  void observe(double ym, double ydm, double t) noexcept;
+  /// One cycle's mirrored state (support frame) at time t [s]. `single_support` false (both feet
+  /// down, the gait's lift_start_phase): the sample only carries the velocity difference to the
+  /// next one and is not fitted; two loaded legs are not the pendulum of one.
+  void observe(double ym, double ydm, double t, bool single_support = true) noexcept;
   /// The support exchanged after the last observe(): the step's last `guard` samples are dropped.
   void support_exchanged() noexcept;
 
@@ -47,6 +53,7 @@ class LateralDynamicsFit {
   std::size_t in_step_ = 0;  // samples since the exchange
   bool have_prev_ = false;
   double prev_y_ = 0.0, prev_ydot_ = 0.0, prev_t_ = 0.0;
+  bool prev_single_ = true;
 };
 
 }  // namespace capstep::control

@@ -62,6 +62,7 @@ void SteppingGait::reset(int support_sign) noexcept {
   x_support0_ = x_offset0_ = x_step_ = x_odometry_ = 0.0;
   phi_ = phi0_ = 0.0;
   rate_ = -1.0;
+  support_held_ = false;
   write_feet();
 }
 
@@ -78,11 +79,13 @@ void SteppingGait::exchange() noexcept {
   x_support0_ = x_swing_;
   x_offset0_ = x_support_ - x_swing_;
   phi0_ = phi_;  // an early touchdown leaves some lean: it blends out, no jump
+  support_held_ = false;
 }
 
 bool SteppingGait::update(double dt, const GaitCommand& cmd, double swing_sole_height) noexcept {
   if (!(dt > 0.0) || !std::isfinite(dt)) dt = 0.0;
   if (std::isfinite(cmd.step_size)) step_size_ = cmd.step_size;
+  hold_allowed_ = cmd.hold_single_support;
   if (std::isfinite(cmd.sagittal_step)) {
     x_step_ = std::clamp(cmd.sagittal_step, -params_.sagittal_max_step, params_.sagittal_max_step);
   }
@@ -128,6 +131,14 @@ void SteppingGait::write_feet() noexcept {
   } else {
     y_support_ = y_support0_ + (-l * 0.5 * params_.hip_width - y_support0_) * b +
                  l * params_.sway_amplitude * bump;
+  }
+  if (params_.single_support == SingleSupport::hold && hold_allowed_ &&
+      s >= params_.lift_start_phase) {
+    if (!support_held_) {
+      y_support_held_ = y_support_;
+      support_held_ = true;
+    }
+    y_support_ = y_support_held_;
   }
   y_swing_ = y_support_ + offset0_ + (step_size_ - offset0_) * b;
   x_support_ = x_support0_ * (1.0 - b);

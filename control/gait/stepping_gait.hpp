@@ -40,6 +40,16 @@ enum class SwayProfile : std::uint8_t {
   lip,
 };
 
+/// What the support leg does between the lift and the touchdown (gait.single_support).
+enum class SingleSupport : std::uint8_t {
+  sway,  ///< it follows the sway profile: the trunk is moved over the stance foot all step long
+  /// it holds the posture it had at the lift (lift_start_phase): the body above the stance ankle
+  /// swings as one rigid pendulum, and the sway moves the trunk only while both feet are down.
+  /// With a compliant stance ankle this is the pendulum the capture step is computed for; a
+  /// posture the phase moves is a torque the phase applies (docs/capture_steps.md).
+  hold,
+};
+
 /// config/balance.yaml, section `gait`.
 struct SteppingGaitParams {
   double hip_width = 0.11;        ///< [m] lateral distance between the hip frames
@@ -67,6 +77,7 @@ struct SteppingGaitParams {
   /// trunk turns about the hip centre (docs/capture_steps.md, "Trunk lean").
   double trunk_lean = 0.0;
   SwayProfile sway_profile = SwayProfile::sine;
+  SingleSupport single_support = SingleSupport::sway;
   /// [s] time constant of a first-order lag between the controller's T and the phase rate
   /// (1 - s) / T; 0: none, the touchdown lands T from now. Where the gait's phase carries the CoM
   /// (stiff joints, the lip sway), an immediate rate closes a positive loop with the timing: a CoM
@@ -90,6 +101,9 @@ struct GaitCommand {
   /// [m] sagittal position of the swing foot's touchdown relative to the support foot (+x
   /// forward), clamped to +-sagittal_max_step by the gait.
   double sagittal_step = 0.0;
+  /// SingleSupport::hold applies (false: this step sways as SingleSupport::sway). The start-up
+  /// steps launch the oscillation with every joint stiff, so there the sway must carry the CoM.
+  bool hold_single_support = true;
 };
 
 class SteppingGait {
@@ -133,6 +147,9 @@ class SteppingGait {
   double offset0_ = 0.0;     // swing foot minus support foot at step start
   double step_size_ = 0.0;   // latest commanded step size
   double y_support_ = 0.0, y_swing_ = 0.0, z_swing_ = 0.0;
+  double y_support_held_ = 0.0;  // SingleSupport::hold: the support foot's y at the lift
+  bool support_held_ = false;
+  bool hold_allowed_ = true;     // GaitCommand::hold_single_support of the latest update
   // Sagittal: the support foot returns under its hip over the step (the trunk moves over it),
   // the swing foot blends from where it was to sagittal_step ahead of the support foot.
   double x_support0_ = 0.0, x_offset0_ = 0.0, x_step_ = 0.0;

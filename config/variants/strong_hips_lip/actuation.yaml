@@ -45,9 +45,9 @@ single_support_share: 0.9
 # "The pendulum robot"). With two hip-roll servos and the lip sway it puts the feet within 2 mm of
 # the command.
 servo_models:
-  MX-106-2.0: {position_p_gain: 6000, stall_current_a: 5.2, stand: 1.0, stance: 1.0, swing: 1.0,
+  MX-106-2.0: {position_p_gain: 6000, stall_current_a: 5.2, stand: 1.0, stance: 1.0, swing: 1.0, double_support: 1.0,
                feed_forward: true}  # VARIANT
-  MX-64-2.0:  {position_p_gain: 850, stall_current_a: 4.1, stand: 1.0, stance: 1.0, swing: 1.0,
+  MX-64-2.0:  {position_p_gain: 850, stall_current_a: 4.1, stand: 1.0, stance: 1.0, swing: 1.0, double_support: 1.0,
                feed_forward: true}  # VARIANT
 
 # Per joint by name: overrides of any of the keys above, e.g. a compliant stance ankle roll (the

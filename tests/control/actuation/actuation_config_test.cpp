@@ -108,8 +108,8 @@ TEST(ActuationConfig, ErrorsNameFileLineKeyAndFix) {
   expect_error(replaced("single_support_share: 0.9", "single_support_share: 0.5"),
                "single_support_share: 0.5 leaves no double support");
   expect_error(replaced("mode: position_substitution", "mode: torque"), "mode: unknown mode");
-  expect_error(replaced("stance: 1.0, swing: 1.0,\n               feed_forward: false}\n  MX-64",
-                        "stance: 1.7, swing: 1.0,\n               feed_forward: false}\n  MX-64"),
+  expect_error(replaced("stance: 1.0, swing: 1.0, double_support: 1.0,\n               feed_forward: false}\n  MX-64",
+                        "stance: 1.7, swing: 1.0, double_support: 1.0,\n               feed_forward: false}\n  MX-64"),
                "servo_models.MX-106-2.0.stance: value 1.7 out of range");
   expect_error(replaced("position_p_gain: 6000", "position_p_gain: 60000"),
                "servo_models.MX-106-2.0.position_p_gain: value 60000 out of range");
@@ -120,11 +120,14 @@ TEST(ActuationConfig, ErrorsNameFileLineKeyAndFix) {
                "servo_models.MX-106-2.0.position_p_gain: missing key");
   expect_error(replaced("MX-64-2.0:  {", "MX-65-2.0:  {"), "servo_models.MX-65-2.0: unknown servo");
   expect_error(replaced("  MX-64-2.0:  {position_p_gain: 850, stall_current_a: 4.1, stand: 1.0, "
-                        "stance: 1.0, swing: 1.0,\n               feed_forward: false}\n",
+                        "stance: 1.0, swing: 1.0, double_support: 1.0,\n               feed_forward: false}\n",
                         ""),
                "servo_models.MX-64-2.0: missing (joint 'left_shoulder_pitch' uses it)");
   expect_error(replaced("joints: {}", "joints:\n  left_ankel_roll: {stance: 0.3}"),
                "joints.left_ankel_roll: no actuated joint of that name", line_of("joints: {}") + 1);
+  expect_error(replaced("double_support: 1.0,\n               feed_forward: false}\n  MX-64",
+                        "\n               feed_forward: false}\n  MX-64"),
+               "servo_models.MX-106-2.0.double_support: missing key");
   expect_error(replaced("joints: {}", "joints:\n  left_ankle_roll: {stiffness: 0.3}"),
                "joints.left_ankle_roll.stiffness: unknown key");
   expect_error(replaced("joints: {}", "joints:\n  left_ankle_roll: {swing: -0.1}"),

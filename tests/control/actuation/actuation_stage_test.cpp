@@ -36,11 +36,12 @@ std::string replace_all(std::string s, const std::string& from, const std::strin
   return s;
 }
 
-// The shipped config with distinct scales per role (stand 0.9, stance 0.7, swing 0.4) and the
+// The shipped config with distinct scales per role (stand 0.9, stance 0.7, swing 0.4, double
+// support 0.6) and the
 // gravity feed-forward on (shipped off).
 ActuationConfig role_config(const std::string& extra_from = "", const std::string& extra_to = "") {
-  std::string text = replace_all(repo_text(), "stand: 1.0, stance: 1.0, swing: 1.0",
-                                 "stand: 0.9, stance: 0.7, swing: 0.4");
+  std::string text = replace_all(repo_text(), "stand: 1.0, stance: 1.0, swing: 1.0, double_support: 1.0",
+                                 "stand: 0.9, stance: 0.7, swing: 0.4, double_support: 0.6");
   text = replace_all(text, "feed_forward: false}", "feed_forward: true}");
   if (!extra_from.empty()) text = replace_all(text, extra_from, extra_to);
   return parse_actuation_config(text, "actuation.yaml", robot());
@@ -68,7 +69,7 @@ TEST(ActuationStage, RolesFollowTheWeightShare) {
   };
   for (const Case c :
        {Case{1.0, false, 0.7, 0.4}, Case{0.95, false, 0.7, 0.4}, Case{0.0, false, 0.4, 0.7},
-        Case{0.08, false, 0.4, 0.7}, Case{0.5, false, 0.7, 0.7}, Case{0.85, false, 0.7, 0.7},
+        Case{0.08, false, 0.4, 0.7}, Case{0.5, false, 0.6, 0.6}, Case{0.85, false, 0.6, 0.6},
         Case{1.0, true, 0.9, 0.9}, Case{0.3, true, 0.9, 0.9}}) {
     stage.set_standing(c.standing);
     stage.update(kin, g, c.share, q.data(), cmd);
@@ -87,6 +88,9 @@ TEST(ActuationStage, RolesFollowTheWeightShare) {
             ActuationRole::stance);
   EXPECT_EQ(stage.roles()[static_cast<std::size_t>(m.leg_joints(Foot::right)[3])],
             ActuationRole::swing);
+  stage.update(kin, g, 0.5, q.data(), cmd);
+  EXPECT_EQ(stage.roles()[static_cast<std::size_t>(m.leg_joints(Foot::left)[3])],
+            ActuationRole::double_support);
 }
 
 // At q = q_ref the servo's static torque K_s(round(s P)) (q_goal - q) equals the gravity torque:

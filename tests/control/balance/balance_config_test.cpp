@@ -69,6 +69,10 @@ TEST(BalanceConfig, ErrorsNameLineKeyAndFix) {
   expect_error(replaced("  eta: 0.2", "  eta: 0.2\n  etaa: 1"), "learner.etaa: unknown key");
   expect_error(with_line("  omega:", "  omega: fast"), "controller.omega: expected a number");
   expect_error(replaced("  hip_width: 0.16", ""), "gait.hip_width: missing");
+  expect_error(replaced("single_support: sway", "single_support: rigid"),
+               "gait.single_support: 'rigid' is not sway or hold");
+  expect_error(replaced("sway_profile: sine", "sway_profile: cosine"),
+               "gait.sway_profile: 'cosine' is not sine or lip");
   {
     std::string text = repo_text();
     const auto at = text.find("\n  delta:") + 1;

@@ -68,6 +68,38 @@ TEST(LateralDynamicsFit, LeavesOutTheSamplesNextToAnExchange) {
   EXPECT_GT(d.r2, 0.99);
 }
 
+// Double support is not fitted: there the CoM is driven by both legs (here a spring, k = -100),
+// in single support it is the pendulum; with the double-support samples flagged the fit finds
+// the pendulum alone.
+TEST(LateralDynamicsFit, LeavesOutDoubleSupport) {
+  const double omega = 3.96, dt = 0.001;
+  LateralDynamicsFit fit(0), pooled(0);
+  double t = 0.0;
+  for (int step = 0; step < 10; ++step) {
+    for (int i = 0; i < 400; ++i, t += dt) {
+      const bool single = i >= 100;
+      double y, yd;
+      if (single) {
+        const double u = omega * (dt * (i - 100) - 0.15);
+        y = 0.05 * std::cosh(u);
+        yd = 0.05 * omega * std::sinh(u);
+      } else {
+        y = 0.07 + 0.01 * std::sin(10.0 * dt * i);
+        yd = 0.1 * std::cos(10.0 * dt * i);
+      }
+      fit.observe(y, yd, t, single);
+      pooled.observe(y, yd, t);
+    }
+    fit.support_exchanged();
+    pooled.support_exchanged();
+  }
+  const LateralDynamics d = fit.result(), p = pooled.result();
+  EXPECT_EQ(d.samples, 10u * 299u);  // single support less its first sample (no difference yet)
+  EXPECT_NEAR(d.k_1_s2, omega * omega, 0.01 * omega * omega);
+  EXPECT_GT(d.r2, 0.999);
+  EXPECT_LT(p.r2, 0.9);  // pooled, the two phases spoil each other
+}
+
 TEST(LateralDynamicsFit, NoFitWithoutSamples) {
   LateralDynamicsFit fit;
   EXPECT_EQ(fit.result().samples, 0u);

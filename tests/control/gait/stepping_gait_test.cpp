@@ -338,6 +338,52 @@ TEST(SteppingGait, LipSwayNeedsThePendulum) {
 
 // With step_rate_filter_s the phase rate follows (1 - s) / T through a first-order lag: a T that
 // drops from the nominal to a tenth of it raises the rate by 1 - e^-1 of the jump after tau.
+// single_support: hold freezes the support sole in the trunk frame from the lift to the touchdown
+// (the body above the stance ankle is one rigid pendulum): it sways only in double support, the
+// swing foot still lands at the commanded step, and a step with hold_single_support = false (the
+// start-up steps) sways all step long.
+TEST(SteppingGait, HoldKeepsTheSupportPostureFromTheLiftToTheTouchdown) {
+  SteppingGaitParams p = params();
+  p.lift_start_phase = 0.3;
+  p.sway_amplitude = 0.01;
+  p.single_support = SingleSupport::hold;
+  const double dt = 0.001, T = 0.4, S = 0.13;
+  for (const bool hold : {true, false}) {
+    SteppingGait g(p);
+    // Finish the first step (from standing), then watch a whole one.
+    while (!g.update(dt, {T - g.time_in_step(), S * g.support_sign(), 0.0, hold}, kNaN)) {
+    }
+    const GaitLeg support = g.support_leg();
+    double y_lift = kNaN, max_dev_single = 0.0, ds_travel = 0.0, y_prev = y_in_trunk(g, support);
+    double swing_at_end = kNaN;
+    bool exchanged = false;
+    while (!exchanged) {
+      const double y_sw_before = y_in_trunk(g, swing_leg(g)) - y_in_trunk(g, support);
+      exchanged = g.update(dt, {T - g.time_in_step(), S * g.support_sign(), 0.0, hold}, kNaN);
+      if (exchanged) {
+        swing_at_end = y_sw_before;
+        break;
+      }
+      const double y = y_in_trunk(g, support);
+      if (g.phase() < p.lift_start_phase) {
+        ds_travel += std::abs(y - y_prev);
+      } else {
+        if (std::isnan(y_lift)) y_lift = y;
+        max_dev_single = std::max(max_dev_single, std::abs(y - y_lift));
+      }
+      y_prev = y;
+    }
+    EXPECT_GT(ds_travel, 1e-3) << "the sway moves the trunk in double support (hold " << hold << ")";
+    if (hold) {
+      EXPECT_LT(max_dev_single, 1e-12);
+    } else {
+      EXPECT_GT(max_dev_single, 5e-3);
+    }
+    // The swing foot approaches the commanded step relative to the support foot either way.
+    EXPECT_NEAR(std::abs(swing_at_end), S, 2e-3) << "hold " << hold;
+  }
+}
+
 TEST(SteppingGait, StepRateFilterLagsThePhaseRateBehindTheTiming) {
   SteppingGaitParams p = params();
   p.min_step_time = 0.01;
