@@ -28,6 +28,7 @@
 #include "drivers/serial_port.hpp"
 #include "sim/emulators/dxl_bus_emulator.hpp"
 #include "sim/emulators/servo_backend.hpp"
+#include "tools/cli_checks.hpp"
 #include "tools/command_registry.hpp"
 
 namespace {
@@ -397,7 +398,9 @@ const capstep::tools::CommandRegistration kDxl{[](CLI::App& app) {
   dxl_cmd->fallthrough();
   dxl_cmd->add_option("--port", opts->port, "Serial device")->capture_default_str();
   dxl_cmd->add_option("--baud", opts->baud, "Baud rate in bit/s")->capture_default_str();
-  dxl_cmd->add_option("--timeout-ms", opts->timeout_ms, "Reply timeout")->capture_default_str();
+  dxl_cmd->add_option("--timeout-ms", opts->timeout_ms, "Reply timeout")
+      ->check(CLI::Range(1, 10000))
+      ->capture_default_str();
 
   auto bauds = std::make_shared<std::vector<std::uint32_t>>();
   auto* scan = dxl_cmd->add_subcommand("scan", "Find servos: broadcast ping at each baud rate");
@@ -489,7 +492,9 @@ const capstep::tools::CommandRegistration kDxl{[](CLI::App& app) {
   auto* mon = dxl_cmd->add_subcommand("monitor", "Live table of position, temperature, voltage, errors");
   mon->add_option("ids", *ids, "Servo IDs (default: all that answer a broadcast ping)");
   mon->add_flag("--once", *once, "Print one table and exit");
-  mon->add_option("--period-ms", *period, "Refresh period")->capture_default_str();
+  mon->add_option("--period-ms", *period, "Refresh period")
+      ->check(CLI::Range(10, 60000))
+      ->capture_default_str();
   mon->callback([opts, ids, once, period] { cmd_monitor(*opts, *ids, *once, *period); });
 
   auto servos = std::make_shared<int>(3);
@@ -498,11 +503,16 @@ const capstep::tools::CommandRegistration kDxl{[](CLI::App& app) {
   auto seconds = std::make_shared<double>(0.0);
   auto wire = std::make_shared<bool>(false);
   auto* emu = dxl_cmd->add_subcommand("emulate", "Serve emulated servos on a pty and print its path");
-  emu->add_option("--servos", *servos, "Number of servos")->capture_default_str();
-  emu->add_option("--first-id", *first, "ID of the first servo")->capture_default_str();
+  emu->add_option("--servos", *servos, "Number of servos")
+      ->check(CLI::Range(1, 253))
+      ->capture_default_str();
+  emu->add_option("--first-id", *first, "ID of the first servo")
+      ->check(CLI::Range(0, 252))
+      ->capture_default_str();
   emu->add_option("--model", *model, "Model number (311 MX-64(2.0), 321 MX-106(2.0), 1020/1030 XM430, 1100 XH540)")
       ->capture_default_str();
-  emu->add_option("--seconds", *seconds, "Stop after this long (0 = until Ctrl-C)");
+  emu->add_option("--seconds", *seconds, "Stop after this long (0 = until Ctrl-C)")
+      ->check(capstep::tools::finite_in(0.0, 1e6, "s"));
   emu->add_flag("--wire-time", *wire, "Model wire time at --baud");
   emu->callback([opts, servos, first, model, seconds, wire] {
     cmd_emulate(*servos, *first, *model, opts->baud, *seconds, *wire);
@@ -511,14 +521,26 @@ const capstep::tools::CommandRegistration kDxl{[](CLI::App& app) {
   auto so = std::make_shared<SoakOptions>();
   auto* soak = dxl_cmd->add_subcommand(
       "hil-soak", "Run the real drivers in a periodic loop against emulated servos + IMU with faults");
-  soak->add_option("--servos", so->servos, "Number of servos")->capture_default_str();
+  soak->add_option("--servos", so->servos, "Number of servos")
+      ->check(CLI::Range(1, static_cast<int>(capstep::kMaxJoints)))
+      ->capture_default_str();
   soak->add_option("--model", so->model, "Servo model number")->capture_default_str();
-  soak->add_option("--seconds", so->seconds, "Duration")->capture_default_str();
-  soak->add_option("--rate", so->rate_hz, "Loop rate in Hz")->capture_default_str();
-  soak->add_option("--drop", so->drop, "Fraction of status packets lost")->capture_default_str();
-  soak->add_option("--corrupt", so->corrupt, "Fraction of bytes corrupted")->capture_default_str();
-  soak->add_option("--remove", so->remove_id, "Remove this servo ID (0 = none)");
-  soak->add_option("--priority", so->priority, "SCHED_FIFO priority of the loop (0 = normal)");
+  soak->add_option("--seconds", so->seconds, "Duration")
+      ->check(capstep::tools::finite_in(0.1, 1e6, "s"))
+      ->capture_default_str();
+  soak->add_option("--rate", so->rate_hz, "Loop rate in Hz")
+      ->check(capstep::tools::finite_in(1.0, 4000.0, "Hz"))
+      ->capture_default_str();
+  soak->add_option("--drop", so->drop, "Fraction of status packets lost")
+      ->check(capstep::tools::finite_in(0.0, 1.0, ""))
+      ->capture_default_str();
+  soak->add_option("--corrupt", so->corrupt, "Fraction of bytes corrupted")
+      ->check(capstep::tools::finite_in(0.0, 1.0, ""))
+      ->capture_default_str();
+  soak->add_option("--remove", so->remove_id, "Remove this servo ID (0 = none)")
+      ->check(CLI::Range(0, 252));
+  soak->add_option("--priority", so->priority, "SCHED_FIFO priority of the loop (0 = normal)")
+      ->check(CLI::Range(0, 99));
   soak->add_flag("--wire-time", so->wire, "Model wire time at --baud");
   soak->callback([opts, so] { cmd_soak(*so, opts->baud); });
 }};

@@ -32,6 +32,7 @@
 #include "sim/lockstep_rig.hpp"
 #include "sim/sim_config.hpp"
 #include "sim/simulation.hpp"
+#include "tools/cli_checks.hpp"
 #include "tools/command_registry.hpp"
 #include "tools/data_files.hpp"
 
@@ -350,7 +351,7 @@ const capstep::tools::CommandRegistration kIdentify{[](CLI::App& app) {
       "Find alpha and delta from open-loop stepping in the simulation (paper's method)");
   auto args = std::make_shared<IdentifyArgs>();
   cmd->add_option("--duration", args->duration_s, "Simulated seconds of stepping")
-      ->check(CLI::Range(1.0, 3600.0))
+      ->check(capstep::tools::finite_in(1.0, 3600.0, "s"))
       ->capture_default_str();
   cmd->add_option("--skip-steps", args->skip_steps, "Steps ignored while the sway builds up")
       ->check(CLI::Range(0, 1000))
@@ -362,7 +363,8 @@ const capstep::tools::CommandRegistration kIdentify{[](CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--actuation-config", args->actuation_config, "Compliant actuation config")
       ->capture_default_str();
-  cmd->add_option("--seed", args->seed, "Simulation seed (default: sim config)");
+  cmd->add_option("--seed", args->seed, "Simulation seed (default: sim config)")
+      ->check(CLI::Range(0LL, 1LL << 62));
   cmd->add_option("--trace", args->trace, "Write a per-cycle CSV of the run to this file");
   cmd->add_flag("--force", args->force, "Write even if 2 delta lies outside the step limits");
   cmd->add_flag("--dry-run", args->dry_run, "Print the result without writing the config");
@@ -370,7 +372,7 @@ const capstep::tools::CommandRegistration kIdentify{[](CLI::App& app) {
                   "Walk the open loop at each of these commanded step sizes [m], comma-separated, "
                   "and fit landing and apex against them; writes nothing")
       ->delimiter(',')
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(capstep::tools::finite_in(0.0, 1.0, "m"));
   cmd->callback([args] {
     if (!args->step_sizes.empty() && !args->trace.empty())
       throw CLI::ValidationError("--trace", "one trace per run: not with --step-sizes");

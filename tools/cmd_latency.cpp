@@ -84,7 +84,12 @@ void run_latency(const LatencyArgs& a) {
   } catch (const std::invalid_argument& e) {
     usage_error(e.what());
   }
-  if (period_ns <= 0) usage_error("--period must be positive (got '" + a.period + "'), e.g. 1ms");
+  // Below ~10 us a wake-up costs more than the period (the loop would only spin, and a 1 ns
+  // period asks for 1e9 samples a second); above 1 s it is no longer a servo loop.
+  if (period_ns < 10 * rt::kNsPerUs || period_ns > rt::kNsPerSec)
+    usage_error("--period must be in [10us, 1s] (got '" + a.period + "'), e.g. 1ms");
+  if (duration_ns > 24 * 3600 * rt::kNsPerSec)
+    usage_error("--duration must be at most 24h (got '" + a.duration + "')");
   if (duration_ns < period_ns) usage_error("--duration must be at least one --period");
   if (a.slices < 0) usage_error("--slices must be at least 1 (or 0 for automatic)");
   if (a.vs_cyclictest && period_ns % rt::kNsPerUs != 0)

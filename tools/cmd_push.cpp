@@ -13,6 +13,7 @@
 #include "sim/experiment/push_campaign.hpp"
 #include "sim/experiment/push_job.hpp"
 #include "sim/experiment/push_report.hpp"
+#include "tools/cli_checks.hpp"
 #include "tools/command_registry.hpp"
 #include "tools/data_files.hpp"
 
@@ -171,6 +172,7 @@ const tools::CommandRegistration kPush{[](CLI::App& app) {
       ->check(CLI::Range(1, 10000))
       ->capture_default_str();
   cmd->add_option("--seed", a->seed, "Campaign seed (each job's seed derives from it)")
+      ->check(CLI::Range(0LL, 1LL << 62))
       ->capture_default_str();
   cmd->add_option("--jobs,-j", a->jobs, "Worker processes (0: one per core)")
       ->check(CLI::Range(0, 256))
@@ -179,19 +181,19 @@ const tools::CommandRegistration kPush{[](CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--out,-o", a->out, "Output folder")->capture_default_str();
   cmd->add_option("--max-impulse", a->protocol.max_impulse_n_s, "Largest |J| (N s)")
-      ->check(CLI::Range(0.0, 100.0))
+      ->check(tools::finite_in(0.0, 100.0, "N s"))
       ->capture_default_str();
   cmd->add_option("--recovery", a->protocol.recovery_s, "Shortest recovery window after a push (s)")
-      ->check(CLI::Range(0.5, 60.0))
+      ->check(tools::finite_in(0.5, 60.0, "s"))
       ->capture_default_str();
   cmd->add_option("--max-window", a->protocol.max_window_s,
                   "Longest wait for the robot to recover before the next push (s)")
-      ->check(CLI::Range(0.5, 600.0))
+      ->check(tools::finite_in(0.5, 600.0, "s"))
       ->capture_default_str();
   cmd->add_option("--settle", a->protocol.settle_s,
                   "Stepping before the first push after a "
                   "reset (s)")
-      ->check(CLI::Range(0.5, 60.0))
+      ->check(tools::finite_in(0.5, 60.0, "s"))
       ->capture_default_str();
   cmd->add_flag("--serial", a->serial, "One worker process (same results, for comparison)");
   cmd->add_flag("!--no-png", a->png, "Skip rendering the PNG plots");

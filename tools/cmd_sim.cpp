@@ -5,6 +5,7 @@
 #include "sim/sim_config.hpp"
 #include "sim/simulation.hpp"
 #include "sim/stand_run.hpp"
+#include "tools/cli_checks.hpp"
 #include "tools/command_registry.hpp"
 #include "tools/data_files.hpp"
 
@@ -116,13 +117,15 @@ const capstep::tools::CommandRegistration kSim{[](CLI::App& app) {
   auto* stand = sim->add_subcommand("stand", "Stand under position control and report drift");
   auto args = std::make_shared<StandArgs>();
   stand->add_option("--duration", args->duration_s, "Simulated seconds")
-      ->check(CLI::Range(0.01, 3600.0))
+      ->check(capstep::tools::finite_in(0.01, 3600.0, "s"))
       ->capture_default_str();
-  stand->add_option("--seed", args->seed, "Noise and solver seed (default: sim config)");
+  stand->add_option("--seed", args->seed, "Noise and solver seed (default: sim config)")
+      ->check(CLI::Range(0LL, 1LL << 62));
   stand->add_option("--solver", args->solver, "quickstep or dworldstep (default: sim config)");
   stand->add_option("--iterations", args->iterations, "QuickStep iterations (default: sim config)")
       ->check(CLI::Range(1, 1000));
-  stand->add_option("--step", args->step_s, "Physics step in seconds (default: sim config)");
+  stand->add_option("--step", args->step_s, "Physics step in seconds (default: sim config)")
+      ->check(capstep::tools::finite_in(1e-5, 0.01, "s"));
   stand->add_option("--actuation", args->actuation, "implicit_motor or explicit_torque");
   stand->add_flag("--no-noise", args->no_noise, "Turn sensor noise off");
   stand->add_flag("--step-in-place", args->step_in_place,
@@ -130,10 +133,13 @@ const capstep::tools::CommandRegistration kSim{[](CLI::App& app) {
   stand->add_flag("--real-time", args->real_time,
                   "Pace the loop in real time (1 kHz absolute deadlines) instead of lockstep");
   stand->add_option("--step-frequency", args->stepping.frequency_hz, "Stepping cycles per second")
+      ->check(capstep::tools::finite_in(0.1, 5.0, "Hz"))
       ->capture_default_str();
   stand->add_option("--step-roll", args->stepping.roll_amplitude_rad, "Sway amplitude (rad)")
+      ->check(capstep::tools::finite_in(0.0, 0.5, "rad"))
       ->capture_default_str();
   stand->add_option("--step-lift", args->stepping.knee_lift_rad, "Knee lift (rad)")
+      ->check(capstep::tools::finite_in(0.0, 1.5, "rad"))
       ->capture_default_str();
   stand->add_option("--urdf", args->urdf, "Robot URDF")->capture_default_str();
   stand->add_option("--robot-config", args->robot_config, "Robot config")->capture_default_str();

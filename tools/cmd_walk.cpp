@@ -17,6 +17,7 @@
 #include "control/model/robot_model.hpp"
 #include "sim/lockstep_rig.hpp"
 #include "sim/sim_config.hpp"
+#include "tools/cli_checks.hpp"
 #include "tools/command_registry.hpp"
 #include "tools/data_files.hpp"
 
@@ -163,7 +164,7 @@ const tools::CommandRegistration kWalk{[](CLI::App& app) {
       ->check(CLI::Range(0LL, 1LL << 62))
       ->capture_default_str();
   cmd->add_option("--duration", a->duration_s, "Simulated seconds of stepping per run")
-      ->check(CLI::Range(1.0, 36000.0))
+      ->check(tools::finite_in(1.0, 36000.0, "s"))
       ->capture_default_str();
   cmd->add_option("--csv", a->csv, "Write one row per run to this CSV file");
   cmd->add_option("--trace", a->trace, "Write a per-cycle CSV of the run (one controller, one seed)");

@@ -27,7 +27,7 @@ void expect_error(const std::string& args, const std::string& needle) {
 }
 
 TEST(ToolsLatencyCli, ZeroPeriodIsRejected) {
-  expect_error("--period 0", "--period must be positive");
+  expect_error("--period 0", "--period must be in [10us, 1s]");
 }
 
 TEST(ToolsLatencyCli, MalformedPeriodIsRejected) { expect_error("--period 1xs", "e.g. 1ms"); }
