@@ -36,6 +36,15 @@ Eigen::Matrix3d to_matrix(const urdf::Rotation& r) {
 
 Eigen::Vector3d to_vec(const urdf::Vector3& v) { return {v.x, v.y, v.z}; }
 
+// Plausibility bounds for a humanoid, so nothing absurd (1e308, inf) reaches the physics or the
+// controller: ODE asserts on non-normalisable quaternions long before it reports anything useful.
+constexpr double kMaxLinkMassKg = 200.0;
+constexpr double kMaxInertiaKgM2 = 100.0;
+constexpr double kMaxOffsetM = 5.0;  // any origin or collision offset within a link
+constexpr double kMaxShapeSizeM = 5.0;
+constexpr double kMaxJointLimitRad = 100.0;
+
+
 Eigen::Matrix3d rpy_matrix(const Eigen::Vector3d& rpy) {
   return (Eigen::AngleAxisd(rpy.z(), Eigen::Vector3d::UnitZ()) *
           Eigen::AngleAxisd(rpy.y(), Eigen::Vector3d::UnitY()) *
@@ -96,6 +105,17 @@ class RobotModelBuilder {
 
   // Actuated joints take the config's order; every URDF revolute joint needs a config entry and
   // vice versa.
+  void check_offset(int line, const std::string& what, const urdf::Vector3& p) const {
+    for (const double v : {p.x, p.y, p.z}) {
+      if (!(std::abs(v) <= kMaxOffsetM)) {
+        std::ostringstream m;
+        m << what << " has an offset of " << v << " m (offsets are within +-" << kMaxOffsetM
+          << " m)";
+        fail(line, m.str(), "give xyz in metres");
+      }
+    }
+  }
+
   void order_joints(const urdf::ModelInterface& urdf) {
     const auto& cfg = m_.config_.joints;
     if (cfg.size() > kMaxDof) {
@@ -147,12 +167,22 @@ class RobotModelBuilder {
       l.is_frame = true;
     } else {
       const auto& in = *ul->inertial;
-      if (!(in.mass > 0.0) || !std::isfinite(in.mass)) {
+      if (!(in.mass > 0.0) || !(in.mass <= kMaxLinkMassKg)) {
         std::ostringstream s;
-        s << "link '" << ul->name << "' has mass " << in.mass;
+        s << "link '" << ul->name << "' has mass " << in.mass << " kg (a humanoid's links are in (0, "
+          << kMaxLinkMassKg << "] kg)";
         fail(line, s.str(), "give every link a positive mass in kg (or remove <inertial> from a "
                             "massless frame on a fixed joint)");
       }
+      for (const double v : {in.ixx, in.ixy, in.ixz, in.iyy, in.iyz, in.izz}) {
+        if (!(std::abs(v) <= kMaxInertiaKgM2)) {
+          std::ostringstream s;
+          s << "link '" << ul->name << "' has an inertia entry " << v
+            << " kg m^2 (bound: |I| <= " << kMaxInertiaKgM2 << ")";
+          fail(line, s.str(), "give <inertia> finite values in kg m^2");
+        }
+      }
+      check_offset(line, "link '" + ul->name + "' <inertial><origin>", in.origin.position);
       Eigen::Matrix3d I;
       I << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
       const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(I);
@@ -173,6 +203,7 @@ class RobotModelBuilder {
                        " collision elements",
              "merge collision shapes");
       }
+      check_offset(line, "link '" + ul->name + "' <collision><origin>", c->origin.position);
       CollisionShape& s = l.shapes[l.shape_count++];
       s.X_link_shape.R = to_matrix(c->origin.rotation);
       s.X_link_shape.p = to_vec(c->origin.position);
@@ -196,6 +227,15 @@ class RobotModelBuilder {
         default:
           fail(line, "link '" + ul->name + "' has a mesh collision shape",
                "use box, cylinder or sphere collision shapes");
+      }
+      const int dims = s.type == ShapeType::box ? 3 : s.type == ShapeType::cylinder ? 2 : 1;
+      for (int k = 0; k < dims; ++k) {
+        if (!(s.size[k] > 0.0) || !(s.size[k] <= kMaxShapeSizeM)) {
+          std::ostringstream m;
+          m << "link '" << ul->name << "' has a collision size of " << s.size[k]
+            << " m (sizes are in (0, " << kMaxShapeSizeM << "] m)";
+          fail(line, m.str(), "give the box, cylinder or sphere positive sizes in metres");
+        }
       }
     }
     ++m_.link_count_;
@@ -235,6 +275,7 @@ class RobotModelBuilder {
     Joint& j = m_.joints_[static_cast<std::size_t>(index)];
     j.name = uj.name;
     j.parent_link = parent_link;
+    check_offset(line, "joint '" + uj.name + "' <origin>", uj.parent_to_joint_origin_transform.position);
     j.X_parent_child_zero.R = to_matrix(uj.parent_to_joint_origin_transform.rotation);
     j.X_parent_child_zero.p = to_vec(uj.parent_to_joint_origin_transform.position);
     if (uj.type == urdf::Joint::FIXED) {
@@ -256,6 +297,12 @@ class RobotModelBuilder {
     j.upper_rad = uj.limits->upper;
     j.effort_nm = uj.limits->effort;
     j.velocity_rad_s = uj.limits->velocity;
+    if (!(std::abs(j.lower_rad) <= kMaxJointLimitRad) || !(std::abs(j.upper_rad) <= kMaxJointLimitRad) ||
+        !(j.effort_nm >= 0.0 && std::isfinite(j.effort_nm)) ||
+        !(j.velocity_rad_s >= 0.0 && std::isfinite(j.velocity_rad_s))) {
+      fail(line, "joint '" + uj.name + "' has a <limit> that is not finite",
+           "give lower and upper in rad (|q| <= 100), effort and velocity >= 0");
+    }
     if (!(j.lower_rad < j.upper_rad)) {
       fail(line, "joint '" + uj.name + "' has lower limit >= upper limit", "fix <limit lower upper>");
     }

@@ -30,6 +30,12 @@ std::string replace_once(std::string s, const std::string& from, const std::stri
   return s;
 }
 
+std::string replace_all(std::string s, const std::string& from, const std::string& to) {
+  for (auto p = s.find(from); p != std::string::npos; p = s.find(from, p + to.size()))
+    s.replace(p, from.size(), to);
+  return s;
+}
+
 int line_of(const std::string& text, const std::string& needle) {
   const auto pos = text.find(needle);
   return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(pos), '\n'));
@@ -102,6 +108,42 @@ TEST(RobotModelErrors, NegativeMass) {
   const auto bad = std::regex_replace(block, std::regex("<mass value=\"[^\"]*\"/>"), "<mass value=\"-1.5\"/>");
   const auto e = load_error(replace_once(kUrdfText, block, bad), kYamlText);
   EXPECT_NE(e.find("'head' has mass -1.5"), std::string::npos) << e;
+}
+
+// Absurd magnitudes stop at the loader with the bound named (they used to reach ODE and abort in
+// dxNormalize4, or give a CoM of inf).
+TEST(RobotModelErrors, HugeMassInertiaOffsetsAndSizesNameTheBound) {
+  struct Case {
+    std::string urdf;
+    const char* message;
+  };
+  const auto trunk = inertial_block("trunk");
+  const Case cases[] = {
+      {replace_once(kUrdfText, trunk,
+                    std::regex_replace(trunk, std::regex("<mass value=\"[^\"]*\"/>"),
+                                       "<mass value=\"1e308\"/>")),
+       "'trunk' has mass 1e+308 kg (a humanoid's links are in (0, 200] kg)"},
+      {replace_once(kUrdfText, trunk,
+                    std::regex_replace(trunk, std::regex("ixx=\"[^\"]*\""), "ixx=\"1e300\"")),
+       "'trunk' has an inertia entry 1e+300 kg m^2"},
+      {replace_once(kUrdfText, "<origin xyz=\"0 0 -0.28\" rpy=\"0 0 0\"/>",
+                    "<origin xyz=\"0 0 1e308\" rpy=\"0 0 0\"/>"),
+       "joint 'left_knee' <origin> has an offset of 1e+308 m (offsets are within +-5 m)"},
+      {replace_all(kUrdfText, "<box size=\"0.12 0.22 0.31\"/>", "<box size=\"0.12 1e308 0.31\"/>"),
+       "'trunk' has a collision size of 1e+308 m (sizes are in (0, 5] m)"},
+      {replace_all(kUrdfText, "<box size=\"0.12 0.22 0.31\"/>", "<box size=\"0.12 0 0.31\"/>"),
+       "'trunk' has a collision size of 0 m"},
+      {replace_all(kUrdfText, "<cylinder radius=\"0.04\" length=\"0.28\"/>",
+                   "<cylinder radius=\"1e308\" length=\"0.28\"/>"),
+       "has a collision size of 1e+308 m"},
+      {replace_once(kUrdfText, "lower=\"0\" upper=\"2.5\"", "lower=\"-1e300\" upper=\"2.5\""),
+       "joint 'left_knee' has a <limit> that is not finite"},
+  };
+  for (const Case& c : cases) {
+    ASSERT_NE(c.urdf, kUrdfText) << c.message;
+    const auto e = load_error(c.urdf, kYamlText);
+    EXPECT_NE(e.find(c.message), std::string::npos) << e;
+  }
 }
 
 TEST(RobotModelErrors, NonTreeTwoParents) {
