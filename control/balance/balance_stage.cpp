@@ -1,5 +1,7 @@
 #include "control/balance/balance_stage.hpp"
 
+#include <sstream>
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -23,6 +25,18 @@ BalanceStage::BalanceStage(const BalanceConfig& config, const LegIk& ik,
   }
   reset(0.0, 1);
   have_time_ = false;
+  // The gait's feet must be reachable by these legs: a leg_height or hip_width from another robot
+  // would otherwise run with every target clamped.
+  for (const GaitLeg leg : {GaitLeg::left, GaitLeg::right}) {
+    LegAngles q{};
+    if (!ik_.solve(leg, gait_.foot(leg), q)) {
+      std::ostringstream m;
+      m << "balance config: the legs cannot reach the gait's standing feet (gait.leg_height = "
+        << config.gait.leg_height << " m, hip_width = " << config.gait.hip_width
+        << " m); use the hip-to-sole height of the robot's standing pose";
+      throw std::invalid_argument(m.str());
+    }
+  }
 }
 
 // A push changes the CoM velocity within a few cycles (40 ms through the estimate's low-pass); an

@@ -51,18 +51,21 @@ const char* to_string(CaptureStepCase c) noexcept {
 
 std::string validate(const CaptureStepParams& p) {
   std::ostringstream err;
-  auto positive = [&](const char* name, double v) {
-    if (!(v > 0.0) || !std::isfinite(v)) err << name << " = " << v << " must be > 0; ";
+  // Upper bounds a humanoid cannot exceed: beyond them the LIP's cosh and sinh overflow into
+  // NaN step sizes (omega = 1e308) long before anything fails.
+  auto positive = [&](const char* name, double v, double max, const char* unit) {
+    if (!(v > 0.0) || !(v <= max))
+      err << name << " = " << v << " must be in (0, " << max << "] " << unit << "; ";
   };
-  positive("omega", p.omega);
-  positive("alpha", p.alpha);
-  positive("delta", p.delta);
-  positive("open_loop_step_time", p.open_loop_step_time);
-  positive("nominal_step_size", p.nominal_step_size);
-  positive("crossing_wait_time", p.crossing_wait_time);
-  positive("max_step_time", p.max_step_time);
-  positive("min_step_size", p.min_step_size);
-  positive("max_step_size", p.max_step_size);
+  positive("omega", p.omega, 20.0, "1/s");
+  positive("alpha", p.alpha, 1.0, "m");
+  positive("delta", p.delta, 1.0, "m");
+  positive("open_loop_step_time", p.open_loop_step_time, 10.0, "s");
+  positive("nominal_step_size", p.nominal_step_size, 2.0, "m");
+  positive("crossing_wait_time", p.crossing_wait_time, 10.0, "s");
+  positive("max_step_time", p.max_step_time, 10.0, "s");
+  positive("min_step_size", p.min_step_size, 2.0, "m");
+  positive("max_step_size", p.max_step_size, 2.0, "m");
   if (!(p.zmp_limit >= 0.0) || !(p.zmp_limit < p.alpha)) {
     err << "zmp_limit = " << p.zmp_limit << " must be in [0, alpha = " << p.alpha
         << ") (0: point foot; the pivot must stay between the foot and the apex); ";

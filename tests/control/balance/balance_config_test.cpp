@@ -69,6 +69,10 @@ TEST(BalanceConfig, ErrorsNameLineKeyAndFix) {
   expect_error(replaced("  eta: 0.2", "  eta: 0.2\n  etaa: 1"), "learner.etaa: unknown key");
   expect_error(with_line("  omega:", "  omega: fast"), "controller.omega: expected a number");
   expect_error(replaced("  hip_width: 0.16", ""), "gait.hip_width: missing");
+  expect_error(replaced("  omega: 3.96 ", "  omega: 1e308 "),
+               "omega = 1e+308 must be in (0, 20] 1/s");
+  expect_error(replaced("  max_step_time: 1.0 ", "  max_step_time: 1e9 "),
+               "max_step_time = 1e+09 must be in (0, 10] s");
   expect_error(replaced("single_support: sway", "single_support: rigid"),
                "gait.single_support: 'rigid' is not sway or hold");
   expect_error(replaced("sway_profile: sine", "sway_profile: cosine"),

@@ -87,6 +87,22 @@ Trace run(BalanceStage& stage, test::LipPlant& plant, double seconds, int push_e
   return r;
 }
 
+// A gait the legs cannot reach (a leg height from another robot) is refused at configure time,
+// naming the key, instead of running with every foot target clamped.
+TEST(BalanceStage, RefusesAGaitTheLegsCannotReach) {
+  const SimpleLegIk ik(0.28, 0.28, 0.045);
+  BalanceConfig c = config(BalanceMode::open_loop);
+  c.gait.leg_height = 5.0;
+  try {
+    BalanceStage stage(c, ik, kLegJoints);
+    FAIL() << "accepted gait.leg_height = 5 m";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("gait.leg_height = 5 m"), std::string::npos) << e.what();
+  }
+  c.gait.leg_height = 0.5;
+  EXPECT_NO_THROW(BalanceStage(c, ik, kLegJoints));
+}
+
 TEST(BalanceStage, WalksTheNominalOrbitOnAnIdealPlant) {
   const BalanceConfig c = config(BalanceMode::timing_step);
   const SimpleLegIk ik(0.28, 0.28, 0.045);
