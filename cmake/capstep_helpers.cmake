@@ -19,6 +19,11 @@ elseif(CAPSTEP_SANITIZE STREQUAL "thread")
 elseif(NOT CAPSTEP_SANITIZE STREQUAL "")
   message(FATAL_ERROR "CAPSTEP_SANITIZE='${CAPSTEP_SANITIZE}': use '', 'address' or 'thread'")
 endif()
+# Fuzz builds: coverage instrumentation in every library, so libFuzzer is guided by the parsers'
+# and loaders' own branches (the fuzz targets add -fsanitize=fuzzer for the driver).
+if(CAPSTEP_BUILD_FUZZERS)
+  target_compile_options(capstep_options INTERFACE -fsanitize=fuzzer-no-link)
+endif()
 install(TARGETS capstep_options EXPORT capstepTargets)
 
 # capstep_add_library(<name> DEPS <targets...>): a static library from every .cpp below the calling
