@@ -92,3 +92,19 @@ kinematics:
 thermal:
   stop_walking_c: 75.0
   resume_walking_c: 65.0
+
+# Device faults while running (control/cycle/device_guard.hpp). A servo that does not answer keeps
+# its last value (flagged) for joint_silent_stop_s, then the robot stops walking and stands; it
+# walks on when the servo answers again. The same for the IMU after imu_silent_stop_s (stale
+# attitude must never drive the capture step). A servo's hardware error (overload, overheating,
+# voltage) stops the walk until it is cleared on request (`capstep dxl reboot`, then the
+# process's clear). The supply, read from the servos, warns below supply_warn_v and stops the
+# walk below supply_stop_v for supply_debounce_s; a servo above temperature_warn_c warns before
+# the thermal guard above stops the walk.
+faults:
+  joint_silent_stop_s: 0.05
+  imu_silent_stop_s: 0.1
+  supply_warn_v: 11.2
+  supply_stop_v: 10.5
+  supply_debounce_s: 0.5
+  temperature_warn_c: 70.0

@@ -25,6 +25,7 @@ RobotCycle::RobotCycle(const RobotModel& model, const BalanceConfig& balance,
       ik_(model),
       stage_(balance, ik_, ik_.leg_joints()),
       actuation_(model, actuation),
+      device_guard_(model.config().faults),
       attitude_model_(make_attitude_estimator_model(model)),
       state_(model),
       kin_(model),
@@ -65,6 +66,10 @@ void RobotCycle::reset() noexcept {
 }
 
 void RobotCycle::set_walking(bool walking) noexcept {
+  if (device_hold_) {  // remembered; the walk starts when the fault clears
+    walk_after_device_ = walking;
+    if (walking) return;
+  }
   if (thermal_hold_) {  // remembered; the guard starts the gait when the servos have cooled
     walk_after_hold_ = walking;
     if (walking) return;
@@ -107,6 +112,35 @@ void RobotCycle::guard_temperature(const SensorFrame& frame) noexcept {
     stop_at_exchange_ = false;
     if (walk_after_hold_ && !walking_) start_walking_ = true;
     walk_after_hold_ = false;
+  }
+}
+
+// A device fault stops the walk in this cycle, not at the next exchange as the thermal guard
+// does: a silent IMU or servo means the controller's inputs may be wrong.
+void RobotCycle::guard_devices(const SensorFrame& frame) noexcept {
+  device_guard_.update(frame, period_s_);
+  if (device_guard_.stop_walking()) {
+    if (!device_hold_) {
+      device_hold_ = true;
+      walk_after_device_ = false;
+    }
+    // Whoever asked for a walk meanwhile (the thermal guard letting go included) waits.
+    walk_after_device_ = walk_after_device_ || walking_ || start_walking_;
+    start_walking_ = false;
+    if (walking_) {
+      walking_ = false;
+      capture_stance_ = true;
+    }
+  } else if (device_hold_) {
+    device_hold_ = false;
+    if (walk_after_device_) {
+      if (thermal_hold_) {
+        walk_after_hold_ = true;
+      } else if (!walking_) {
+        start_walking_ = true;
+      }
+    }
+    walk_after_device_ = false;
   }
 }
 
@@ -181,6 +215,10 @@ const CycleRecord& RobotCycle::update(const SensorFrame& frame, ActuatorCommand&
   out.torque_enable = true;
   guard_temperature(frame);
   if (thermal_hold_) flags |= kCycleThermalHold;
+  guard_devices(frame);
+  if (device_hold_) flags |= kCycleDeviceHold;
+  if (device_guard_.supply_warning()) flags |= kCycleSupplyWarning;
+  if (device_guard_.temperature_warning()) flags |= kCycleTemperatureWarning;
   if (capture_stance_ && !walking_) {
     capture_stance();
     capture_stance_ = false;

@@ -17,6 +17,7 @@
 #include "control/actuation/actuation_stage.hpp"
 #include "control/balance/balance_config.hpp"
 #include "control/balance/balance_stage.hpp"
+#include "control/cycle/device_guard.hpp"
 #include "control/estimation/attitude_estimator.hpp"
 #include "control/gait/model_leg_ik.hpp"
 #include "control/kinematics/forward_kinematics.hpp"
@@ -40,6 +41,11 @@ enum CycleFlags : std::uint16_t {
   /// A servo reached thermal.stop_walking_c (model config): the robot stands until that servo
   /// is at thermal.resume_walking_c, then walks on if it was asked to walk.
   kCycleThermalHold = 1U << 8,
+  /// A device fault (DeviceGuard: a silent servo or IMU, a servo's hardware error, a low supply)
+  /// stopped the walk: the robot stands until it clears, then walks on if it was asked to.
+  kCycleDeviceHold = 1U << 9,
+  kCycleSupplyWarning = 1U << 10,       ///< the supply is below faults.supply_warn_v
+  kCycleTemperatureWarning = 1U << 11,  ///< a servo is above faults.temperature_warn_c
 };
 
 /// What one cycle saw and decided: the log record of the robot process and the input of the
@@ -87,6 +93,12 @@ class RobotCycle {
   /// The thermal guard stopped (or is stopping) the gait; a start waits until it lets go.
   bool thermal_hold() const noexcept { return thermal_hold_; }
   double max_servo_temperature_c() const noexcept { return max_temperature_c_; }
+  /// A device fault stopped (or keeps) the robot standing; a start waits until it clears.
+  bool device_hold() const noexcept { return device_hold_; }
+  const DeviceGuard& device_guard() const noexcept { return device_guard_; }
+  /// The operator cleared the servos' hardware errors (after `capstep dxl reboot`): the walk may
+  /// resume once no servo reports one. Loop function.
+  void clear_hardware_errors() noexcept { device_guard_.clear_hardware_errors(); }
 
   /// One cycle: `frame` in, `out` (all joints, torque on) out; returns the record of this cycle.
   const CycleRecord& update(const SensorFrame& frame, ActuatorCommand& out) noexcept;
@@ -145,6 +157,11 @@ class RobotCycle {
   std::size_t hold_joint_ = 0;  // the servo that started the hold
   double max_temperature_c_ = 0.0;
   void guard_temperature(const SensorFrame& frame) noexcept;
+  // Device guard: stops at once (a fault may mean the data are wrong), resumes when it clears.
+  DeviceGuard device_guard_;
+  bool device_hold_ = false;
+  bool walk_after_device_ = false;
+  void guard_devices(const SensorFrame& frame) noexcept;
 };
 
 }  // namespace capstep::control

@@ -125,7 +125,7 @@ RobotConfig parse_robot_config(const std::string& yaml_text, const std::string& 
   check_keys(c, root, "",
              {"servo_rate_hz", "supply_voltage_v", "joints", "standing_pose_deg", "imu", "compass",
               "estimator", "kinematics"},
-             {"thermal"});
+             {"thermal", "faults"});
   RobotConfig cfg;
   cfg.servo_rate_hz = get_double(c, root["servo_rate_hz"], "servo_rate_hz", 10.0, 4000.0);
   cfg.supply_voltage_v = get_double(c, root["supply_voltage_v"], "supply_voltage_v", 11.1, 14.8);
@@ -220,6 +220,24 @@ RobotConfig parse_robot_config(const std::string& yaml_text, const std::string& 
     if (!(cfg.thermal.resume_walking_c < cfg.thermal.stop_walking_c)) {
       c.fail(th["resume_walking_c"], "thermal.resume_walking_c", "must be below stop_walking_c",
              "set it some degrees lower, e.g. 10 C below");
+    }
+  }
+  if (const YAML::Node f = root["faults"]) {
+    check_keys(c, f, "faults",
+               {"joint_silent_stop_s", "imu_silent_stop_s", "supply_warn_v", "supply_stop_v",
+                "supply_debounce_s", "temperature_warn_c"});
+    FaultParams& p = cfg.faults;
+    p.joint_silent_stop_s =
+        get_double(c, f["joint_silent_stop_s"], "faults.joint_silent_stop_s", 0.001, 1.0);
+    p.imu_silent_stop_s = get_double(c, f["imu_silent_stop_s"], "faults.imu_silent_stop_s", 0.001, 1.0);
+    p.supply_warn_v = get_double(c, f["supply_warn_v"], "faults.supply_warn_v", 0.0, 30.0);
+    p.supply_stop_v = get_double(c, f["supply_stop_v"], "faults.supply_stop_v", 0.0, 30.0);
+    p.supply_debounce_s = get_double(c, f["supply_debounce_s"], "faults.supply_debounce_s", 0.0, 10.0);
+    p.temperature_warn_c =
+        get_double(c, f["temperature_warn_c"], "faults.temperature_warn_c", 20.0, 150.0);
+    if (!(p.supply_stop_v < p.supply_warn_v)) {
+      c.fail(f["supply_stop_v"], "faults.supply_stop_v", "must be below supply_warn_v",
+             "warn before stopping, e.g. warn at 11.2 V and stop at 10.5 V on a 12 V supply");
     }
   }
   return cfg;

@@ -73,6 +73,18 @@ struct ThermalParams {
   double resume_walking_c = 65.0;
 };
 
+/// Device faults while running (RobotCycle's DeviceGuard): how long a servo or the IMU may be
+/// silent before the robot stops walking and stands, and the supply and temperature levels that
+/// warn and stop. A servo's hardware error stops the walk until it is cleared on request.
+struct FaultParams {
+  double joint_silent_stop_s = 0.05;  ///< a servo's last value is held this long, then: stand
+  double imu_silent_stop_s = 0.1;     ///< no fresh IMU sample this long: stand
+  double supply_warn_v = 11.2;        ///< below it: a warning (status line, log)
+  double supply_stop_v = 10.5;        ///< below it for supply_debounce_s: stand
+  double supply_debounce_s = 0.5;     ///< sags shorter than this (a step's current peak) pass
+  double temperature_warn_c = 70.0;   ///< a warning before thermal.stop_walking_c
+};
+
 struct RobotConfig {
   double servo_rate_hz = 1000.0;
   double supply_voltage_v = 12.0;
@@ -82,6 +94,7 @@ struct RobotConfig {
   EstimatorParams estimator;
   KinematicsParams kinematics;
   ThermalParams thermal;  ///< optional section `thermal` (defaults above)
+  FaultParams faults;     ///< optional section `faults` (defaults above)
 };
 
 /// Parses and validates a robot config; `name` is used in error messages. Throws std::runtime_error.

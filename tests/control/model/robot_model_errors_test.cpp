@@ -229,6 +229,19 @@ TEST(RobotModelErrors, ThermalSectionIsOptional) {
   EXPECT_EQ(load_error(kUrdfText, kYamlText.substr(0, start + 1)), "");
 }
 
+TEST(RobotModelErrors, FaultLevelsAreChecked) {
+  const auto yaml = replace_once(kYamlText, "supply_stop_v: 10.5", "supply_stop_v: 11.5");
+  const auto e = load_error(kUrdfText, yaml);
+  EXPECT_NE(e.find("faults.supply_stop_v: must be below supply_warn_v"), std::string::npos) << e;
+  EXPECT_NE(e.find(colon_line(line_of(yaml, "supply_stop_v: 11.5"))), std::string::npos) << e;
+  const auto e2 = load_error(
+      kUrdfText, replace_once(kYamlText, "imu_silent_stop_s: 0.1", "imu_silent_stop_s: 5"));
+  EXPECT_NE(e2.find("faults.imu_silent_stop_s"), std::string::npos) << e2;
+  const auto e3 = load_error(
+      kUrdfText, replace_once(kYamlText, "imu_silent_stop_s: 0.1", "imu_silent_s: 0.1"));
+  EXPECT_NE(e3.find("faults.imu_silent_s: unknown key"), std::string::npos) << e3;
+}
+
 TEST(RobotModelErrors, DuplicateServoId) {
   const auto yaml = replace_once(kYamlText, "{id: 20,", "{id: 19,");
   const auto e = load_error(kUrdfText, yaml);
