@@ -23,6 +23,7 @@
 #include "sim/experiment/push_segmenter.hpp"
 #include "sim/lockstep_rig.hpp"
 #include "sim/simulation.hpp"
+#include "tools/process/decimating_series.hpp"
 #include "tools/process/run_report.hpp"
 
 namespace capstep::tools {
@@ -231,6 +232,12 @@ struct LoopContext {
   }
 };
 
+/// The logger's memory bounds (flat over hours): plot rows of the lateral state, and the newest
+/// pushes that keep their trajectories and energy series. At 100 Hz, 20000 rows are 200 s at full
+/// resolution; a 1 h run plots at 0.2-0.4 s. 400 pushes are 20-30 minutes of demo pushes.
+constexpr std::size_t kPlotRows = 20000;
+constexpr std::size_t kPushesWithTrajectories = 400;
+
 /// Drains the log ring into run_log.csv and the push segmenter (lowest priority). The segmenter
 /// reads the ground truth when the run has it (the embedded simulation), as the push experiment
 /// does, else the controller's estimate.
@@ -270,7 +277,9 @@ class Logger {
   /// Support exchanges in the logged records of the whole run (across falls and restarts).
   std::uint64_t steps() const noexcept { return steps_; }
   std::vector<sim::PushRecord>& pushes() { return finished_; }
-  std::vector<double> t, y, ydot, push_t, push_j, fall_t;
+  /// The plots' lateral state (t, y, ydot) at 100 Hz, decimated past kPlotRows.
+  const DecimatingSeries<3>& lateral() const noexcept { return lateral_; }
+  std::vector<double> push_t, push_j, fall_t;
 
  private:
   void write(const LogRecord& e) {
@@ -283,11 +292,7 @@ class Logger {
                  double{r.step_size_m}, double{r.correction_m}, double{r.apex_error_m}, r.controller_case, r.flags,
                  r.steps, double{r.push_n_s}, double{r.latency_us}, double{r.compute_us},
                  e.true_y_m, e.true_ydot_m_s);
-    if (r.cycle % 10 == 0) {  // 100 Hz for the plots
-      t.push_back(r.t_s);
-      y.push_back(double{r.y_m});
-      ydot.push_back(double{r.ydot_m_s});
-    }
+    if (r.cycle % 10 == 0) lateral_.push({r.t_s, double{r.y_m}, double{r.ydot_m_s}});  // 100 Hz
     if (r.flags & control::kCyclePushed) {
       segmenter_.on_push(r.t_s, double{r.push_n_s}, double{r.phase}, mode_, 0, push_index_++);
       push_t.push_back(r.t_s);
@@ -307,7 +312,17 @@ class Logger {
       segmenter_.on_reset();
       fall_t.push_back(r.t_s);
     }
-    if (auto done = segmenter_.take_finished()) finished_.push_back(std::move(*done));
+    if (auto done = segmenter_.take_finished()) {
+      finished_.push_back(std::move(*done));
+      // Memory stays flat over hours: only the newest pushes keep their trajectory and energy
+      // series (the heat map and energy figures); every push keeps its step energies (the
+      // efficiency) and scalars.
+      if (finished_.size() > kPushesWithTrajectories) {
+        sim::PushRecord& old = finished_[finished_.size() - 1 - kPushesWithTrajectories];
+        std::vector<sim::PhaseSample>().swap(old.trajectory);
+        std::vector<double>().swap(old.excess_energy_series);
+      }
+    }
   }
 
   LoopContext& ctx_;
@@ -320,6 +335,7 @@ class Logger {
   std::uint64_t records_ = 0;
   std::uint64_t steps_ = 0;
   std::vector<sim::PushRecord> finished_;
+  DecimatingSeries<3> lateral_{kPlotRows};
 };
 
 void print_status(const StateSnapshot& s, const rt::LoopStats& st, double t0_s) {
@@ -438,7 +454,8 @@ RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle
   s.step_efficiency_ci_hi = eff.ci_hi;
 
   if (!o.learner_table.empty()) cycle.balance().learner().save(o.learner_table);
-  RunSeries series{logger.t, logger.y, logger.ydot, logger.push_t, logger.push_j, logger.fall_t};
+  RunSeries series{logger.lateral().column(0), logger.lateral().column(1),
+                   logger.lateral().column(2), logger.push_t, logger.push_j, logger.fall_t};
   write_run_report(out, s, series, loop.latency(), ctx->compute, logger.pushes(),
                    cycle.balance().config(), o.png);
   return s;
