@@ -1,10 +1,13 @@
 #include "tools/process/robot_process.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <limits>
 #include <optional>
@@ -232,6 +235,25 @@ struct LoopContext {
   }
 };
 
+/// Throws naming `what`, the path and the fix when `file` could not be written: its folder is
+/// missing or not writable (tried with a scratch file beside it, removed again).
+void preflight_writable(const fs::path& file, const std::string& what) {
+  const fs::path dir = file.has_parent_path() ? file.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    throw std::runtime_error(what + " " + file.string() + ": its folder " + dir.string() +
+                             " does not exist; create it or choose another path");
+  }
+  const fs::path probe = dir / (".capstep-preflight-" + std::to_string(::getpid()));
+  std::FILE* f = std::fopen(probe.c_str(), "w");
+  if (f == nullptr) {
+    throw std::runtime_error(what + " " + file.string() + ": cannot write in " + dir.string() +
+                             " (" + std::strerror(errno) + "); fix its permissions or choose another path");
+  }
+  std::fclose(f);
+  fs::remove(probe, ec);
+}
+
 /// The logger's memory bounds (flat over hours): plot rows of the lateral state, and the newest
 /// pushes that keep their trajectories and energy series. At 100 Hz, 20000 rows are 200 s at full
 /// resolution; a 1 h run plots at 0.2-0.4 s. 400 pushes are 20-30 minutes of demo pushes.
@@ -358,6 +380,9 @@ RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle
                                       sim::Simulation* sim, const RobotProcessOptions& o) {
   const fs::path out(o.out_dir);
   fs::create_directories(out);
+  // Preflight: every file the run writes at its end must be writable now, not found out after an
+  // hour of running.
+  if (!o.learner_table.empty()) preflight_writable(o.learner_table, "the learner table");
   if (!o.learner_table.empty() && fs::exists(o.learner_table)) {
     cycle.balance().learner().load(o.learner_table);
     std::printf("loaded the learned step corrections from %s\n", o.learner_table.c_str());
@@ -453,11 +478,12 @@ RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle
   s.step_efficiency_ci_lo = eff.ci_lo;
   s.step_efficiency_ci_hi = eff.ci_hi;
 
-  if (!o.learner_table.empty()) cycle.balance().learner().save(o.learner_table);
   RunSeries series{logger.lateral().column(0), logger.lateral().column(1),
                    logger.lateral().column(2), logger.push_t, logger.push_j, logger.fall_t};
+  // The summary first: a table that cannot be saved must not cost the run's results.
   write_run_report(out, s, series, loop.latency(), ctx->compute, logger.pushes(),
                    cycle.balance().config(), o.png);
+  if (!o.learner_table.empty()) cycle.balance().learner().save(o.learner_table);
   return s;
 }
 
