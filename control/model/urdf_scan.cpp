@@ -71,6 +71,49 @@ std::string child_attribute(const std::string& body, const std::string& tag, con
   return {};
 }
 
+// Blanks s[from, to) except newlines (line numbers stay right).
+void blank(std::string& s, std::size_t from, std::size_t to) {
+  for (std::size_t i = from; i < to && i < s.size(); ++i) {
+    if (s[i] != '\n') s[i] = ' ';
+  }
+}
+
+// The robot's direct children other than <link> and <joint> (transmission, gazebo, ros2_control,
+// material, ...) are blanked: a <joint> inside a <transmission> names a joint, it is not one.
+// Depth is tracked over start, end and empty-element tags; comments are already blank.
+void blank_extension_elements(std::string& s) {
+  int depth = 0;
+  std::size_t blank_from = std::string::npos;
+  for (std::size_t pos = s.find('<'); pos != std::string::npos; pos = s.find('<', pos + 1)) {
+    const std::size_t gt = s.find('>', pos);
+    if (gt == std::string::npos) break;
+    const char c = pos + 1 < s.size() ? s[pos + 1] : '\0';
+    if (c == '?' || c == '!') {  // <?xml ...?>, <!DOCTYPE ...>
+      pos = gt;
+      continue;
+    }
+    const bool closing = c == '/';
+    const bool empty = s[gt - 1] == '/';
+    if (closing) {
+      --depth;
+      if (depth == 1 && blank_from != std::string::npos) {
+        blank(s, blank_from, gt + 1);
+        blank_from = std::string::npos;
+      }
+    } else {
+      if (depth == 1 && !is_tag_at(s, pos, "link") && !is_tag_at(s, pos, "joint")) {
+        if (empty) {
+          blank(s, pos, gt + 1);
+        } else {
+          blank_from = pos;
+        }
+      }
+      if (!empty) ++depth;
+    }
+    pos = gt;
+  }
+}
+
 [[noreturn]] void fail(const std::string& file, int line, const std::string& what,
                        const std::string& fix) {
   throw std::runtime_error(file + ":" + std::to_string(line) + ": " + what + "; " + fix);
@@ -103,6 +146,7 @@ UrdfScan scan_urdf(const std::string& xml) {
     }
     pos = stop;
   }
+  blank_extension_elements(s);
   UrdfScan scan;
   for (const auto& e : elements(s, "link")) {
     UrdfElement l;

@@ -146,6 +146,30 @@ TEST(RobotModelErrors, HugeMassInertiaOffsetsAndSizesNameTheBound) {
   }
 }
 
+// URDF as ROS users write it: <transmission> (whose <joint> names a joint, it is not one),
+// <gazebo> and other extension elements are ignored, and errors still name the right line.
+TEST(RobotModelErrors, TransmissionsAndGazeboTagsAreIgnored) {
+  const std::string extensions =
+      "  <transmission name=\"left_knee_trans\">\n"
+      "    <type>transmission_interface/SimpleTransmission</type>\n"
+      "    <joint name=\"left_knee\">\n"
+      "      <hardwareInterface>hardware_interface/PositionJointInterface</hardwareInterface>\n"
+      "    </joint>\n"
+      "    <actuator name=\"left_knee_motor\"><mechanicalReduction>1</mechanicalReduction></actuator>\n"
+      "  </transmission>\n"
+      "  <gazebo reference=\"left_foot\"><mu1>0.9</mu1></gazebo>\n"
+      "  <gazebo><plugin name=\"x\" filename=\"libx.so\"><joint>left_knee</joint></plugin></gazebo>\n"
+      "  <ros2_control name=\"r\" type=\"system\"><joint name=\"left_knee\"/></ros2_control>\n"
+      "</robot>";
+  const std::string urdf = replace_once(kUrdfText, "</robot>", extensions);
+  EXPECT_EQ(load_error(urdf, kYamlText), "");
+  // A real error after the extensions still points at its own line.
+  const std::string broken = replace_once(urdf, "<axis xyz=\"0 1 0\"/>", "<axis xyz=\"0 0 0\"/>");
+  const auto e = load_error(broken, kYamlText);
+  EXPECT_NE(e.find("has a zero axis"), std::string::npos) << e;
+  EXPECT_EQ(e.find(":1: "), std::string::npos) << e;
+}
+
 TEST(RobotModelErrors, NonTreeTwoParents) {
   const std::string extra =
       "  <joint name=\"loop\" type=\"fixed\">\n    <parent link=\"trunk\"/>\n"
