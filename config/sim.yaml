@@ -61,6 +61,9 @@ magnetometer:
 fall:
   tilt_threshold_deg: 45.0
   non_foot_contact_is_fall: true
+  # The trunk below this fraction of its standing height is a fall (a collapse, or a robot whose
+  # feet have no collision shapes sinking through the floor); 0: off.
+  min_height_fraction: 0.5
 
 noise: true
 seed: 1

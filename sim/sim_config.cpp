@@ -162,6 +162,8 @@ void SimConfig::validate() const {
   check(magnetometer.noise_std_au >= 0.0, "magnetometer.noise_std_au", "must be >= 0");
   check(fall.tilt_threshold_rad > 0.0 && fall.tilt_threshold_rad < std::numbers::pi,
         "fall.tilt_threshold_deg", "must be in (0, 180) deg");
+  check(fall.min_height_fraction >= 0.0 && fall.min_height_fraction <= 0.95,
+        "fall.min_height_fraction", "must be in [0, 0.95] (0: off)");
 }
 
 SimConfig parse_sim_config(const std::string& yaml_text, const std::string& source_name) {
@@ -296,6 +298,7 @@ SimConfig parse_sim_config(const std::string& yaml_text, const std::string& sour
     Section s(top.child("fall"), "fall", source_name);
     s.get_deg("tilt_threshold_deg", cfg.fall.tilt_threshold_rad);
     s.get("non_foot_contact_is_fall", cfg.fall.non_foot_contact_is_fall, "true or false");
+    s.get("min_height_fraction", cfg.fall.min_height_fraction, "a number in [0, 0.95]");
     s.finish();
   }
   top.get("noise", cfg.noise, "true or false");

@@ -94,6 +94,8 @@ struct MagnetometerConfig {
 struct FallConfig {
   double tilt_threshold_rad = 0.785;  ///< 45 deg between trunk z and world z
   bool non_foot_contact_is_fall = true;
+  /// The trunk below this fraction of its standing height is a fall (0: off).
+  double min_height_fraction = 0.5;
 };
 
 struct SimConfig {

@@ -88,6 +88,7 @@ void Simulation::reset_to_standing() {
   imu_vel_before_.setZero();
   imu_acc_.setZero();
   fall_ = FallReason::none;
+  trunk_height_standing_m_ = world_.link_pose(0).translation().z();
 }
 
 void Simulation::reset(std::uint64_t seed) {
@@ -184,7 +185,24 @@ void Simulation::check_fall() noexcept {
     fall_ = FallReason::tilt;
   } else if (config_.fall.non_foot_contact_is_fall && world_.contacts().other_points > 0) {
     fall_ = FallReason::non_foot_contact;
+  } else if (world_.link_pose(0).translation().z() <
+             config_.fall.min_height_fraction * trunk_height_standing_m_) {
+    fall_ = FallReason::sank;
   }
+}
+
+const char* to_string(FallReason r) noexcept {
+  switch (r) {
+    case FallReason::none:
+      return "none";
+    case FallReason::tilt:
+      return "trunk tilt";
+    case FallReason::non_foot_contact:
+      return "non-foot contact";
+    case FallReason::sank:
+      return "trunk sank below half its standing height";
+  }
+  return "?";
 }
 
 void Simulation::read_sensors(SensorFrame& f) const noexcept {

@@ -23,7 +23,11 @@
 
 namespace capstep::sim {
 
-enum class FallReason : std::uint8_t { none = 0, tilt = 1, non_foot_contact = 2 };
+/// tilt: the trunk past fall.tilt_threshold_rad; non_foot_contact: a link other than a sole
+/// touched the ground; sank: the trunk below fall.min_height_fraction of its standing height (a
+/// collapse, or a robot without foot collision shapes falling through the floor).
+enum class FallReason : std::uint8_t { none = 0, tilt = 1, non_foot_contact = 2, sank = 3 };
+const char* to_string(FallReason r) noexcept;
 
 /// What really happened (for tests and experiments only).
 struct GroundTruth {
@@ -102,6 +106,7 @@ class Simulation {
   Eigen::Vector3d imu_vel_before_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d imu_acc_ = Eigen::Vector3d::Zero();
   FallReason fall_ = FallReason::none;
+  double trunk_height_standing_m_ = 0.0;  // trunk origin above the ground, standing pose
 };
 
 }  // namespace capstep::sim

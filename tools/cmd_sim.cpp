@@ -98,8 +98,7 @@ void run_stand_command(const StandArgs& a) {
   std::printf("contacts at end: %d foot points, %d other points\n", s.foot_points_end,
               s.other_points_end);
   if (s.fell) {
-    std::printf("fell: yes (%s at %.3f s)\n",
-                s.fall == sim::FallReason::tilt ? "trunk tilt" : "non-foot contact", s.fall_time_s);
+    std::printf("fell: yes (%s at %.3f s)\n", sim::to_string(s.fall), s.fall_time_s);
   } else {
     std::printf("fell: no\n");
   }

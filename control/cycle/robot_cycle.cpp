@@ -62,6 +62,9 @@ void RobotCycle::reset() noexcept {
   stance_valid_ = false;  // reset: the robot is put back in the standing pose
   stop_at_exchange_ = false;  // a thermal hold stays until the servos have cooled
   last_stamp_ns_ = 0;
+  // A reset robot has rebooted servos (the simulation's come back without errors); one that
+  // still reports an error latches the guard again at the next cycle.
+  device_guard_.clear_hardware_errors();
   stage_.reset(0.0, +1);
 }
 
