@@ -10,7 +10,10 @@
 /// - sole:    per foot, on the sole plate under the ankle axes; z normal to the sole, x forward.
 /// - support: origin at the support foot's sole frame, z against gravity, x the sole's x projected
 ///            onto the horizontal plane (the frame the capture-step controller works in).
-/// - imu:     the IMU board frame (URDF link `imu_link` plus the configured mounting rotation).
+/// - imu:     the IMU board frame (the URDF link config/robot.yaml `imu.link` names, plus the
+///            configured mounting rotation).
+/// Link names are the robot's own: the sole links are config/robot.yaml `soles`, the trunk is the
+/// URDF's root link; none is written in code.
 #include <cstdint>
 #include <string_view>
 
@@ -24,11 +27,7 @@ constexpr Foot other(Foot f) noexcept { return f == Foot::left ? Foot::right : F
 
 namespace frames {
 inline constexpr std::string_view kWorld = "world";
-inline constexpr std::string_view kTrunk = "trunk";
 inline constexpr std::string_view kSupport = "support";
-inline constexpr std::string_view kLeftSole = "left_sole";
-inline constexpr std::string_view kRightSole = "right_sole";
-inline constexpr std::string_view kImu = "imu_link";
 }  // namespace frames
 
 }  // namespace capstep::control

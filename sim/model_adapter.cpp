@@ -154,6 +154,8 @@ RobotDescription describe_robot(const control::RobotModel& model) {
   r.imu_body = body_of_link[static_cast<std::size_t>(imu_link)];
   r.X_imu_link_imu = X_body_link[static_cast<std::size_t>(imu_link)];
   r.X_imu_link_imu.linear() = r.X_imu_link_imu.linear() * model.imu().R_link_sensor;
+  for (const control::Foot f : {control::Foot::left, control::Foot::right})
+    r.leg_joints[static_cast<std::size_t>(f)] = model.leg_joints(f);
   r.standing_q_rad.assign(model.standing_pose().begin(),
                           model.standing_pose().begin() + static_cast<long>(model.dof()));
   r.validate();

@@ -10,6 +10,7 @@
 #include <Eigen/Geometry>
 
 #include <string>
+#include <array>
 #include <vector>
 
 namespace capstep::sim {
@@ -70,6 +71,9 @@ struct RobotDescription {
   int imu_body = 0;
   Eigen::Isometry3d X_imu_link_imu = Eigen::Isometry3d::Identity();  ///< IMU frame in its link
   std::vector<double> standing_q_rad;  ///< standing pose, one entry per joint (may be empty)
+  /// Per leg [left, right], joint indices root to foot (hip yaw, hip roll, hip pitch, knee, ankle
+  /// pitch, ankle roll), from the model's chains to its soles; -1 where the robot has no legs.
+  std::array<std::array<int, 6>, 2> leg_joints{{{-1, -1, -1, -1, -1, -1}, {-1, -1, -1, -1, -1, -1}}};
   /// Weld the root to the world where it is placed (test rigs: a pendulum, a servo on a bench).
   bool fixed_root = false;
 

@@ -10,17 +10,16 @@ namespace capstep::sim {
 
 SteppingInPlace::SteppingInPlace(const RobotDescription& robot, const SteppingParams& params)
     : p_(params), joint_count_(static_cast<std::uint32_t>(robot.joints.size())) {
-  auto find = [&](const std::string& name) {
-    const int j = robot.find_joint(name);
-    if (j < 0)
-      throw std::invalid_argument("stepping pattern: the robot has no joint '" + name + "'");
-    return j;
-  };
-  const char* sides[2] = {"left_", "right_"};
   for (std::size_t s = 0; s < 2; ++s) {
-    const std::string side = sides[s];
-    legs_[s] = Leg{find(side + "hip_roll"), find(side + "hip_pitch"), find(side + "knee"),
-                   find(side + "ankle_pitch"), find(side + "ankle_roll")};
+    const auto& leg = robot.leg_joints[s];
+    for (const int j : leg) {
+      if (j < 0 || static_cast<std::size_t>(j) >= robot.joints.size())
+        throw std::invalid_argument(
+            "stepping pattern: the robot description has no legs (describe_robot() of a model "
+            "with two soles sets them)");
+    }
+    // Chain order: hip yaw, hip roll, hip pitch, knee, ankle pitch, ankle roll.
+    legs_[s] = Leg{leg[1], leg[2], leg[3], leg[4], leg[5]};
   }
   for (std::size_t j = 0; j < robot.joints.size() && j < kMaxJoints; ++j) {
     standing_[j] = robot.standing_q_rad.empty() ? 0.0 : robot.standing_q_rad[j];

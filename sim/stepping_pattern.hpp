@@ -21,8 +21,8 @@ struct SteppingParams {
 
 class SteppingInPlace {
  public:
-  /// Finds the leg joints by their model names (left_/right_ hip_roll, hip_pitch, knee,
-  /// ankle_pitch, ankle_roll); throws std::invalid_argument naming a missing one.
+  /// Takes the leg joints from the description's leg chains (hip roll, hip pitch, knee, ankle
+  /// pitch, ankle roll of each); throws std::invalid_argument when it has none.
   SteppingInPlace(const RobotDescription& robot, const SteppingParams& params);
   /// The command at time t (s): standing pose plus the pattern. Loop function.
   void command(double t_s, ActuatorCommand& cmd) const noexcept;

@@ -80,6 +80,7 @@ SensorConfig get_sensor(const Ctx& c, const YAML::Node& n, const std::string& pa
   }
   SensorConfig s;
   s.link = get_string(c, n["link"], path + ".link");
+  s.line = n["link"].Mark().line + 1;
   s.rpy_rad = get_vec3(c, n["rpy_deg"], path + ".rpy_deg", -360.0, 360.0) * kDegToRad;
   return s;
 }
@@ -124,7 +125,7 @@ RobotConfig parse_robot_config(const std::string& yaml_text, const std::string& 
   const YAML::Node root = load_yaml_text(c, yaml_text);
   check_keys(c, root, "",
              {"servo_rate_hz", "supply_voltage_v", "joints", "standing_pose_deg", "imu", "compass",
-              "estimator", "kinematics"},
+              "soles", "estimator", "kinematics"},
              {"thermal", "faults"});
   RobotConfig cfg;
   cfg.servo_rate_hz = get_double(c, root["servo_rate_hz"], "servo_rate_hz", 10.0, 4000.0);
@@ -191,6 +192,12 @@ RobotConfig parse_robot_config(const std::string& yaml_text, const std::string& 
   cfg.estimator.declination_rad =
       get_double(c, comp["declination_deg"], "compass.declination_deg", -180.0, 180.0) * kDegToRad;
   cfg.estimator.hard_iron = get_vec3(c, comp["hard_iron"], "compass.hard_iron", -1e6, 1e6);
+  const YAML::Node soles = root["soles"];
+  check_keys(c, soles, "soles", {"left", "right"});
+  cfg.soles.left = get_string(c, soles["left"], "soles.left");
+  cfg.soles.right = get_string(c, soles["right"], "soles.right");
+  cfg.soles.line_left = soles["left"].Mark().line + 1;
+  cfg.soles.line_right = soles["right"].Mark().line + 1;
 
   const YAML::Node est = root["estimator"];
   check_keys(c, est, "estimator",

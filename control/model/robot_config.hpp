@@ -44,6 +44,15 @@ struct JointConfig {
 struct SensorConfig {
   std::string link;
   Eigen::Vector3d rpy_rad = Eigen::Vector3d::Zero();
+  int line = 0;  ///< line of its `link` key in the config file (for error messages)
+};
+
+/// The URDF links of the sole frames (config `soles`): per foot, on the sole plate under the
+/// ankle axes, z normal to the sole, x forward. Each foot's leg is the chain of revolute joints
+/// from the trunk to its sole.
+struct SoleConfig {
+  std::string left, right;
+  int line_left = 0, line_right = 0;  ///< lines in the config file
 };
 
 /// Mahony attitude filter and magnetometer heading parameters (control/estimation).
@@ -91,6 +100,7 @@ struct RobotConfig {
   std::vector<JointConfig> joints;
   std::vector<std::pair<std::string, double>> standing_pose_rad;  ///< joint name, angle
   SensorConfig imu, compass;
+  SoleConfig soles;
   EstimatorParams estimator;
   KinematicsParams kinematics;
   ThermalParams thermal;  ///< optional section `thermal` (defaults above)

@@ -341,12 +341,14 @@ class RobotModelBuilder {
   void resolve_frames() {
     const RobotConfig& cfg = m_.config_;
     for (Foot f : {Foot::left, Foot::right}) {
-      const auto name = f == Foot::left ? frames::kLeftSole : frames::kRightSole;
+      const std::string& name = f == Foot::left ? cfg.soles.left : cfg.soles.right;
       const int sole = m_.find_link(name);
       if (sole < 0) {
-        fail(1, "no link named '" + std::string(name) + "'",
-             "add a massless <link name=\"" + std::string(name) +
-                 "\"/> on a fixed joint under the foot, at the sole under the ankle");
+        fail_cfg(f == Foot::left ? cfg.soles.line_left : cfg.soles.line_right,
+                 std::string("soles.") + (f == Foot::left ? "left" : "right") + ": link '" + name +
+                     "' is not in " + file_,
+                 "name the URDF link of the sole frame (under the ankle, z normal to the sole), "
+                 "or add a massless <link> on a fixed joint there");
       }
       m_.sole_link_[static_cast<std::size_t>(f)] = sole;
       // The leg's revolute joints, root to foot.
@@ -368,8 +370,8 @@ class RobotModelBuilder {
       SensorMount out;
       out.link = m_.find_link(s.link);
       if (out.link < 0) {
-        fail_cfg(1, std::string(key) + ".link: link '" + s.link + "' is not in " + file_,
-                 "name a link of the URDF (e.g. imu_link)");
+        fail_cfg(s.line, std::string(key) + ".link: link '" + s.link + "' is not in " + file_,
+                 "name the URDF link the board is screwed to");
       }
       out.R_link_sensor = rpy_matrix(s.rpy_rad);
       return out;

@@ -77,6 +77,13 @@ compass:
   declination_deg: 3.0           # local magnetic declination, east positive (true = magnetic + decl.)
   hard_iron: [0.0, 0.0, 0.0]     # offset subtracted from the raw reading (sensor units)
 
+# The URDF links of the sole frames, one per foot: on the sole plate under the ankle axes, z normal
+# to the sole, x forward (massless links on fixed joints in models/teensize.urdf). Each leg is the
+# chain of six revolute joints from the trunk to its sole.
+soles:
+  left: left_sole
+  right: right_sole
+
 # Attitude and heading estimator (control/estimation): Mahony complementary filter on SO(3).
 estimator:
   kp_acc: 1.0                   # accelerometer correction gain (1/s): tilt time constant ~1 s

@@ -266,6 +266,27 @@ TEST(RobotModelErrors, FaultLevelsAreChecked) {
   EXPECT_NE(e3.find("faults.imu_silent_s: unknown key"), std::string::npos) << e3;
 }
 
+// The sole frames are named in the robot config, not in code; a wrong name points at its key.
+TEST(RobotModelErrors, SoleLinksComeFromTheConfig) {
+  const auto yaml = replace_once(kYamlText, "  left: left_sole", "  left: left_foot_plate");
+  const auto e = load_error(kUrdfText, yaml);
+  EXPECT_NE(e.find("soles.left: link 'left_foot_plate' is not in"), std::string::npos) << e;
+  EXPECT_NE(e.find(colon_line(line_of(yaml, "left: left_foot_plate"))), std::string::npos) << e;
+  // Renamed in both files, the robot loads: nothing in the code knows the name.
+  const auto urdf = std::regex_replace(kUrdfText, std::regex("\"left_sole\""), "\"left_foot_plate\"");
+  ASSERT_NE(urdf, kUrdfText);
+  EXPECT_EQ(load_error(urdf, yaml), "");
+  const auto missing = load_error(kUrdfText, replace_once(kYamlText, "soles:\n", "sole:\n"));
+  EXPECT_NE(missing.find("sole: unknown key"), std::string::npos) << missing;
+}
+
+TEST(RobotModelErrors, ImuLinkErrorNamesItsLine) {
+  const auto yaml = replace_once(kYamlText, "imu:\n  link: imu_link", "imu:\n  link: imu_board");
+  const auto e = load_error(kUrdfText, yaml);
+  EXPECT_NE(e.find("imu.link: link 'imu_board' is not in"), std::string::npos) << e;
+  EXPECT_NE(e.find(colon_line(line_of(yaml, "link: imu_board"))), std::string::npos) << e;
+}
+
 TEST(RobotModelErrors, DuplicateServoId) {
   const auto yaml = replace_once(kYamlText, "{id: 20,", "{id: 19,");
   const auto e = load_error(kUrdfText, yaml);
