@@ -25,11 +25,11 @@ RobotCycle::RobotCycle(const RobotModel& model, const BalanceConfig& balance,
       ik_(model),
       stage_(balance, ik_, ik_.leg_joints()),
       actuation_(model, actuation),
-      device_guard_(model.config().faults),
       attitude_model_(make_attitude_estimator_model(model)),
       state_(model),
       kin_(model),
-      period_s_(1.0 / model.config().servo_rate_hz) {
+      period_s_(1.0 / model.config().servo_rate_hz),
+      device_guard_(model.config().faults) {
   // The sagittal reference: where the CoM stands over the sole in the standing pose (the model's
   // CoM is not above the sole frame's origin). Computed once, with an upright trunk.
   RobotState standing(model);
