@@ -4,6 +4,7 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 namespace capstep::control {
 
@@ -43,8 +44,15 @@ void check_keys(const YamlContext& c, const YAML::Node& map, const std::string& 
   std::string allowed;
   for (auto k : required) allowed += std::string(allowed.empty() ? "" : ", ") + std::string(k);
   for (auto k : optional) allowed += std::string(allowed.empty() ? "" : ", ") + std::string(k);
+  std::vector<std::string> seen;
   for (const auto& kv : map) {
     const auto key = kv.first.as<std::string>();
+    // yaml-cpp keeps both entries of a repeated key and lookups see only the first: the second
+    // would be silently ignored.
+    if (std::find(seen.begin(), seen.end(), key) != seen.end())
+      c.fail(kv.first, yaml_join(path, key), "duplicate key",
+             "keep one `" + key + ":` (the earlier one would win)");
+    seen.push_back(key);
     const bool known = std::find(required.begin(), required.end(), key) != required.end() ||
                        std::find(optional.begin(), optional.end(), key) != optional.end();
     if (!known)

@@ -24,8 +24,8 @@ std::string yaml_join(const std::string& path, const std::string& key);
 /// Parses `text`; a syntax error names the line, an empty text says to start from the example.
 YAML::Node load_yaml_text(const YamlContext& c, const std::string& text);
 
-/// `map` must be a mapping with every key of `required`, and no key outside `required` and
-/// `optional`.
+/// `map` must be a mapping with every key of `required`, no key outside `required` and
+/// `optional`, and no key twice.
 void check_keys(const YamlContext& c, const YAML::Node& map, const std::string& path,
                 std::initializer_list<std::string_view> required,
                 std::initializer_list<std::string_view> optional = {});
