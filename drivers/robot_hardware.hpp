@@ -1,7 +1,11 @@
 #pragma once
-/// The real robot's hardware: the Dynamixel bus plus the CAN IMU behind one HardwareInterface.
+/// The real robot's hardware: the Dynamixel buses plus the CAN IMU behind one HardwareInterface.
 /// Also what `hil` runs, with the bus on an emulator's pty and the IMU on an emulator's socket.
+/// Several buses (one adapter per limb) are read one after the other, each with an equal share
+/// of the time left before the cycle's read deadline, so one silent bus cannot take the others'
+/// budget; each bus fills the joints of its servos.
 #include <cstdint>
+#include <vector>
 
 #include "drivers/can/imu_can.hpp"
 #include "drivers/dxl/bus_master.hpp"
@@ -12,7 +16,9 @@ namespace capstep::drivers {
 class RobotHardware final : public HardwareInterface {
  public:
   /// `imu` may be null (a bench setup with servos only). Both must outlive this object.
-  RobotHardware(dxl::BusMaster& bus, can::ImuCan* imu) noexcept : bus_(bus), imu_(imu) {}
+  RobotHardware(dxl::BusMaster& bus, can::ImuCan* imu) : buses_{&bus}, imu_(imu) {}
+  /// Several buses, each with its own servos (no joint on two). None may be null.
+  RobotHardware(std::vector<dxl::BusMaster*> buses, can::ImuCan* imu);
 
   void configure() override;
   /// Torque on, holding the present positions (no jump to a stale goal).
@@ -20,15 +26,14 @@ class RobotHardware final : public HardwareInterface {
   void deactivate() noexcept override;
   bool read(SensorFrame& frame, std::int64_t deadline_ns) noexcept override;
   bool write(const ActuatorCommand& command, std::int64_t deadline_ns) noexcept override;
-  std::int64_t read_wait_lateness_ns() const noexcept override {
-    return bus_.read_wait_lateness_ns();
-  }
+  std::int64_t read_wait_lateness_ns() const noexcept override;
 
-  dxl::BusMaster& bus() noexcept { return bus_; }
+  dxl::BusMaster& bus() noexcept { return *buses_.front(); }
+  const std::vector<dxl::BusMaster*>& buses() const noexcept { return buses_; }
   can::ImuCan* imu() noexcept { return imu_; }
 
  private:
-  dxl::BusMaster& bus_;
+  std::vector<dxl::BusMaster*> buses_;
   can::ImuCan* imu_;
   SensorFrame last_{};
 };

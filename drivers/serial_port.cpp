@@ -6,6 +6,7 @@
 #include <fcntl.h>
 #include <linux/serial.h>
 #include <poll.h>
+#include <sys/file.h>
 #include <sys/ioctl.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -40,6 +41,10 @@ bool wait_fd(int fd, short events, std::int64_t deadline_ns) noexcept {
     if (errno != EINTR) return false;
   }
 }
+std::string busy_fix(const std::string& path) {
+  return "busy, another process has it open (see `fuser -v " + path +
+         "`; stop that process, e.g. another capstep or a serial monitor, and start again)";
+}
 }  // namespace
 
 int read_latency_timer_ms(const std::string& tty_path, const std::string& sysfs_root) {
@@ -56,13 +61,26 @@ SerialPort::SerialPort(const std::string& path, const SerialOptions& options) : 
     if (err == ENOENT)
       throw std::runtime_error("serial port " + path +
                                ": no such device (is the adapter plugged in? check `ls "
-                               "/dev/ttyUSB* /dev/ttyACM*` and --port)");
+                               "/dev/ttyUSB* /dev/ttyACM*` and the device path)");
     if (err == EACCES || err == EPERM)
       throw std::runtime_error(
           "serial port " + path +
           ": permission denied (add yourself to the dialout group: `sudo usermod -aG dialout "
           "$USER` and log in again, or add a udev rule with MODE=\"0666\")");
+    if (err == EBUSY)
+      throw std::runtime_error("serial port " + path + ": " + busy_fix(path));
     throw std::runtime_error("serial port " + path + ": " + std::strerror(err));
+  }
+  // One owner per bus: two processes writing one bus corrupt each other's packets. An advisory
+  // lock (as minicom, screen and the ROBOTIS tools' lock files intend) that the kernel drops with
+  // the fd, so a crashed process leaves no stale lock.
+  if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int err = errno;
+    ::close(fd_);
+    fd_ = -1;
+    if (err == EWOULDBLOCK)
+      throw std::runtime_error("serial port " + path + ": " + busy_fix(path));
+    throw std::runtime_error("serial port " + path + ": flock: " + std::strerror(err));
   }
   if (!isatty(fd_)) {
     ::close(fd_);

@@ -30,8 +30,10 @@ struct SerialInfo {
 class SerialPort {
  public:
   SerialPort() = default;
-  /// Opens and configures `path`. Throws std::runtime_error naming the device and the fix for a
-  /// missing device, a permission problem (dialout group / udev rule) or a non-tty.
+  /// Opens, locks (flock, exclusive, released with the fd) and configures `path`. Throws
+  /// std::runtime_error naming the device and the fix for a missing device, a permission
+  /// problem (dialout group / udev rule), a port another process holds (EBUSY or the lock) or a
+  /// non-tty.
   SerialPort(const std::string& path, const SerialOptions& options);
   /// Takes over `fd`, a byte stream that is not a tty (one end of an emulator's socketpair),
   /// as a serial line at `baud`: no termios, the baud only sets wire_time_ns(). Made

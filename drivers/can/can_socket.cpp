@@ -5,6 +5,7 @@
 #include <linux/can/raw.h>
 #include <net/if.h>
 #include <sys/socket.h>
+#include <sys/un.h>
 #include <sys/uio.h>
 #include <unistd.h>
 
@@ -12,6 +13,7 @@
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "rt/clock.hpp"
@@ -66,6 +68,32 @@ CanSocket CanSocket::open_interface(const std::string& interface) {
     const int err = errno;
     ::close(fd);
     throw std::runtime_error("CAN interface " + interface + ": bind: " + std::strerror(err));
+  }
+  return CanSocket(fd, true);
+}
+
+CanSocket CanSocket::open_unix(const std::string& path) {
+  sockaddr_un addr{};
+  if (path.empty() || path.size() >= sizeof addr.sun_path)
+    throw std::runtime_error("CAN unix socket '" + path + "': the path must have 1.." +
+                             std::to_string(sizeof addr.sun_path - 1) + " characters");
+  const int fd = ::socket(AF_UNIX, SOCK_SEQPACKET | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+  if (fd < 0)
+    throw std::runtime_error("CAN unix socket " + path + ": socket: " + std::strerror(errno));
+  addr.sun_family = AF_UNIX;
+  std::memcpy(addr.sun_path, path.c_str(), path.size());
+  // A non-blocking connect on a unix socket completes at once or fails (no EINPROGRESS).
+  if (::connect(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0) {
+    const int err = errno;
+    ::close(fd);
+    if (err == ENOENT || err == ECONNREFUSED)
+      throw std::runtime_error("CAN unix socket " + path + ": " + std::strerror(err) +
+                               " (nothing serves it: start the emulator first, or give the "
+                               "robot's `interface:` instead)");
+    if (err == EACCES)
+      throw std::runtime_error("CAN unix socket " + path +
+                               ": permission denied (run as the user that owns the socket)");
+    throw std::runtime_error("CAN unix socket " + path + ": connect: " + std::strerror(err));
   }
   return CanSocket(fd, true);
 }

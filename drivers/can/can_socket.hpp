@@ -73,6 +73,10 @@ class CanSocket {
   /// CAN_RAW socket bound to `interface` (e.g. "can0", "vcan0"). Throws with the fix when the
   /// kernel has no AF_CAN (EAFNOSUPPORT) or the interface does not exist.
   static CanSocket open_interface(const std::string& interface);
+  /// Test/emulation hook: connects to a SOCK_SEQPACKET unix socket at `path` whose records are
+  /// struct can_frame (a device emulator in another process; `capstep emulate-devices`). Throws
+  /// with the fix when nothing listens there.
+  static CanSocket open_unix(const std::string& path);
   /// Adopts an already-open fd (a CAN socket, or a SOCK_SEQPACKET stand-in in tests).
   static CanSocket adopt(int fd, bool owns_fd = true);
   ~CanSocket();

@@ -94,6 +94,17 @@ TEST(SerialPort, ClearErrors) {
   }
 }
 
+TEST(SerialPort, APortAnotherProcessHoldsIsBusy) {
+  Pty pty;
+  SerialPort first(pty.slave, SerialOptions{});
+  const std::string e = error_of(pty.slave);
+  EXPECT_NE(e.find("serial port " + std::string(pty.slave) + ": busy, another process has it open"),
+            std::string::npos) << e;
+  EXPECT_NE(e.find("fuser -v"), std::string::npos) << e;
+  first.close();
+  EXPECT_NO_THROW(SerialPort(pty.slave, SerialOptions{}));  // the lock went with the fd
+}
+
 TEST(SerialPort, LatencyTimerRead) {
   const auto root = std::filesystem::temp_directory_path() / "capstep_sysfs_test";
   std::filesystem::create_directories(root / "ttyUSB7");

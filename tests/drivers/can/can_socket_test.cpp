@@ -5,8 +5,10 @@
 #include <linux/can.h>
 #include <linux/can/error.h>
 #include <sys/socket.h>
+#include <sys/un.h>
 #include <unistd.h>
 
+#include <array>
 #include <cstring>
 #include <stdexcept>
 
@@ -151,4 +153,47 @@ TEST(ImuCan, CompleteSamplesStaleAndAge) {
   EXPECT_TRUE(out.valid);
   EXPECT_TRUE(out.stale);
   EXPECT_EQ(out.age_cycles, 3u);
+}
+
+TEST(CanSocket, UnixSocketHookReceivesFramesFromAnotherEnd) {
+  const std::string path = "/tmp/capstep_can_unix_test.sock";
+  ::unlink(path.c_str());
+  const int listener = ::socket(AF_UNIX, SOCK_SEQPACKET, 0);
+  ASSERT_GE(listener, 0);
+  sockaddr_un addr{};
+  addr.sun_family = AF_UNIX;
+  std::strcpy(addr.sun_path, path.c_str());
+  ASSERT_EQ(::bind(listener, reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0);
+  ASSERT_EQ(::listen(listener, 1), 0);
+  CanSocket s = CanSocket::open_unix(path);
+  const int served = ::accept(listener, nullptr, nullptr);
+  ASSERT_GE(served, 0);
+  can_frame f{};
+  f.can_id = 0x21;
+  f.len = 2;
+  f.data[0] = 7;
+  ASSERT_EQ(::write(served, &f, sizeof f), static_cast<ssize_t>(sizeof f));
+  std::array<Frame, 4> out{};
+  std::size_t n = 0;
+  for (int i = 0; i < 100 && n == 0; ++i) {
+    n = s.drain(out);
+    if (n == 0) ::usleep(1000);
+  }
+  ASSERT_EQ(n, 1u);
+  EXPECT_EQ(out[0].can_id, 0x21u);
+  EXPECT_EQ(out[0].data[0], 7);
+  ::close(served);
+  ::close(listener);
+  ::unlink(path.c_str());
+}
+
+TEST(CanSocket, UnixSocketHookWithoutServerSaysStartTheEmulator) {
+  try {
+    CanSocket::open_unix("/tmp/capstep_nothing_here.sock");
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("CAN unix socket /tmp/capstep_nothing_here.sock"), std::string::npos) << m;
+    EXPECT_NE(m.find("start the emulator first"), std::string::npos) << m;
+  }
 }
