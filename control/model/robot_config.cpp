@@ -86,6 +86,16 @@ SensorConfig get_sensor(const Ctx& c, const YAML::Node& n, const std::string& pa
 
 }  // namespace
 
+std::uint16_t dynamixel_model_number(ServoModel m) noexcept {
+  switch (m) {
+    case ServoModel::mx106_2: return 321;
+    case ServoModel::mx64_2: return 311;
+    case ServoModel::mx28_2: return 30;
+    case ServoModel::xm540_w270: return 1120;
+  }
+  return 0;
+}
+
 const char* servo_model_name(ServoModel m) noexcept {
   switch (m) {
     case ServoModel::mx106_2: return "MX-106-2.0";

@@ -20,6 +20,10 @@ inline constexpr std::size_t kServoModels = 4;
 /// Name as written in the config ("MX-106-2.0", ...).
 const char* servo_model_name(ServoModel m) noexcept;
 
+/// The Dynamixel Model Number (control table address 0) of a servo model, which start-up checks
+/// each servo against.
+std::uint16_t dynamixel_model_number(ServoModel m) noexcept;
+
 /// Stall torque (N m) and no-load speed (rad/s) of one servo at `supply_v`, interpolated linearly
 /// between the e-manual's 11.1 / 12 / 14.8 V figures. Precondition: 11.1 <= supply_v <= 14.8.
 struct ServoRating {

@@ -8,16 +8,6 @@
 
 namespace capstep::sim {
 
-std::uint16_t dynamixel_model_number(control::ServoModel model) noexcept {
-  switch (model) {
-    case control::ServoModel::mx106_2: return 321;
-    case control::ServoModel::mx64_2: return 311;
-    case control::ServoModel::mx28_2: return 30;
-    case control::ServoModel::xm540_w270: return 1120;
-  }
-  return 0;
-}
-
 OdeDeviceWorld::OdeDeviceWorld(const control::RobotModel& model, const SimConfig& config)
     : description_(describe_robot(model)), sim_(description_, config) {
   sim_.reset(config.seed);
@@ -26,7 +16,7 @@ OdeDeviceWorld::OdeDeviceWorld(const control::RobotModel& model, const SimConfig
     for (std::uint32_t k = 0; k < s.count; ++k) {
       EmulatedServoConfig e;
       e.id = s.ids[k];
-      e.model_number = dynamixel_model_number(s.model);
+      e.model_number = control::dynamixel_model_number(s.model);
       emulated_.push_back(e);
       dxl::ServoConfig c;
       c.id = s.ids[k];

@@ -29,7 +29,7 @@
 namespace capstep::sim {
 
 /// Dynamixel model number of a configured servo model (control table address 0).
-std::uint16_t dynamixel_model_number(control::ServoModel model) noexcept;
+using control::dynamixel_model_number;
 
 class OdeDeviceWorld final : public ServoBackend, public ImuBackend {
  public:
