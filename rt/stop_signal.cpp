@@ -9,9 +9,14 @@
 namespace capstep::rt {
 namespace {
 std::atomic<bool> g_stop{false};
+std::atomic<int> g_count{0};
 static_assert(std::atomic<bool>::is_always_lock_free);
+static_assert(std::atomic<int>::is_always_lock_free);
 
-extern "C" void on_stop_signal(int) { g_stop.store(true, std::memory_order_relaxed); }
+extern "C" void on_stop_signal(int) {
+  g_stop.store(true, std::memory_order_relaxed);
+  g_count.fetch_add(1, std::memory_order_relaxed);
+}
 }  // namespace
 
 void install_stop_signal_handlers() {
@@ -27,6 +32,10 @@ void install_stop_signal_handlers() {
 
 bool stop_signal_received() noexcept { return g_stop.load(std::memory_order_relaxed); }
 void request_process_stop() noexcept { g_stop.store(true, std::memory_order_relaxed); }
-void clear_stop_signal() noexcept { g_stop.store(false, std::memory_order_relaxed); }
+void clear_stop_signal() noexcept {
+  g_stop.store(false, std::memory_order_relaxed);
+  g_count.store(0, std::memory_order_relaxed);
+}
+int stop_signals_received() noexcept { return g_count.load(std::memory_order_relaxed); }
 
 }  // namespace capstep::rt

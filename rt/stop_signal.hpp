@@ -9,7 +9,10 @@ void install_stop_signal_handlers();
 bool stop_signal_received() noexcept;
 /// Sets the flag as a signal would (tests, or a supervisor thread).
 void request_process_stop() noexcept;
-/// Clears the flag (tests; a tool that runs several loops one after the other).
+/// How many SIGINT/SIGTERM arrived (request_process_stop() does not count): a process with an
+/// orderly shutdown takes a second signal as "now".
+int stop_signals_received() noexcept;
+/// Clears the flag and the count (tests; a tool that runs several loops one after the other).
 void clear_stop_signal() noexcept;
 
 }  // namespace capstep::rt

@@ -131,6 +131,13 @@ TEST(RtPeriodicLoop, StopsCleanlyOnSigterm) {
   loop.join();  // returns only because the handler's flag ended the loop
   EXPECT_TRUE(stop_signal_received());
   EXPECT_FALSE(loop.stats().running);
+  EXPECT_EQ(stop_signals_received(), 1);
+  ASSERT_EQ(std::raise(SIGINT), 0);  // a second signal is counted (shutdown: torque off now)
+  EXPECT_EQ(stop_signals_received(), 2);
+  clear_stop_signal();
+  EXPECT_EQ(stop_signals_received(), 0);
+  request_process_stop();
+  EXPECT_EQ(stop_signals_received(), 0) << "a programmatic stop is no signal";
   clear_stop_signal();
 }
 
