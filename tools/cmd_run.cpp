@@ -16,7 +16,10 @@
 #include "sim/simulation.hpp"
 #include "tools/command_registry.hpp"
 #include "tools/data_files.hpp"
+#include "tools/process/hardware_config.hpp"
 #include "tools/process/hil_rig.hpp"
+#include "tools/process/lifecycle.hpp"
+#include "tools/process/real_rig.hpp"
 #include "tools/process/robot_process.hpp"
 
 namespace {
@@ -34,7 +37,52 @@ struct RunArgs {
   bool no_learn_persist = false;
   double rate_hz = 0.0;  // 0: the servo rate of config/robot.yaml
   tools::HilOptions hil;
+  std::string hardware;  // --hw real: the hardware file
 };
+
+/// Exit code of a refused start-up (a device, a servo, the supply): distinct from a usage error
+/// (2) and a crash (1), so a supervisor can tell "fix the robot" from "fix the command".
+constexpr int kStartupRefused = 3;
+
+void run_real(RunArgs& a, const control::RobotModel& model,
+              const control::ActuationConfig& actuation, control::RobotCycle& cycle,
+              double rate_hz) {
+  if (a.hardware.empty()) {
+    std::fprintf(stderr, "capstep run: --hw real needs --hardware FILE (start from %s)\n",
+                 tools::data_file("config/hardware.yaml").c_str());
+    throw tools::ExitCode{2};
+  }
+  const tools::HardwareConfig hw = tools::load_hardware_config(a.hardware, model);
+  tools::RobotProcessOptions& o = a.process;
+  o.pushes = false;
+  std::printf("capstep run: %s controller on the robot (%s), %.0f Hz, %.0f s\n",
+              control::to_string(cycle.balance().config().mode), a.hardware.c_str(), rate_hz,
+              o.duration_s);
+  std::fflush(stdout);
+  std::unique_ptr<tools::RealRig> rig;
+  try {
+    rig = std::make_unique<tools::RealRig>(
+        model, actuation, hw, [](tools::RobotState s, const std::string& detail) {
+          std::printf("state: %s: %s\n", tools::to_string(s), detail.c_str());
+          std::fflush(stdout);
+        });
+  } catch (const tools::StartupError& e) {
+    std::fprintf(stderr, "capstep run: start-up refused in %s: %s\n", tools::to_string(e.state),
+                 e.what());
+    throw tools::ExitCode{kStartupRefused};
+  }
+  tools::LifecycleConfig lc;
+  lc.limits = {hw.max_joint_velocity_rad_s, hw.max_joint_acceleration_rad_s2};
+  lc.dof = model.dof();
+  lc.standing_q_rad = model.standing_pose();
+  lc.crouch_q_rad = hw.crouch_q_rad;
+  lc.stand_s = hw.shutdown_stand_s;
+  tools::Lifecycle lifecycle(lc);
+  o.lifecycle = &lifecycle;
+  const auto summary = tools::run_robot_process(rig->hardware(), cycle, nullptr, o);
+  tools::print_summary(summary, "real");
+  rig->print_counters();
+}
 
 void run(RunArgs& a) {
   const control::RobotModel model = control::RobotModel::load(a.files.urdf, a.files.robot_config);
@@ -91,11 +139,7 @@ void run(RunArgs& a) {
     rig.print_counters();
     return;
   }
-  std::fprintf(stderr,
-               "capstep run: --hw %s is not wired into the robot process in this build; use "
-               "--hw sim\n",
-               a.hw.c_str());
-  throw tools::ExitCode{2};
+  run_real(a, model, actuation, cycle, rate_hz);
 }
 
 const tools::CommandRegistration kRun{[](CLI::App& app) {
@@ -113,6 +157,8 @@ const tools::CommandRegistration kRun{[](CLI::App& app) {
   cmd->add_flag("--no-pushes", a->no_pushes, "No demo pushes (simulation)");
   cmd->add_option("--rate", a->rate_hz, "Loop rate in Hz (default: the servo rate of the config)")
       ->check(CLI::Range(10.0, 4000.0));
+  cmd->add_option("--hardware", a->hardware,
+                  "real: the hardware file (buses, CAN IMU, supply limits; config/hardware.yaml)");
   cmd->add_option("--baud", a->hil.baud, "hil: servo bus baud rate")->capture_default_str();
   cmd->add_flag("--wire-time", a->hil.model_wire_time,
                 "hil: the emulator models wire time at the baud rate");

@@ -59,6 +59,8 @@ struct StateSnapshot {
   control::CycleRecord record;
   std::int32_t pushes = 0, falls = 0;
   std::uint64_t log_dropped = 0;
+  RobotState state = RobotState::running;  ///< the lifecycle's (running without one)
+  std::uint32_t states_seen = 0;  ///< bit s: the loop was in state s (none is missed between reads)
 };
 
 /// The smallest value (ns) at or below which a fraction `p` of the histogram's samples lie, from
@@ -113,6 +115,14 @@ struct LoopContext {
   std::uint64_t world_falls_seen = 0;
   double resume_walk_at_s = -1.0;
   bool operator_walk = false;
+  RobotState lifecycle_state = RobotState::running;
+  std::uint32_t states_seen = 0;
+
+  /// The operator's walk command reaches the controller only when it runs (not while the robot
+  /// stands up or shuts down).
+  bool controller_free() const noexcept {
+    return options.lifecycle == nullptr || options.lifecycle->controller_runs();
+  }
 
   LoopContext(HardwareInterface& h, control::RobotCycle& c, sim::Simulation* s,
               const sim::SupportSoleTruth* t, const RobotProcessOptions& o, std::int64_t period)
@@ -140,11 +150,11 @@ struct LoopContext {
     OperatorCommand op;
     if (commands.try_read(op, 4) != 0 && op.walk != operator_walk) {
       operator_walk = op.walk;
-      cycle.set_walking(op.walk);
+      if (controller_free()) cycle.set_walking(op.walk);
     }
     if (resume_walk_at_s >= 0.0 && t >= resume_walk_at_s) {
       resume_walk_at_s = -1.0;
-      if (operator_walk) cycle.set_walking(true);
+      if (operator_walk && controller_free()) cycle.set_walking(true);
     }
     float push_n_s = 0.0F;
     bool pushed = false;
@@ -159,6 +169,15 @@ struct LoopContext {
     }
 
     control::CycleRecord record = cycle.update(frame, command);
+    if (options.lifecycle != nullptr) {
+      options.lifecycle->apply(t, frame, cycle, command);
+      const RobotState now = options.lifecycle->state();
+      // Up: the controller takes over, and walks if it was asked to meanwhile.
+      if (now == RobotState::running && lifecycle_state != RobotState::running && operator_walk)
+        cycle.set_walking(true);
+      lifecycle_state = now;
+      states_seen |= 1U << static_cast<unsigned>(now);
+    }
     if (cycle.thermal_hold() && !was_thermal_hold) ++thermal_holds;
     was_thermal_hold = cycle.thermal_hold();
     max_servo_temperature_c = std::max(max_servo_temperature_c, cycle.max_servo_temperature_c());
@@ -208,6 +227,8 @@ struct LoopContext {
     snap.pushes = pushes;
     snap.falls = falls;
     snap.log_dropped = log.dropped();
+    snap.state = lifecycle_state;
+    snap.states_seen = states_seen;
     state.write(snap);
     const std::int64_t done_ns = rt::monotonic_now_ns();
     after_read.record(done_ns - read_end_ns, info.cycle);
@@ -360,13 +381,73 @@ class Logger {
   DecimatingSeries<3> lateral_{kPlotRows};
 };
 
+/// The main thread's side of the lifecycle (--hw real): asks for the shutdown on the first
+/// signal or at the end of the run, for torque off at a second signal or when the shutdown takes
+/// too long, prints each state the loop enters, and says when the loop may stop (done).
+class ShutdownWatch {
+ public:
+  explicit ShutdownWatch(const RobotProcessOptions& o) : o_(o) {}
+
+  bool done(LoopContext& ctx, bool stop_wanted, double now_s) {
+    Lifecycle& life = *o_.lifecycle;
+    if (stop_wanted && !asked_) {
+      asked_ = true;
+      asked_at_s_ = now_s;
+      std::printf("shutdown: %s: finish the step, stand, sit down, then torque off (a second "
+                  "signal: torque off now)\n",
+                  rt::stop_signals_received() > 0 ? "signal" : "end of the run");
+      std::fflush(stdout);
+      life.request_shutdown();
+    }
+    if (asked_ && !torque_off_asked_) {
+      const bool second = rt::stop_signals_received() >= 2;
+      if (second || now_s - asked_at_s_ > o_.shutdown_timeout_s) {
+        torque_off_asked_ = true;
+        std::printf("shutdown: %s: torque off now\n",
+                    second ? "second signal" : "took longer than the shutdown timeout");
+        std::fflush(stdout);
+        life.request_torque_off();
+      }
+    }
+    StateSnapshot s;
+    if (ctx.state.read(s) != 0 && s.states_seen != printed_) {
+      // Every state entered since the last read, in their order (a short one is not missed).
+      for (unsigned k = 0; k <= static_cast<unsigned>(RobotState::done); ++k) {
+        const std::uint32_t bit = 1U << k;
+        if ((s.states_seen & bit) == 0 || (printed_ & bit) != 0) continue;
+        std::printf("state: %s at t %.2f s\n", to_string(static_cast<RobotState>(k)), now_s);
+      }
+      std::fflush(stdout);
+      printed_ = s.states_seen;
+      if (s.state == RobotState::running && running_since_s_ < 0.0) running_since_s_ = now_s;
+      state_ = s.state;
+    }
+    return state_ == RobotState::done;
+  }
+  /// Seconds since the controller took over (negative before).
+  double running_for_s(double now_s) const noexcept {
+    return running_since_s_ < 0.0 || state_ != RobotState::running ? -1.0
+                                                                     : now_s - running_since_s_;
+  }
+
+ private:
+  const RobotProcessOptions& o_;
+  bool asked_ = false, torque_off_asked_ = false;
+  double asked_at_s_ = 0.0;
+  double running_since_s_ = -1.0;
+  std::uint32_t printed_ = 0;                     // states_seen already printed
+  RobotState state_ = RobotState::enable_torque;  // the last state before the loop
+};
+
 void print_status(const StateSnapshot& s, const rt::LoopStats& st, double t0_s) {
   const auto& r = s.record;
-  std::printf("t %7.1f s  %-8s  support %-5s  y %+6.3f m  ydot %+6.3f m/s  steps %5u  "
+  std::printf("t %7.1f s  %-14s  support %-5s  y %+6.3f m  ydot %+6.3f m/s  steps %5u  "
               "pushes %3d  falls %2d  latency max %6.1f us  overruns %llu  log drops %llu\n",
               r.t_s - t0_s,
-              (r.flags & control::kCycleWalking) ? "stepping"
-              : (r.flags & control::kCycleThermalHold) ? "cooling" : "standing",
+              s.state != RobotState::running             ? to_string(s.state)
+              : (r.flags & control::kCycleWalking)       ? "stepping"
+              : (r.flags & control::kCycleThermalHold)   ? "cooling"
+                                                         : "standing",
               r.support_sign > 0 ? "right" : "left", double{r.y_m}, double{r.ydot_m_s}, r.steps, s.pushes,
               s.falls, static_cast<double>(st.max_latency_ns) * 1e-3,
               static_cast<unsigned long long>(st.overrun_cycles),
@@ -388,6 +469,7 @@ RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle
     std::printf("loaded the learned step corrections from %s\n", o.learner_table.c_str());
   }
   rt::LoopOptions loop_options = o.loop;
+  if (o.lifecycle != nullptr) loop_options.stop_on_signal = false;  // the shutdown runs in it
   rt::validate_loop_options(loop_options);
   // Ground truth exists only on the embedded simulation; it feeds the step efficiency there.
   std::optional<sim::SupportSoleTruth> truth;
@@ -410,10 +492,15 @@ RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle
   double next_status = 1.0, next_push = o.stand_s + 3.0 + gap(rng);
   bool walk_sent = false;
   double status_t0 = -1.0;  // robot clock at process start, for the status line
-  while (!rt::stop_signal_received() && (o.duration_s <= 0.0 || elapsed() < o.duration_s)) {
+  ShutdownWatch shutdown(o);
+  for (;;) {
+    const bool stop_wanted =
+        rt::stop_signal_received() || (o.duration_s > 0.0 && elapsed() >= o.duration_s);
+    if (o.lifecycle == nullptr ? stop_wanted : shutdown.done(*ctx, stop_wanted, elapsed())) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     const double now = elapsed();
-    if (o.walk && !walk_sent && now >= o.stand_s) {
+    const double standing_s = o.lifecycle == nullptr ? now : shutdown.running_for_s(now);
+    if (o.walk && !walk_sent && standing_s >= o.stand_s) {
       ctx->commands.write({true});
       walk_sent = true;
     }

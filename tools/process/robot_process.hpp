@@ -15,6 +15,7 @@
 #include "control/cycle/robot_cycle.hpp"
 #include "drivers/hardware_interface.hpp"
 #include "rt/periodic_loop.hpp"
+#include "tools/process/lifecycle.hpp"
 
 namespace capstep::sim {
 class Simulation;
@@ -40,6 +41,12 @@ struct RobotProcessOptions {
   /// devices): each one resets the controller and stands before walking again, as after a
   /// simulated fall. Null: none.
   const std::atomic<std::uint64_t>* world_falls = nullptr;
+  /// The robot's start-up and shutdown states in the loop (--hw real): stand up before the
+  /// controller runs; SIGINT/SIGTERM or the end of `duration_s` finish the step, stand, sit down
+  /// and disable torque, and the process ends when that is done; a second signal disables torque
+  /// at once. Null: none (sim, hil: a signal stops the loop).
+  Lifecycle* lifecycle = nullptr;
+  double shutdown_timeout_s = 30.0;  ///< with `lifecycle`: torque off if shutdown takes longer
 };
 
 struct RobotProcessSummary {
