@@ -1,0 +1,147 @@
+#include "sim/hil/emulated_robot.hpp"
+
+#include <poll.h>
+#include <sys/socket.h>
+#include <sys/un.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <stdexcept>
+
+#include "drivers/dxl/control_table.hpp"
+
+namespace capstep::sim {
+namespace {
+
+std::vector<EmulatedServoConfig> served(const OdeDeviceWorld& world,
+                                        const EmulatedRobotOptions& o) {
+  const int code = dxl::baud_code(o.baud);
+  if (code < 0)
+    throw std::invalid_argument("emulated robot: " + std::to_string(o.baud) +
+                                " is not a Dynamixel baud rate");
+  std::vector<EmulatedServoConfig> s = world.emulated_servos();
+  for (auto& e : s) e.baud_code = static_cast<std::uint8_t>(code);
+  if (o.edit_servos) o.edit_servos(s);
+  return s;
+}
+
+DxlBusEmulatorOptions bus_options(const EmulatedRobotOptions& o) {
+  DxlBusEmulatorOptions b;
+  b.baud = o.baud;
+  b.rt_priority = o.emulator_priority;
+  b.transport = DxlTransport::pty;
+  return b;
+}
+
+int listen_unix(const std::string& path) {
+  sockaddr_un addr{};
+  if (path.empty() || path.size() >= sizeof addr.sun_path)
+    throw std::invalid_argument("emulated robot: IMU socket path '" + path + "' is empty or too long");
+  const int fd = ::socket(AF_UNIX, SOCK_SEQPACKET | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
+  if (fd < 0) throw std::runtime_error("emulated robot: socket: " + std::string(std::strerror(errno)));
+  addr.sun_family = AF_UNIX;
+  std::memcpy(addr.sun_path, path.c_str(), path.size());
+  ::unlink(path.c_str());
+  if (::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0 || ::listen(fd, 4) != 0) {
+    const int err = errno;
+    ::close(fd);
+    throw std::runtime_error("emulated robot: cannot serve the IMU on " + path + ": " +
+                             std::strerror(err));
+  }
+  return fd;
+}
+
+}  // namespace
+
+EmulatedRobot::EmulatedRobot(const control::RobotModel& model, const SimConfig& sim_config,
+                             const EmulatedRobotOptions& options)
+    : options_(options),
+      world_(model, sim_config),
+      record_(world_, world_.emulated_servos().size()),
+      servos_(served(world_, options)),
+      bus_(servos_, record_, bus_options(options)) {
+  listener_ = listen_unix(options_.imu_socket);
+  world_.start(options_.physics_priority);
+  bus_.start();
+  imu_thread_ = std::thread([this] { serve_imu(); });
+}
+
+EmulatedRobot::~EmulatedRobot() {
+  running_.store(false);
+  if (imu_thread_.joinable()) imu_thread_.join();
+  if (imu_) imu_->stop();
+  imu_.reset();
+  if (client_ >= 0) ::close(client_);
+  if (listener_ >= 0) ::close(listener_);
+  ::unlink(options_.imu_socket.c_str());
+  bus_.stop();
+  world_.stop();
+}
+
+// One client at a time, as one CAN controller: a new connection (the next run) replaces the last.
+void EmulatedRobot::serve_imu() {
+  while (running_.load()) {
+    pollfd p{listener_, POLLIN, 0};
+    if (::poll(&p, 1, 20) <= 0) continue;
+    const int fd = ::accept4(listener_, nullptr, nullptr, SOCK_NONBLOCK | SOCK_CLOEXEC);
+    if (fd < 0) continue;
+    if (imu_) imu_->stop();
+    imu_.reset();
+    if (client_ >= 0) ::close(client_);
+    client_ = fd;
+    CanImuEmulatorOptions io;
+    io.rate_hz = options_.imu_rate_hz;
+    io.rt_priority = options_.emulator_priority;
+    imu_ = std::make_unique<CanImuEmulator>(world_, client_, io);
+    imu_->start();
+    ++connections_;
+  }
+}
+
+std::string EmulatedRobot::hardware_yaml(const control::RobotModel& model,
+                                         const std::string& template_yaml) const {
+  std::string joints;
+  for (std::size_t j = 0; j < model.dof(); ++j) joints += (j ? ", " : "") + model.joint(j).name;
+  const std::string buses = "servo_buses:\n  - name: emulated\n    device: " + servo_port() +
+                            "\n    baud: " + std::to_string(options_.baud) + "\n    joints: [" +
+                            joints + "]\n";
+  const can::XsensIds ids{};  // what CanImuEmulatorOptions sends by default
+  char imu[512];
+  std::snprintf(imu, sizeof imu,
+                "imu:\n  unix_socket: %s\n  message_ids:\n    sample_time: 0x%03x\n"
+                "    status_word: 0x%03x\n    quaternion: 0x%03x\n    rate_of_turn: 0x%03x\n"
+                "    acceleration: 0x%03x\n    magnetic_field: 0x%03x\n    temperature: 0x%03x\n",
+                imu_socket().c_str(), ids.sample_time, ids.status_word, ids.quaternion,
+                ids.rate_of_turn, ids.acceleration, ids.magnetic_field, ids.temperature);
+  return replace_yaml_section(replace_yaml_section(template_yaml, "servo_buses", buses), "imu",
+                              imu);
+}
+
+std::string replace_yaml_section(const std::string& text, const std::string& key,
+                                 const std::string& block) {
+  const std::string head = key + ":";
+  std::size_t start = std::string::npos;
+  for (std::size_t pos = 0; pos < text.size();) {
+    if (text.compare(pos, head.size(), head) == 0) {
+      start = pos;
+      break;
+    }
+    const std::size_t nl = text.find('\n', pos);
+    if (nl == std::string::npos) break;
+    pos = nl + 1;
+  }
+  if (start == std::string::npos)
+    throw std::invalid_argument("no top-level section '" + key + ":' to replace");
+  std::size_t end = text.find('\n', start);
+  while (end != std::string::npos && end + 1 < text.size()) {
+    const char c = text[end + 1];
+    if (c != ' ' && c != '\n') break;  // the next section (or its comment) at column 0
+    end = text.find('\n', end + 1);
+  }
+  end = end == std::string::npos ? text.size() : end + 1;
+  return text.substr(0, start) + block + text.substr(end);
+}
+
+}  // namespace capstep::sim

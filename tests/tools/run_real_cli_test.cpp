@@ -1,0 +1,378 @@
+// `capstep run --hw real --hardware FILE` end to end: the robot's devices are emulated in this
+// process (sim/hil/emulated_robot: a Dynamixel bus on a pty, the CAN IMU on a unix socket, the ODE
+// world behind them), the hardware file points at them, and the real start-up, loop and shutdown
+// run in a `capstep` child process that knows nothing of the emulation but the device paths.
+// The emulator's record of the servo writes shows what reached the servos: torque on after the
+// goals, the crouch pose reached, torque off last. Then every refusal of start-up: one line naming
+// the device and the fix, exit code 3.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/file.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <thread>
+
+#include "cli.hpp"
+#include "control/model/robot_model.hpp"
+#include "drivers/dxl/client.hpp"
+#include "drivers/dxl/control_table.hpp"
+#include "drivers/serial_port.hpp"
+#include "sim/hil/emulated_robot.hpp"
+#include "sim/sim_config.hpp"
+
+namespace capstep {
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kSource = CAPSTEP_SOURCE_DIR;
+
+const control::RobotModel& robot() {
+  static const control::RobotModel m =
+      control::RobotModel::load(kSource + "/models/teensize.urdf", kSource + "/config/robot.yaml");
+  return m;
+}
+
+sim::SimConfig sim_config() { return sim::load_sim_config(kSource + "/config/sim.yaml"); }
+
+std::string shipped_hardware() { return test::read_text(kSource + "/config/hardware.yaml"); }
+
+/// A `capstep` child with its output (stdout + stderr) collected by a thread.
+class Child {
+ public:
+  explicit Child(const std::vector<std::string>& args) {
+    int fds[2];
+    EXPECT_EQ(pipe(fds), 0);
+    pid_ = fork();
+    if (pid_ == 0) {
+      dup2(fds[1], 1);
+      dup2(fds[1], 2);
+      close(fds[0]);
+      close(fds[1]);
+      std::vector<char*> argv;
+      argv.push_back(const_cast<char*>(CAPSTEP_EXE));
+      for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+      argv.push_back(nullptr);
+      execv(CAPSTEP_EXE, argv.data());
+      _exit(127);
+    }
+    close(fds[1]);
+    reader_ = std::thread([this, fd = fds[0]] {
+      char buf[4096];
+      for (;;) {
+        const ssize_t n = read(fd, buf, sizeof buf);
+        if (n <= 0) break;
+        std::lock_guard lock(mutex_);
+        output_.append(buf, static_cast<std::size_t>(n));
+      }
+      close(fd);
+    });
+  }
+  ~Child() {
+    if (!exited_) {
+      kill(pid_, SIGKILL);
+      wait(1.0);
+    }
+    if (reader_.joinable()) reader_.join();
+  }
+  std::string output() {
+    std::lock_guard lock(mutex_);
+    return output_;
+  }
+  /// Waits until the output contains `text` or `timeout_s` passes.
+  bool wait_for(const std::string& text, double timeout_s) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    while (std::chrono::steady_clock::now() < until) {
+      if (output().find(text) != std::string::npos) return true;
+      if (exited_ || poll_exit()) return output().find(text) != std::string::npos;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return false;
+  }
+  void signal(int sig) { kill(pid_, sig); }
+  /// Exit status, or -1 when it did not exit normally within `timeout_s`.
+  int wait(double timeout_s) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+    while (!exited_ && std::chrono::steady_clock::now() < until) {
+      if (poll_exit()) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    if (exited_ && reader_.joinable()) reader_.join();
+    return exited_ ? status_ : -1;
+  }
+
+ private:
+  bool poll_exit() {
+    int st = 0;
+    if (waitpid(pid_, &st, WNOHANG) != pid_) return false;
+    exited_ = true;
+    status_ = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+    return true;
+  }
+  pid_t pid_ = -1;
+  std::thread reader_;
+  std::mutex mutex_;
+  std::string output_;
+  bool exited_ = false;
+  int status_ = -1;
+};
+
+/// Emulated devices and a hardware file pointing at them.
+struct Bench {
+  explicit Bench(const std::string& name, sim::EmulatedRobotOptions o = {}) {
+    o.imu_socket = "/tmp/capstep_" + name + ".sock";
+    robot_devices = std::make_unique<sim::EmulatedRobot>(robot(), sim_config(), o);
+    dir = test::fresh_path("capstep_" + name);
+    fs::create_directories(dir);
+    hardware = dir / "hardware.yaml";
+    write_hardware(robot_devices->hardware_yaml(robot(), shipped_hardware()));
+  }
+  void write_hardware(const std::string& text) {
+    std::ofstream(hardware) << text;
+  }
+  std::vector<std::string> run_args(const std::string& duration = "0") const {
+    return {"run",        "--hw",        "real",      "--hardware", hardware.string(),
+            "--duration", duration,      "--no-png",  "--no-learner-file",
+            "--stand",    "1",           "--out",     (dir / "out").string()};
+  }
+  std::unique_ptr<sim::EmulatedRobot> robot_devices;
+  fs::path dir;
+  fs::path hardware;
+};
+
+std::size_t servo_of(const std::string& joint, int which = 0) {
+  const std::size_t j = robot().joint_index(joint);
+  std::size_t i = 0;
+  for (std::size_t k = 0; k < j; ++k) i += robot().joint(k).servo.count;
+  return i + static_cast<std::size_t>(which);
+}
+
+TEST(RunReal, StartsUpStepsAndShutsDownThroughStandAndSitWithTorqueOffLast) {
+  Bench bench("run_real_e2e");
+  const auto t0 = std::chrono::steady_clock::now();
+  Child capstep(bench.run_args());
+  ASSERT_TRUE(capstep.wait_for("state: running", 20.0)) << capstep.output();
+  ASSERT_TRUE(capstep.wait_for("  stepping  ", 10.0)) << capstep.output();
+  std::this_thread::sleep_for(std::chrono::seconds(8));
+  capstep.signal(SIGTERM);
+  const int status = capstep.wait(30.0);
+  const std::string out = capstep.output();
+  EXPECT_EQ(status, 0) << out;
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 50.0);
+
+  // Every state, in order.
+  std::size_t at = 0;
+  for (const char* s :
+       {"state: open_devices", "state: probe_servos", "state: check_supply",
+        "state: configure_servos", "state: enable_torque", "state: standing_up", "state: running",
+        "shutdown: signal", "state: finishing_step", "state: standing at", "state: sitting_down",
+        "state: torque_off", "state: done"}) {
+    const std::size_t p = out.find(s, at);
+    ASSERT_NE(p, std::string::npos) << s << " missing or out of order in:\n" << out;
+    at = p;
+  }
+  // It stepped.
+  const std::size_t steps_at = out.find("  steps               ");
+  ASSERT_NE(steps_at, std::string::npos) << out;
+  EXPECT_GE(std::stoi(out.substr(steps_at + 22)), 8) << out;
+  EXPECT_NE(out.find("loop allocations    0 after warm-up"), std::string::npos) << out;
+
+  // What reached the servos: per servo torque on once (after goals were written), then torque off
+  // last, at the crouch pose.
+  const auto events = bench.robot_devices->record().torque_events();
+  const std::size_t servos = bench.robot_devices->world().servo_configs().size();
+  std::vector<int> ons(servos, 0), offs_after_on(servos, 0);
+  std::vector<const sim::RecordingServoBackend::TorqueEvent*> last(servos, nullptr);
+  for (const auto& e : events) {
+    if (e.on) {
+      ++ons[e.servo];
+      EXPECT_GE(e.goal_writes, 1u) << "servo " << e.servo << ": torque on before any goal";
+    } else if (ons[e.servo] > 0) {
+      ++offs_after_on[e.servo];
+    }
+    last[e.servo] = &e;
+  }
+  const auto& configs = bench.robot_devices->world().servo_configs();
+  for (std::size_t i = 0; i < servos; ++i) {
+    ASSERT_NE(last[i], nullptr) << "servo " << i << " never switched";
+    EXPECT_EQ(ons[i], 1) << "servo ID " << int(configs[i].id);
+    EXPECT_GE(offs_after_on[i], 1) << "servo ID " << int(configs[i].id);
+    EXPECT_FALSE(last[i]->on) << "servo ID " << int(configs[i].id) << ": torque not off last";
+  }
+  // The first torque off after the run found the knees at the crouch (80 deg in the shipped
+  // file), not at the standing pose (40 deg): the sit-down happened before it.
+  for (const char* knee : {"left_knee", "right_knee"}) {
+    const std::size_t i = servo_of(knee);
+    const auto& c = configs[i];
+    const double joint_rad = c.direction * last[i]->goal_rad + c.zero_offset_rad;
+    EXPECT_NEAR(joint_rad * 180.0 / 3.14159265358979, 80.0, 1.0) << knee;
+  }
+  // Start-up set the control table: status return level 1 (from 2), return delay 0.
+  drivers::SerialOptions so;
+  so.baud = 4'000'000;
+  drivers::SerialPort port(bench.robot_devices->servo_port(), so);
+  dxl::Client client(port);
+  std::vector<std::uint8_t> v;
+  ASSERT_EQ(client.read(configs[0].id, dxl::addr::kStatusReturnLevel, 1, v), dxl::TxResult::ok);
+  EXPECT_EQ(v[0], 1);
+  ASSERT_EQ(client.read(configs[0].id, dxl::addr::kTorqueEnable, 1, v), dxl::TxResult::ok);
+  EXPECT_EQ(v[0], 0) << "torque is off after the run";
+}
+
+TEST(RunReal, SecondSignalDisablesTorqueAtOnce) {
+  Bench bench("run_real_second_signal");
+  Child capstep(bench.run_args());
+  ASSERT_TRUE(capstep.wait_for("state: running", 20.0)) << capstep.output();
+  capstep.signal(SIGINT);
+  ASSERT_TRUE(capstep.wait_for("shutdown: signal", 5.0)) << capstep.output();
+  capstep.signal(SIGINT);
+  EXPECT_EQ(capstep.wait(20.0), 0) << capstep.output();
+  const std::string out = capstep.output();
+  EXPECT_NE(out.find("shutdown: second signal: torque off now"), std::string::npos) << out;
+  EXPECT_EQ(out.find("state: sitting_down"), std::string::npos) << "no sit-down after the second signal:\n"
+                                                                << out;
+  EXPECT_NE(out.find("state: torque_off"), std::string::npos) << out;
+  const auto events = bench.robot_devices->record().torque_events();
+  ASSERT_FALSE(events.empty());
+  EXPECT_FALSE(events.back().on);
+}
+
+/// Runs start-up against `bench` and returns its output after checking the exit code.
+std::string refused(const Bench& bench) {
+  std::string args;
+  for (const auto& a : bench.run_args("5")) args += " '" + a + "'";
+  const test::CliResult r = test::run_capstep(args);
+  EXPECT_EQ(r.status, 3) << r.output;
+  EXPECT_EQ(r.output.find("state: standing_up"), std::string::npos) << "it went on:\n" << r.output;
+  return r.output;
+}
+
+TEST(RunRealRefuses, AMissingDevicePath) {
+  Bench bench("run_real_no_device");
+  std::string text = test::read_text(bench.hardware);
+  const std::string port = bench.robot_devices->servo_port();
+  text.replace(text.find(port), port.size(), "/dev/ttyUSB_capstep_absent");
+  bench.write_hardware(text);
+  const std::string out = refused(bench);
+  EXPECT_NE(out.find("capstep run: start-up refused in open_devices: bus emulated of " +
+                     bench.hardware.string() +
+                     ": serial port /dev/ttyUSB_capstep_absent: no such device (is the adapter "
+                     "plugged in?"),
+            std::string::npos) << out;
+}
+
+TEST(RunRealRefuses, ABusyPort) {
+  Bench bench("run_real_busy");
+  const int fd = open(bench.robot_devices->servo_port().c_str(), O_RDWR | O_NOCTTY);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(flock(fd, LOCK_EX | LOCK_NB), 0);  // as another capstep or a serial monitor would
+  const std::string out = refused(bench);
+  close(fd);
+  EXPECT_NE(out.find("serial port " + bench.robot_devices->servo_port() +
+                     ": busy, another process has it open (see `fuser -v"),
+            std::string::npos) << out;
+}
+
+TEST(RunRealRefuses, APortWithoutPermission) {
+  if (geteuid() == 0) GTEST_SKIP() << "root opens any file";
+  Bench bench("run_real_eacces");
+  const fs::path f = bench.dir / "ttyUSB_noperm";
+  std::ofstream(f) << "x";
+  fs::permissions(f, fs::perms::none);
+  std::string text = test::read_text(bench.hardware);
+  const std::string port = bench.robot_devices->servo_port();
+  text.replace(text.find(port), port.size(), f.string());
+  bench.write_hardware(text);
+  const std::string out = refused(bench);
+  EXPECT_NE(out.find("permission denied (add yourself to the dialout group"), std::string::npos)
+      << out;
+}
+
+TEST(RunRealRefuses, AMissingImuSocket) {
+  Bench bench("run_real_no_imu");
+  std::string text = test::read_text(bench.hardware);
+  const std::string sock = bench.robot_devices->imu_socket();
+  text.replace(text.find(sock), sock.size(), "/tmp/capstep_absent_imu.sock");
+  bench.write_hardware(text);
+  const std::string out = refused(bench);
+  EXPECT_NE(out.find("start-up refused in open_devices: imu of " + bench.hardware.string() +
+                     ": CAN unix socket /tmp/capstep_absent_imu.sock"),
+            std::string::npos) << out;
+  EXPECT_NE(out.find("start the emulator first"), std::string::npos) << out;
+}
+
+TEST(RunRealRefuses, AMissingCanInterface) {
+  Bench bench("run_real_no_can");
+  std::string text = test::read_text(bench.hardware);
+  const std::string sock = "unix_socket: " + bench.robot_devices->imu_socket();
+  text.replace(text.find(sock), sock.size(), "interface: capstepcan7");
+  bench.write_hardware(text);
+  const std::string out = refused(bench);
+  EXPECT_NE(out.find("start-up refused in open_devices: imu of " + bench.hardware.string() +
+                     ": CAN interface capstepcan7: "),
+            std::string::npos) << out;
+}
+
+TEST(RunRealRefuses, AServoOfTheWrongModel) {
+  sim::EmulatedRobotOptions o;
+  const std::uint8_t id = robot().joint(robot().joint_index("left_knee")).servo.ids[0];
+  o.edit_servos = [id](std::vector<sim::EmulatedServoConfig>& s) {
+    for (auto& e : s)
+      if (e.id == id) e.model_number = 1020;  // an XM430-W350 where an MX-106 belongs
+  };
+  Bench bench("run_real_wrong_model", o);
+  const std::string out = refused(bench);
+  EXPECT_NE(out.find("start-up refused in probe_servos: bus emulated (" +
+                     bench.robot_devices->servo_port() + ", 4000000 baud): joint left_knee servo ID " +
+                     std::to_string(id) +
+                     " is model 1020 (XM430-W350), config/robot.yaml gives the joint model 321 "
+                     "(MX-106(2.0)); fix the joint's `model:`"),
+            std::string::npos) << out;
+}
+
+TEST(RunRealRefuses, AMissingServo) {
+  Bench bench("run_real_missing_servo");
+  const std::uint8_t id = robot().joint(robot().joint_index("right_knee")).servo.ids[1];
+  bench.robot_devices->bus().remove_servo(id);
+  const std::string out = refused(bench);
+  EXPECT_NE(out.find("start-up refused in probe_servos: bus emulated (" +
+                     bench.robot_devices->servo_port() + ", 4000000 baud): joint right_knee servo ID " +
+                     std::to_string(id) + " did not answer a ping; check the servo's power"),
+            std::string::npos) << out;
+}
+
+TEST(RunRealRefuses, ALowSupplyVoltage) {
+  Bench bench("run_real_low_voltage");
+  bench.robot_devices->record().set_voltage_override(10.2);
+  const std::string out = refused(bench);
+  EXPECT_NE(out.find("start-up refused in check_supply: bus emulated ("), std::string::npos) << out;
+  EXPECT_NE(out.find("reads a supply of 10.2 V, below supply.minimum_v 10.5 V of " +
+                     bench.hardware.string() + "; charge or change the battery"),
+            std::string::npos) << out;
+}
+
+TEST(RunRealRefuses, AHotServo) {
+  Bench bench("run_real_hot");
+  bench.robot_devices->record().set_temperature_override(74.0);
+  const std::string out = refused(bench);
+  EXPECT_NE(out.find("is at 74 C, above temperature_limit_c 70 C of " + bench.hardware.string() +
+                     "; let the servos cool"),
+            std::string::npos) << out;
+}
+
+TEST(RunRealRefuses, WithoutAHardwareFile) {
+  const test::CliResult r = test::run_capstep("run --hw real --duration 1");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("--hw real needs --hardware FILE (start from "), std::string::npos)
+      << r.output;
+}
+
+}  // namespace
+}  // namespace capstep
