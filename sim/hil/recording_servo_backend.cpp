@@ -1,5 +1,7 @@
 #include "sim/hil/recording_servo_backend.hpp"
 
+#include "rt/clock.hpp"
+
 namespace capstep::sim {
 
 RecordingServoBackend::RecordingServoBackend(ServoBackend& inner, std::size_t servos)
@@ -30,6 +32,8 @@ void RecordingServoBackend::set_goal_position_rad(std::size_t i, double goal_rad
     std::lock_guard lock(mutex_);
     goal_rad_[i] = goal_rad;
     ++goal_writes_[i];
+    if (i == traced_ && trace_.size() < trace_.capacity())
+      trace_.push_back({rt::monotonic_now_ns(), goal_rad});
   }
   inner_.set_goal_position_rad(i, goal_rad);
 }
@@ -37,7 +41,7 @@ void RecordingServoBackend::set_goal_position_rad(std::size_t i, double goal_rad
 void RecordingServoBackend::set_torque_enable(std::size_t i, bool enabled) {
   {
     std::lock_guard lock(mutex_);
-    events_.push_back({i, enabled, goal_rad_[i], goal_writes_[i]});
+    events_.push_back({i, enabled, goal_rad_[i], goal_writes_[i], rt::monotonic_now_ns()});
   }
   inner_.set_torque_enable(i, enabled);
 }
@@ -65,6 +69,18 @@ std::uint64_t RecordingServoBackend::goal_writes(std::size_t i) {
 double RecordingServoBackend::last_goal_rad(std::size_t i) {
   std::lock_guard lock(mutex_);
   return goal_rad_[i];
+}
+
+void RecordingServoBackend::trace(std::size_t i, std::size_t capacity) {
+  std::lock_guard lock(mutex_);
+  traced_ = i;
+  trace_.clear();
+  trace_.reserve(capacity);
+}
+
+std::vector<RecordingServoBackend::GoalSample> RecordingServoBackend::traced_goals() {
+  std::lock_guard lock(mutex_);
+  return trace_;
 }
 
 }  // namespace capstep::sim

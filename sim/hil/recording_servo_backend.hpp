@@ -21,6 +21,7 @@ class RecordingServoBackend final : public ServoBackend {
     bool on = false;
     double goal_rad = 0.0;          ///< the servo's goal when torque switched (servo angle)
     std::uint64_t goal_writes = 0;  ///< goal writes to this servo before the switch
+    std::int64_t t_ns = 0;          ///< when it arrived (CLOCK_MONOTONIC)
   };
 
   RecordingServoBackend(ServoBackend& inner, std::size_t servos);
@@ -35,6 +36,16 @@ class RecordingServoBackend final : public ServoBackend {
   void set_position_p_gain(std::size_t i, std::uint16_t p) override {
     inner_.set_position_p_gain(i, p);
   }
+
+  /// One goal write as the servo received it (CLOCK_MONOTONIC).
+  struct GoalSample {
+    std::int64_t t_ns = 0;
+    double goal_rad = 0.0;
+  };
+  /// Keeps every goal written to servo `i` from now on (up to `capacity`, reserved here), with
+  /// the time it arrived: the trajectory the servo was commanded.
+  void trace(std::size_t i, std::size_t capacity = 1u << 17);
+  std::vector<GoalSample> traced_goals();
 
   /// What every servo reports instead of the world's value (NaN: the world's).
   void set_voltage_override(double v);
@@ -51,6 +62,8 @@ class RecordingServoBackend final : public ServoBackend {
   std::vector<TorqueEvent> events_;
   std::vector<double> goal_rad_;
   std::vector<std::uint64_t> goal_writes_;
+  std::size_t traced_ = static_cast<std::size_t>(-1);
+  std::vector<GoalSample> trace_;
   double voltage_v_ = std::numeric_limits<double>::quiet_NaN();
   double temperature_c_ = std::numeric_limits<double>::quiet_NaN();
 };

@@ -156,6 +156,8 @@ std::size_t servo_of(const std::string& joint, int which = 0) {
 
 TEST(RunReal, StartsUpStepsAndShutsDownThroughStandAndSitWithTorqueOffLast) {
   Bench bench("run_real_e2e");
+  const std::size_t knee_servo = servo_of("left_knee");
+  bench.robot_devices->record().trace(knee_servo);
   const auto t0 = std::chrono::steady_clock::now();
   Child capstep(bench.run_args());
   ASSERT_TRUE(capstep.wait_for("state: running", 20.0)) << capstep.output();
@@ -214,6 +216,41 @@ TEST(RunReal, StartsUpStepsAndShutsDownThroughStandAndSitWithTorqueOffLast) {
     const double joint_rad = c.direction * last[i]->goal_rad + c.zero_offset_rad;
     EXPECT_NEAR(joint_rad * 180.0 / 3.14159265358979, 80.0, 1.0) << knee;
   }
+  // The sit-down as the knee servo received it: the last 1.2 s before torque went off lie within
+  // the move (40 -> 80 deg at 0.6 rad/s and 2 rad/s^2 takes 1.46 s). Over any 20 ms its goal
+  // moved no faster than the bound (plus the delivery jitter of the writes), and it did move.
+  const auto trace = bench.robot_devices->record().traced_goals();
+  ASSERT_GT(trace.size(), 1000u);
+  const auto& kc = configs[knee_servo];
+  auto joint_of = [&](double servo_rad) { return kc.direction * servo_rad + kc.zero_offset_rad; };
+  std::size_t end = trace.size();  // up to the torque off (goals after it move nothing)
+  while (end > 0 && trace[end - 1].t_ns >= last[knee_servo]->t_ns) --end;
+  ASSERT_GT(end, 0u);
+  const std::int64_t t_end = trace[end - 1].t_ns;
+  std::size_t begin = end - 1;
+  while (begin > 0 && trace[begin - 1].t_ns > t_end - 1'200'000'000) --begin;
+  EXPECT_GT(joint_of(trace[end - 1].goal_rad) - joint_of(trace[begin].goal_rad), 0.3)
+      << "the knee bent over the last 1.2 s of the sit-down";
+  double worst = 0.0, worst_dt = 0.0;
+  std::size_t worst_at = begin;
+  for (std::size_t a = begin, b = begin; a < end; ++a) {
+    while (b < end && trace[b].t_ns < trace[a].t_ns + 20'000'000) ++b;
+    if (b == end) break;
+    const double dt = static_cast<double>(trace[b].t_ns - trace[a].t_ns) * 1e-9;
+    const double dq = std::abs(joint_of(trace[b].goal_rad) - joint_of(trace[a].goal_rad));
+    if (dq / (dt + 0.003) > worst) {
+      worst = dq / (dt + 0.003);
+      worst_at = a;
+      worst_dt = dt;
+    }
+  }
+  std::int64_t max_gap = 0;
+  for (std::size_t a = begin + 1; a < end; ++a) max_gap = std::max(max_gap, trace[a].t_ns - trace[a - 1].t_ns);
+  EXPECT_LE(worst, 0.6) << "knee goal faster than motion.max_joint_velocity_rad_s at sample "
+                        << worst_at - begin << " of " << end - begin << ", window " << worst_dt
+                        << " s; longest gap between writes " << max_gap * 1e-9 << " s";
+  EXPECT_GT(worst, 0.3);
+
   // Start-up set the control table: status return level 1 (from 2), return delay 0.
   drivers::SerialOptions so;
   so.baud = 4'000'000;
