@@ -128,6 +128,7 @@ struct RealRig::Impl {
       hw->activate();
       active = true;
     } catch (const std::exception& e) {
+      hw->deactivate();  // a bus that did switch torque on switches it off again
       throw StartupError(RobotState::enable_torque, e.what());
     }
   }
