@@ -282,21 +282,34 @@ TEST(RunReal, SecondSignalDisablesTorqueAtOnce) {
 }
 
 /// Runs start-up against `bench` and returns its output after checking the exit code.
-std::string refused(const Bench& bench) {
-  std::string args;
-  for (const auto& a : bench.run_args("5")) args += " '" + a + "'";
-  const test::CliResult r = test::run_capstep(args);
+/// Runs start-up against `bench` (as `as_user`'s command prefix, e.g. another uid) and returns
+/// its output after checking the exit code of a refusal.
+std::string refused(const Bench& bench, const std::string& as_user = "") {
+  std::string cmd = as_user + CAPSTEP_EXE;
+  for (const auto& a : bench.run_args("5")) cmd += " '" + a + "'";
+  test::CliResult r;
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  if (p == nullptr) return "";
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p)) r.output += buf;
+  const int rc = pclose(p);
+  r.status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
   EXPECT_EQ(r.status, 3) << r.output;
   EXPECT_EQ(r.output.find("state: standing_up"), std::string::npos) << "it went on:\n" << r.output;
   return r.output;
 }
 
+/// The bench's hardware file with `from` (a device path) replaced by `to`.
+void replace_in_hardware(Bench& bench, const std::string& from, const std::string& to) {
+  std::string text = test::read_text(bench.hardware);
+  const auto at = text.find(from);
+  ASSERT_NE(at, std::string::npos) << from;
+  bench.write_hardware(text.replace(at, from.size(), to));
+}
+
 TEST(RunRealRefuses, AMissingDevicePath) {
   Bench bench("run_real_no_device");
-  std::string text = test::read_text(bench.hardware);
-  const std::string port = bench.robot_devices->servo_port();
-  text.replace(text.find(port), port.size(), "/dev/ttyUSB_capstep_absent");
-  bench.write_hardware(text);
+  replace_in_hardware(bench, bench.robot_devices->servo_port(), "/dev/ttyUSB_capstep_absent");
   const std::string out = refused(bench);
   EXPECT_NE(out.find("capstep run: start-up refused in open_devices: bus emulated of " +
                      bench.hardware.string() +
@@ -318,26 +331,34 @@ TEST(RunRealRefuses, ABusyPort) {
 }
 
 TEST(RunRealRefuses, APortWithoutPermission) {
-  if (geteuid() == 0) GTEST_SKIP() << "root opens any file";
   Bench bench("run_real_eacces");
-  const fs::path f = bench.dir / "ttyUSB_noperm";
-  std::ofstream(f) << "x";
-  fs::permissions(f, fs::perms::none);
-  std::string text = test::read_text(bench.hardware);
-  const std::string port = bench.robot_devices->servo_port();
-  text.replace(text.find(port), port.size(), f.string());
-  bench.write_hardware(text);
-  const std::string out = refused(bench);
-  EXPECT_NE(out.find("permission denied (add yourself to the dialout group"), std::string::npos)
+  std::string as_user;
+  if (geteuid() == 0) {
+    // Root opens anything: run capstep as nobody, who is not in the pty's group (tty, mode
+    // 620), as a user outside dialout is not in a USB adapter's.
+    if (system("setpriv --reuid=65534 --regid=65534 --clear-groups true") != 0)
+      GTEST_SKIP() << "root, and setpriv cannot drop to nobody";
+    as_user = "setpriv --reuid=65534 --regid=65534 --clear-groups ";
+    fs::permissions(bench.dir, fs::perms::owner_all | fs::perms::group_read |
+                                   fs::perms::group_exec | fs::perms::others_read |
+                                   fs::perms::others_exec);
+  } else {
+    const fs::path f = bench.dir / "ttyUSB_noperm";
+    std::ofstream(f) << "x";
+    fs::permissions(f, fs::perms::none);
+    replace_in_hardware(bench, bench.robot_devices->servo_port(), f.string());
+  }
+  const std::string out = refused(bench, as_user);
+  EXPECT_NE(out.find("start-up refused in open_devices: bus emulated of " + bench.hardware.string() +
+                     ": serial port "),
+            std::string::npos) << out;
+  EXPECT_NE(out.find(": permission denied (add yourself to the dialout group"), std::string::npos)
       << out;
 }
 
 TEST(RunRealRefuses, AMissingImuSocket) {
   Bench bench("run_real_no_imu");
-  std::string text = test::read_text(bench.hardware);
-  const std::string sock = bench.robot_devices->imu_socket();
-  text.replace(text.find(sock), sock.size(), "/tmp/capstep_absent_imu.sock");
-  bench.write_hardware(text);
+  replace_in_hardware(bench, bench.robot_devices->imu_socket(), "/tmp/capstep_absent_imu.sock");
   const std::string out = refused(bench);
   EXPECT_NE(out.find("start-up refused in open_devices: imu of " + bench.hardware.string() +
                      ": CAN unix socket /tmp/capstep_absent_imu.sock"),
@@ -347,10 +368,8 @@ TEST(RunRealRefuses, AMissingImuSocket) {
 
 TEST(RunRealRefuses, AMissingCanInterface) {
   Bench bench("run_real_no_can");
-  std::string text = test::read_text(bench.hardware);
-  const std::string sock = "unix_socket: " + bench.robot_devices->imu_socket();
-  text.replace(text.find(sock), sock.size(), "interface: capstepcan7");
-  bench.write_hardware(text);
+  replace_in_hardware(bench, "unix_socket: " + bench.robot_devices->imu_socket(),
+                      "interface: capstepcan7");
   const std::string out = refused(bench);
   EXPECT_NE(out.find("start-up refused in open_devices: imu of " + bench.hardware.string() +
                      ": CAN interface capstepcan7: "),
