@@ -27,6 +27,7 @@ struct EmulateArgs {
   std::string hardware_out = "/tmp/capstep_emulated_hardware.yaml";
   std::string imu_socket = "/tmp/capstep_emulated_imu.sock";
   std::uint32_t baud = 4'000'000;
+  std::size_t buses = 1;
   double seconds = 0.0;
 };
 
@@ -43,6 +44,7 @@ void run(const EmulateArgs& a) {
   const sim::SimConfig sim_config = sim::load_sim_config(a.files.sim_config);
   sim::EmulatedRobotOptions o;
   o.baud = a.baud;
+  o.buses = a.buses;
   o.imu_socket = a.imu_socket;
   sim::EmulatedRobot robot(model, sim_config, o);
   {
@@ -50,9 +52,12 @@ void run(const EmulateArgs& a) {
     out << robot.hardware_yaml(model, read_all(a.hardware_template));
     if (!out) throw std::runtime_error(a.hardware_out + ": cannot write the hardware file");
   }
+  std::string ports;
+  for (std::size_t b = 0; b < robot.bus_count(); ++b)
+    ports += (b ? ", " : "") + robot.servo_port(b);
   std::printf("capstep emulate-devices: servos on %s, IMU on %s; hardware file %s\n"
               "  run: capstep run --hw real --hardware %s\n  Ctrl-C stops\n",
-              robot.servo_port().c_str(), robot.imu_socket().c_str(), a.hardware_out.c_str(),
+              ports.c_str(), robot.imu_socket().c_str(), a.hardware_out.c_str(),
               a.hardware_out.c_str());
   std::fflush(stdout);
   rt::install_stop_signal_handlers();
@@ -83,6 +88,9 @@ const tools::CommandRegistration kEmulate{[](CLI::App& app) {
   cmd->add_option("--imu-socket", a->imu_socket, "Unix socket path of the IMU")
       ->capture_default_str();
   cmd->add_option("--baud", a->baud, "The servos' baud rate")->capture_default_str();
+  cmd->add_option("--buses", a->buses, "Servo buses (one pty each; the joints split in order)")
+      ->check(CLI::Range(1, 20))
+      ->capture_default_str();
   cmd->add_option("--seconds", a->seconds, "Serve this long (0: until Ctrl-C)")
       ->capture_default_str();
   tools::add_robot_file_options(cmd, a->files);

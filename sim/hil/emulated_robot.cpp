@@ -55,16 +55,59 @@ int listen_unix(const std::string& path) {
 
 }  // namespace
 
+class EmulatedRobot::BusBackend final : public ServoBackend {
+ public:
+  BusBackend(ServoBackend& inner, std::size_t first) : inner_(inner), first_(first) {}
+  double present_position_rad(std::size_t i) override { return inner_.present_position_rad(first_ + i); }
+  double present_velocity_rad_s(std::size_t i) override { return inner_.present_velocity_rad_s(first_ + i); }
+  double present_current_a(std::size_t i) override { return inner_.present_current_a(first_ + i); }
+  double present_voltage_v(std::size_t i) override { return inner_.present_voltage_v(first_ + i); }
+  double present_temperature_c(std::size_t i) override { return inner_.present_temperature_c(first_ + i); }
+  void set_goal_position_rad(std::size_t i, double goal_rad) override {
+    inner_.set_goal_position_rad(first_ + i, goal_rad);
+  }
+  void set_torque_enable(std::size_t i, bool enabled) override {
+    inner_.set_torque_enable(first_ + i, enabled);
+  }
+  void set_position_p_gain(std::size_t i, std::uint16_t p) override {
+    inner_.set_position_p_gain(first_ + i, p);
+  }
+
+ private:
+  ServoBackend& inner_;
+  std::size_t first_;
+};
+
 EmulatedRobot::EmulatedRobot(const control::RobotModel& model, const SimConfig& sim_config,
                              const EmulatedRobotOptions& options)
     : options_(options),
       world_(model, sim_config),
-      record_(world_, world_.emulated_servos().size()),
-      servos_(served(world_, options)),
-      bus_(servos_, record_, bus_options(options)) {
+      record_(world_, world_.emulated_servos().size()) {
+  const std::vector<EmulatedServoConfig> servos = served(world_, options);
+  const std::size_t dof = model.dof();
+  if (options_.buses < 1 || options_.buses > dof)
+    throw std::invalid_argument("emulated robot: " + std::to_string(options_.buses) +
+                                " buses for " + std::to_string(dof) + " joints");
+  // Servo i of the world is the i-th of every joint's servos in joint order: a run of joints is
+  // a run of servos.
+  std::size_t servo = 0;
+  for (std::size_t b = 0; b < options_.buses; ++b) {
+    Bus bus;
+    const std::size_t first = servo;
+    for (std::size_t j = b * dof / options_.buses; j < (b + 1) * dof / options_.buses; ++j) {
+      bus.joints.push_back(static_cast<std::uint32_t>(j));
+      servo += model.joint(j).servo.count;
+    }
+    bus.backend = std::make_unique<BusBackend>(record_, first);
+    bus.emulator = std::make_unique<DxlBusEmulator>(
+        std::vector<EmulatedServoConfig>(servos.begin() + static_cast<std::ptrdiff_t>(first),
+                                         servos.begin() + static_cast<std::ptrdiff_t>(servo)),
+        *bus.backend, bus_options(options));
+    buses_.push_back(std::move(bus));
+  }
   listener_ = listen_unix(options_.imu_socket);
   world_.start(options_.physics_priority);
-  bus_.start();
+  for (auto& b : buses_) b.emulator->start();
   imu_thread_ = std::thread([this] { serve_imu(); });
 }
 
@@ -76,7 +119,7 @@ EmulatedRobot::~EmulatedRobot() {
   if (client_ >= 0) ::close(client_);
   if (listener_ >= 0) ::close(listener_);
   ::unlink(options_.imu_socket.c_str());
-  bus_.stop();
+  for (auto& b : buses_) b.emulator->stop();
   world_.stop();
 }
 
@@ -102,11 +145,17 @@ void EmulatedRobot::serve_imu() {
 
 std::string EmulatedRobot::hardware_yaml(const control::RobotModel& model,
                                          const std::string& template_yaml) const {
-  std::string joints;
-  for (std::size_t j = 0; j < model.dof(); ++j) joints += (j ? ", " : "") + model.joint(j).name;
-  const std::string buses = "servo_buses:\n  - name: emulated\n    device: " + servo_port() +
-                            "\n    baud: " + std::to_string(options_.baud) + "\n    joints: [" +
-                            joints + "]\n";
+  std::string buses = "servo_buses:\n";
+  for (std::size_t b = 0; b < buses_.size(); ++b) {
+    std::string joints;
+    for (const std::uint32_t j : buses_[b].joints)
+      joints += (joints.empty() ? "" : ", ") + model.joint(j).name;
+    buses += "  - name: emulated";
+    if (buses_.size() > 1) buses.append("_").append(std::to_string(b));
+    buses.append("\n    device: ").append(servo_port(b));
+    buses.append("\n    baud: ").append(std::to_string(options_.baud));
+    buses.append("\n    joints: [").append(joints).append("]\n");
+  }
   const can::XsensIds ids{};  // what CanImuEmulatorOptions sends by default
   char imu[512];
   std::snprintf(imu, sizeof imu,

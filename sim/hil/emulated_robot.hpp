@@ -24,6 +24,9 @@ namespace capstep::sim {
 
 struct EmulatedRobotOptions {
   std::uint32_t baud = 4'000'000;  ///< the servos' baud rate (a pty carries any)
+  /// Servo buses, each on its own pty: the model's joints in their order, split into this many
+  /// runs of (nearly) equal length, as a robot has one bus per limb.
+  std::size_t buses = 1;
   std::string imu_socket;          ///< where the IMU is served (a stale socket file is replaced)
   double imu_rate_hz = 1000.0;
   int emulator_priority = 0;  ///< SCHED_FIFO of the emulators' threads (0: normal)
@@ -41,27 +44,38 @@ class EmulatedRobot {
   EmulatedRobot(const EmulatedRobot&) = delete;
   EmulatedRobot& operator=(const EmulatedRobot&) = delete;
 
-  const std::string& servo_port() const noexcept { return bus_.slave_path(); }
+  std::size_t bus_count() const noexcept { return buses_.size(); }
+  const std::string& servo_port(std::size_t bus = 0) const noexcept {
+    return buses_[bus].emulator->slave_path();
+  }
   const std::string& imu_socket() const noexcept { return options_.imu_socket; }
   OdeDeviceWorld& world() noexcept { return world_; }
-  DxlBusEmulator& bus() noexcept { return bus_; }
+  DxlBusEmulator& bus(std::size_t bus = 0) noexcept { return *buses_[bus].emulator; }
   RecordingServoBackend& record() noexcept { return record_; }
   /// Clients that connected to the IMU socket so far.
   std::uint64_t imu_connections() const noexcept { return connections_.load(); }
 
-  /// `template_yaml` (config/hardware.yaml's text) with its servo_buses section replaced by one
-  /// bus on servo_port() carrying every joint of `model`, and its imu section by the unix
-  /// socket: a hardware file for these devices that keeps the template's limits and poses.
+  /// `template_yaml` (config/hardware.yaml's text) with its servo_buses section replaced by the
+  /// emulated buses ("emulated", or "emulated_0", "emulated_1", ... for several) with their
+  /// joints, and its imu section by the unix socket: a hardware file for these devices that
+  /// keeps the template's limits and poses.
   std::string hardware_yaml(const control::RobotModel& model, const std::string& template_yaml) const;
 
  private:
   void serve_imu();
 
+  /// Servos first..first+n of the recording backend as servos 0..n-1 of one bus.
+  class BusBackend;
+  struct Bus {
+    std::vector<std::uint32_t> joints;
+    std::unique_ptr<BusBackend> backend;
+    std::unique_ptr<DxlBusEmulator> emulator;
+  };
+
   EmulatedRobotOptions options_;
   OdeDeviceWorld world_;
   RecordingServoBackend record_;
-  std::vector<EmulatedServoConfig> servos_;
-  DxlBusEmulator bus_;
+  std::vector<Bus> buses_;
   int listener_ = -1;
   int client_ = -1;
   std::unique_ptr<CanImuEmulator> imu_;

@@ -263,6 +263,30 @@ TEST(RunReal, StartsUpStepsAndShutsDownThroughStandAndSitWithTorqueOffLast) {
   EXPECT_EQ(v[0], 0) << "torque is off after the run";
 }
 
+TEST(RunReal, RunsOnThreeBuses) {
+  sim::EmulatedRobotOptions o;
+  o.buses = 3;
+  Bench bench("run_real_three_buses", o);
+  ASSERT_EQ(bench.robot_devices->bus_count(), 3u);
+  Child capstep(bench.run_args());
+  ASSERT_TRUE(capstep.wait_for("  stepping  ", 30.0)) << capstep.output();
+  std::this_thread::sleep_for(std::chrono::seconds(3));
+  capstep.signal(SIGTERM);
+  const int status = capstep.wait(30.0);
+  const std::string out = capstep.output();
+  EXPECT_EQ(status, 0) << out;
+  EXPECT_NE(out.find("state: done"), std::string::npos) << out;
+  for (std::size_t b = 0; b < 3; ++b)
+    EXPECT_NE(out.find("bus emulated_" + std::to_string(b) + " (" +
+                       bench.robot_devices->servo_port(b) + ", 4000000 baud)"),
+              std::string::npos) << out;
+  const auto events = bench.robot_devices->record().torque_events();
+  const std::size_t servos = bench.robot_devices->world().servo_configs().size();
+  std::vector<int> last(servos, -1);
+  for (const auto& e : events) last[e.servo] = e.on ? 1 : 0;
+  for (std::size_t i = 0; i < servos; ++i) EXPECT_EQ(last[i], 0) << "servo " << i << " on every bus";
+}
+
 TEST(RunReal, SecondSignalDisablesTorqueAtOnce) {
   Bench bench("run_real_second_signal");
   Child capstep(bench.run_args());
