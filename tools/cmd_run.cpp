@@ -9,6 +9,7 @@
 #include "control/balance/balance_config.hpp"
 #include "control/cycle/robot_cycle.hpp"
 #include "control/model/robot_model.hpp"
+#include "rt/stop_signal.hpp"
 #include "sim/actuation_check.hpp"
 #include "sim/model_adapter.hpp"
 #include "sim/sim_config.hpp"
@@ -59,10 +60,17 @@ void run_real(RunArgs& a, const control::RobotModel& model,
               control::to_string(cycle.balance().config().mode), a.hardware.c_str(), rate_hz,
               o.duration_s);
   std::fflush(stdout);
+  // From here a signal no longer kills the process: before torque is on it ends the start-up
+  // at the next state, after it the loop's shutdown sits the robot down.
+  rt::install_stop_signal_handlers();
   std::unique_ptr<tools::RealRig> rig;
   try {
     rig = std::make_unique<tools::RealRig>(
         model, actuation, hw, [](tools::RobotState s, const std::string& detail) {
+          if (rt::stop_signal_received())
+            throw tools::StartupError(s, "a signal arrived during start-up; stopped before " +
+                                             std::string(tools::to_string(s)) +
+                                             ", torque was not enabled");
           std::printf("state: %s: %s\n", tools::to_string(s), detail.c_str());
           std::fflush(stdout);
         });

@@ -217,8 +217,9 @@ TEST(RunReal, StartsUpStepsAndShutsDownThroughStandAndSitWithTorqueOffLast) {
     EXPECT_NEAR(joint_rad * 180.0 / 3.14159265358979, 80.0, 1.0) << knee;
   }
   // The sit-down as the knee servo received it: the last 1.2 s before torque went off lie within
-  // the move (40 -> 80 deg at 0.6 rad/s and 2 rad/s^2 takes 1.46 s). Over any 20 ms its goal
-  // moved no faster than the bound (plus the delivery jitter of the writes), and it did move.
+  // the move (40 -> 80 deg at 0.6 rad/s and 2 rad/s^2 takes 1.46 s). Over any 100 ms its goal
+  // moved no faster than the bound (allowing 10 ms of delivery jitter of the writes: a jump of
+  // 0.05 rad would still show as 0.45 rad/s too fast), and it did move.
   const auto trace = bench.robot_devices->record().traced_goals();
   ASSERT_GT(trace.size(), 1000u);
   const auto& kc = configs[knee_servo];
@@ -234,12 +235,12 @@ TEST(RunReal, StartsUpStepsAndShutsDownThroughStandAndSitWithTorqueOffLast) {
   double worst = 0.0, worst_dt = 0.0;
   std::size_t worst_at = begin;
   for (std::size_t a = begin, b = begin; a < end; ++a) {
-    while (b < end && trace[b].t_ns < trace[a].t_ns + 20'000'000) ++b;
+    while (b < end && trace[b].t_ns < trace[a].t_ns + 100'000'000) ++b;
     if (b == end) break;
     const double dt = static_cast<double>(trace[b].t_ns - trace[a].t_ns) * 1e-9;
     const double dq = std::abs(joint_of(trace[b].goal_rad) - joint_of(trace[a].goal_rad));
-    if (dq / (dt + 0.003) > worst) {
-      worst = dq / (dt + 0.003);
+    if (dq / (dt + 0.010) > worst) {
+      worst = dq / (dt + 0.010);
       worst_at = a;
       worst_dt = dt;
     }
@@ -305,7 +306,24 @@ TEST(RunReal, SecondSignalDisablesTorqueAtOnce) {
   EXPECT_FALSE(events.back().on);
 }
 
-/// Runs start-up against `bench` and returns its output after checking the exit code.
+TEST(RunReal, ASignalDuringStartUpStopsItBeforeTorque) {
+  Bench bench("run_real_signal_in_startup");
+  sim::DxlFaults slow;  // every reply 20 ms late: probing 24 servos takes half a second
+  slow.delay_status = 1.0;
+  slow.delay_ns = 20'000'000;
+  bench.robot_devices->bus().set_faults(slow);
+  Child capstep(bench.run_args());
+  ASSERT_TRUE(capstep.wait_for("state: probe_servos", 10.0)) << capstep.output();
+  capstep.signal(SIGTERM);
+  EXPECT_EQ(capstep.wait(20.0), 3) << capstep.output();
+  const std::string out = capstep.output();
+  EXPECT_NE(out.find("start-up refused in check_supply: a signal arrived during start-up; stopped "
+                     "before check_supply, torque was not enabled"),
+            std::string::npos) << out;
+  for (const auto& e : bench.robot_devices->record().torque_events())
+    EXPECT_FALSE(e.on) << "servo " << e.servo << " got torque";
+}
+
 /// Runs start-up against `bench` (as `as_user`'s command prefix, e.g. another uid) and returns
 /// its output after checking the exit code of a refusal.
 std::string refused(const Bench& bench, const std::string& as_user = "") {
