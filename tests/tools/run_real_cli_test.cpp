@@ -147,6 +147,17 @@ struct Bench {
   fs::path hardware;
 };
 
+/// Lets `capstep` step for `seconds`, then sends SIGTERM; returns its exit status, its output in
+/// `out`.
+int step_then_sigterm(Child& capstep, int seconds, std::string& out) {
+  EXPECT_TRUE(capstep.wait_for("  stepping  ", 30.0)) << capstep.output();
+  std::this_thread::sleep_for(std::chrono::seconds(seconds));
+  capstep.signal(SIGTERM);
+  const int status = capstep.wait(30.0);
+  out = capstep.output();
+  return status;
+}
+
 std::size_t servo_of(const std::string& joint, int which = 0) {
   const std::size_t j = robot().joint_index(joint);
   std::size_t i = 0;
@@ -161,12 +172,8 @@ TEST(RunReal, StartsUpStepsAndShutsDownThroughStandAndSitWithTorqueOffLast) {
   const auto t0 = std::chrono::steady_clock::now();
   Child capstep(bench.run_args());
   ASSERT_TRUE(capstep.wait_for("state: running", 20.0)) << capstep.output();
-  ASSERT_TRUE(capstep.wait_for("  stepping  ", 10.0)) << capstep.output();
-  std::this_thread::sleep_for(std::chrono::seconds(8));
-  capstep.signal(SIGTERM);
-  const int status = capstep.wait(30.0);
-  const std::string out = capstep.output();
-  EXPECT_EQ(status, 0) << out;
+  std::string out;
+  EXPECT_EQ(step_then_sigterm(capstep, 8, out), 0) << out;
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 50.0);
 
   // Every state, in order.
@@ -270,12 +277,8 @@ TEST(RunReal, RunsOnThreeBuses) {
   Bench bench("run_real_three_buses", o);
   ASSERT_EQ(bench.robot_devices->bus_count(), 3u);
   Child capstep(bench.run_args());
-  ASSERT_TRUE(capstep.wait_for("  stepping  ", 30.0)) << capstep.output();
-  std::this_thread::sleep_for(std::chrono::seconds(3));
-  capstep.signal(SIGTERM);
-  const int status = capstep.wait(30.0);
-  const std::string out = capstep.output();
-  EXPECT_EQ(status, 0) << out;
+  std::string out;
+  EXPECT_EQ(step_then_sigterm(capstep, 3, out), 0) << out;
   EXPECT_NE(out.find("state: done"), std::string::npos) << out;
   for (std::size_t b = 0; b < 3; ++b)
     EXPECT_NE(out.find("bus emulated_" + std::to_string(b) + " (" +
