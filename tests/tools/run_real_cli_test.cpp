@@ -192,6 +192,10 @@ TEST(RunReal, StartsUpStepsAndShutsDownThroughStandAndSitWithTorqueOffLast) {
   ASSERT_NE(steps_at, std::string::npos) << out;
   EXPECT_GE(std::stoi(out.substr(steps_at + 22)), 8) << out;
   EXPECT_NE(out.find("loop allocations    0 after warm-up"), std::string::npos) << out;
+  // 24 servos on one bus at 4 Mbit/s need ~1.7 ms of wire per cycle: a real wire would not carry
+  // 1 kHz (the pty does), and start-up says so.
+  EXPECT_NE(out.find("capstep run: warning: one cycle's servo traffic takes 1."), std::string::npos)
+      << out;
 
   // What reached the servos: per servo torque on once (after goals were written), then torque off
   // last, at the crouch pose.

@@ -53,6 +53,7 @@ struct RealRig::Impl {
   std::vector<std::unique_ptr<dxl::BusMaster>> buses;
   std::unique_ptr<can::ImuCan> imu;
   std::unique_ptr<drivers::RobotHardware> hw;
+  std::int64_t return_delay_ns = 0;
   bool active = false;
 
   Impl(const control::RobotModel& model, const control::ActuationConfig& actuation,
@@ -118,6 +119,7 @@ struct RealRig::Impl {
       for (const auto& s : servos[b]) sc.push_back(s.config);
       dxl::BusMasterConfig bc;
       bc.return_delay_ns = 2000 * static_cast<std::int64_t>(cfg.setup.return_delay_2us);
+      return_delay_ns = bc.return_delay_ns;
       bc.configure_timeout_ns = cfg.setup.probe_timeout_ns;
       buses.push_back(std::make_unique<dxl::BusMaster>(*ports[b], sc, bc));
       masters.push_back(buses.back().get());
@@ -158,6 +160,16 @@ RealRig::RealRig(const control::RobotModel& model, const control::ActuationConfi
 RealRig::~RealRig() = default;
 
 HardwareInterface& RealRig::hardware() noexcept { return *impl_->hw; }
+
+double RealRig::wire_time_per_cycle_s() const noexcept {
+  std::int64_t ns = 0;
+  for (std::size_t b = 0; b < impl_->buses.size(); ++b) {
+    const dxl::BusMaster& bus = *impl_->buses[b];
+    ns += impl_->ports[b]->wire_time_ns(bus.cycle_tx_bytes() + bus.cycle_rx_bytes()) +
+          static_cast<std::int64_t>(bus.servos().size()) * impl_->return_delay_ns;
+  }
+  return static_cast<double>(ns) * 1e-9;
+}
 
 void RealRig::print_counters() const {
   const auto& i = *impl_;
