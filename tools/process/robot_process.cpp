@@ -28,6 +28,7 @@
 #include "sim/simulation.hpp"
 #include "tools/process/decimating_series.hpp"
 #include "tools/process/run_report.hpp"
+#include "tools/process/shutdown_watch.hpp"
 
 namespace capstep::tools {
 namespace {
@@ -381,64 +382,6 @@ class Logger {
   DecimatingSeries<3> lateral_{kPlotRows};
 };
 
-/// The main thread's side of the lifecycle (--hw real): asks for the shutdown on the first
-/// signal or at the end of the run, for torque off at a second signal or when the shutdown takes
-/// too long, prints each state the loop enters, and says when the loop may stop (done).
-class ShutdownWatch {
- public:
-  explicit ShutdownWatch(const RobotProcessOptions& o) : o_(o) {}
-
-  bool done(LoopContext& ctx, bool stop_wanted, double now_s) {
-    Lifecycle& life = *o_.lifecycle;
-    if (stop_wanted && !asked_) {
-      asked_ = true;
-      asked_at_s_ = now_s;
-      std::printf("shutdown: %s: finish the step, stand, sit down, then torque off (a second "
-                  "signal: torque off now)\n",
-                  rt::stop_signals_received() > 0 ? "signal" : "end of the run");
-      std::fflush(stdout);
-      life.request_shutdown();
-    }
-    if (asked_ && !torque_off_asked_) {
-      const bool second = rt::stop_signals_received() >= 2;
-      if (second || now_s - asked_at_s_ > o_.shutdown_timeout_s) {
-        torque_off_asked_ = true;
-        std::printf("shutdown: %s: torque off now\n",
-                    second ? "second signal" : "took longer than the shutdown timeout");
-        std::fflush(stdout);
-        life.request_torque_off();
-      }
-    }
-    StateSnapshot s;
-    if (ctx.state.read(s) != 0 && s.states_seen != printed_) {
-      // Every state entered since the last read, in their order (a short one is not missed).
-      for (unsigned k = 0; k <= static_cast<unsigned>(RobotState::done); ++k) {
-        const std::uint32_t bit = 1U << k;
-        if ((s.states_seen & bit) == 0 || (printed_ & bit) != 0) continue;
-        std::printf("state: %s at t %.2f s\n", to_string(static_cast<RobotState>(k)), now_s);
-      }
-      std::fflush(stdout);
-      printed_ = s.states_seen;
-      if (s.state == RobotState::running && running_since_s_ < 0.0) running_since_s_ = now_s;
-      state_ = s.state;
-    }
-    return state_ == RobotState::done;
-  }
-  /// Seconds since the controller took over (negative before).
-  double running_for_s(double now_s) const noexcept {
-    return running_since_s_ < 0.0 || state_ != RobotState::running ? -1.0
-                                                                     : now_s - running_since_s_;
-  }
-
- private:
-  const RobotProcessOptions& o_;
-  bool asked_ = false, torque_off_asked_ = false;
-  double asked_at_s_ = 0.0;
-  double running_since_s_ = -1.0;
-  std::uint32_t printed_ = 0;                     // states_seen already printed
-  RobotState state_ = RobotState::enable_torque;  // the last state before the loop
-};
-
 void print_status(const StateSnapshot& s, const rt::LoopStats& st, double t0_s) {
   const auto& r = s.record;
   std::printf("t %7.1f s  %-14s  support %-5s  y %+6.3f m  ydot %+6.3f m/s  steps %5u  "
@@ -492,11 +435,17 @@ RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle
   double next_status = 1.0, next_push = o.stand_s + 3.0 + gap(rng);
   bool walk_sent = false;
   double status_t0 = -1.0;  // robot clock at process start, for the status line
-  ShutdownWatch shutdown(o);
+  ShutdownWatch shutdown(o.lifecycle, o.shutdown_timeout_s);
   for (;;) {
     const bool stop_wanted =
         rt::stop_signal_received() || (o.duration_s > 0.0 && elapsed() >= o.duration_s);
-    if (o.lifecycle == nullptr ? stop_wanted : shutdown.done(*ctx, stop_wanted, elapsed())) break;
+    if (o.lifecycle != nullptr) {
+      StateSnapshot snap;
+      if (ctx->state.read(snap) != 0) shutdown.observe(snap.state, snap.states_seen, elapsed());
+      if (shutdown.done(stop_wanted, elapsed())) break;
+    } else if (stop_wanted) {
+      break;
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     const double now = elapsed();
     const double standing_s = o.lifecycle == nullptr ? now : shutdown.running_for_s(now);

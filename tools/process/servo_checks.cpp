@@ -131,8 +131,10 @@ void configure_servos(drivers::SerialPort& port, const BusLabel& bus,
              setup.return_delay_2us, torque_on);
     set_item(client, bus, s, "operating_mode", dxl::addr::kOperatingMode, 1, operating_mode,
              torque_on);
-    set_item(client, bus, s, "position_i_gain", 82, 2, setup.position_i_gain, torque_on);
-    set_item(client, bus, s, "position_d_gain", 80, 2, setup.position_d_gain, torque_on);
+    set_item(client, bus, s, "position_i_gain", dxl::addr::kPositionIGain, 2,
+             setup.position_i_gain, torque_on);
+    set_item(client, bus, s, "position_d_gain", dxl::addr::kPositionDGain, 2,
+             setup.position_d_gain, torque_on);
     set_item(client, bus, s, "status_return_level", dxl::addr::kStatusReturnLevel, 1,
              setup.status_return_level, torque_on);
   }
