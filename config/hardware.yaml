@@ -5,8 +5,8 @@
 # joint's servo IDs, directions and zero offsets); every joint of the model is on exactly one bus.
 
 # Servo buses: one USB-RS485 adapter (U2D2 / FTDI) each. `baud` is the rate the servos are set to
-# (addr 8; start-up does not change it). The loop reads the buses one after the other, so the
-# cycle budget is shared: see config/robot.yaml for the rate a bus of n servos sustains.
+# (addr 8; start-up does not change it). The loop reads all buses at once (drivers/robot_hardware),
+# so the busiest bus sets the cycle: see config/robot.yaml for the rate a bus of n servos sustains.
 servo_buses:
   - name: left_leg
     device: /dev/ttyUSB0

@@ -1,9 +1,10 @@
 #pragma once
 /// The real robot's hardware: the Dynamixel buses plus the CAN IMU behind one HardwareInterface.
 /// Also what `hil` runs, with the bus on an emulator's pty and the IMU on an emulator's socket.
-/// Several buses (one adapter per limb) are read one after the other, each with an equal share
-/// of the time left before the cycle's read deadline, so one silent bus cannot take the others'
-/// budget; each bus fills the joints of its servos.
+/// Several buses (one adapter per limb) are read at once by the loop thread: every bus's
+/// present read is sent, then one ppoll over all ports takes the replies as they come, each bus
+/// until its own transaction timeout and none past the cycle's read deadline (the slow items
+/// follow, bus after bus, while the time allows); each bus fills the joints of its servos.
 #include <cstdint>
 #include <vector>
 
@@ -20,6 +21,8 @@ class RobotHardware final : public HardwareInterface {
   /// Several buses, each with its own servos (no joint on two). None may be null.
   RobotHardware(std::vector<dxl::BusMaster*> buses, can::ImuCan* imu);
 
+  static constexpr std::size_t kMaxBuses = 8;
+
   void configure() override;
   /// Torque on, holding the present positions (no jump to a stale goal).
   void activate() override;
@@ -33,8 +36,12 @@ class RobotHardware final : public HardwareInterface {
   can::ImuCan* imu() noexcept { return imu_; }
 
  private:
+  /// The present reads of every bus, at once; returns true when any servo answered.
+  bool read_buses(std::int64_t deadline_ns) noexcept;
+
   std::vector<dxl::BusMaster*> buses_;
   can::ImuCan* imu_;
+  std::int64_t wait_lateness_ns_ = 0;
   SensorFrame last_{};
 };
 

@@ -82,11 +82,10 @@ void run_real(RunArgs& a, const control::RobotModel& model,
   const double wire_s = rig->wire_time_per_cycle_s();
   if (wire_s > 0.8 / rate_hz)
     std::fprintf(stderr,
-                 "capstep run: warning: one cycle's servo traffic takes %.2f ms on the wire at the "
-                 "buses' baud rates (read one after the other), more than 80 %% of the %.2f ms "
-                 "cycle: on real wires reads will be cut by the deadline; lower --rate or "
-                 "servo_rate_hz (config/robot.yaml), or raise the servos' baud rate (and the "
-                 "buses' baud in %s)\n",
+                 "capstep run: warning: one cycle's servo traffic takes %.2f ms on the wire of "
+                 "the busiest bus at its baud rate, more than 80 %% of the %.2f ms cycle: on real "
+                 "wires reads will be cut by the deadline; lower --rate or servo_rate_hz "
+                 "(config/robot.yaml), or spread the servos over more buses in %s\n",
                  wire_s * 1e3, 1e3 / rate_hz, a.hardware.c_str());
   tools::LifecycleConfig lc;
   lc.limits = {hw.max_joint_velocity_rad_s, hw.max_joint_acceleration_rad_s2};

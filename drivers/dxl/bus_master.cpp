@@ -189,29 +189,43 @@ void BusMaster::apply_present(std::size_t servo, std::uint8_t error,
   ++s.counters.reads_ok;
 }
 
-bool BusMaster::sync_read_present(std::int64_t deadline_ns) noexcept {
+void BusMaster::begin_present(std::int64_t deadline_ns) noexcept {
   const std::size_t n = servos_.size();
+  present_ = PresentRead{};
+  present_.fast = fast_read_;
+  present_.pending = n;
   parser_.reset();
   parser_.clear_crc_error_ids();
-  // Stuffing can lengthen a reply by a few bytes; anything longer is a corrupted length.
-  parser_.set_max_length(4 + kPresentLength + 4);
+  // Sync Read: stuffing can lengthen a reply by a few bytes; anything longer is a corrupted
+  // length. Fast Sync Read: one combined reply.
+  parser_.set_max_length(present_.fast ? fast_read_size_ - kHeaderSize : 4 + kPresentLength + 4);
   clear_input();
-  const std::size_t tx = encode_sync_read(tx_, kPresentAddress, kPresentLength, ids_);
+  const std::size_t tx = present_.fast
+                             ? encode_fast_sync_read(tx_, kPresentAddress, kPresentLength, ids_)
+                             : encode_sync_read(tx_, kPresentAddress, kPresentLength, ids_);
+  const std::size_t rx = present_.fast ? fast_read_size_ : sync_read_size_;
   const std::int64_t t0 = rt::monotonic_now_ns();
   std::fill(received_.begin(), received_.end(), std::uint8_t{0});
-  if (!send(tx, sync_read_size_, n, deadline_ns)) {
+  if (!send(tx, rx, n, deadline_ns)) {
     ++counters_.write_failures;
-    for (auto& s : states_) ++s.counters.timeouts;
-    return false;
+    if (!present_.fast)
+      for (auto& s : states_) ++s.counters.timeouts;
+    return;
   }
-  const std::int64_t until = std::min(deadline_ns, t0 + transaction_timeout_ns(tx, sync_read_size_, n));
-  std::size_t pending = n;
-  while (pending > 0) {
-    const long r = receive(until);
-    if (r <= 0) break;
-    counters_.rx_bytes += static_cast<std::uint64_t>(r);
-    parser_.feed(rx_.data(), static_cast<std::size_t>(r));
-    Packet pkt;
+  present_.sent = true;
+  present_.until_ns = std::min(deadline_ns, t0 + transaction_timeout_ns(tx, rx, n));
+}
+
+bool BusMaster::present_complete() const noexcept {
+  return !present_.sent || (present_.fast ? present_.combined_in : present_.pending == 0);
+}
+
+void BusMaster::take_present(long r) noexcept {
+  counters_.rx_bytes += static_cast<std::uint64_t>(r);
+  parser_.feed(rx_.data(), static_cast<std::size_t>(r));
+  const std::size_t n = servos_.size();
+  Packet pkt;
+  if (!present_.fast) {
     while (parser_.next(pkt)) {
       const int idx = index_of_id_[pkt.id];
       if (idx < 0 || received_[static_cast<std::size_t>(idx)]) continue;
@@ -221,64 +235,53 @@ bool BusMaster::sync_read_present(std::int64_t deadline_ns) noexcept {
         continue;
       }
       received_[k] = 1;
-      --pending;
+      --present_.pending;
       apply_present(k, pkt.error, pkt.data);
       // Replies come in the listed order: after the last servo's, the missing ones are lost.
-      if (k + 1 == n) pending = 0;
+      if (k + 1 == n) present_.pending = 0;
     }
-    if (pending > 0 && rt::monotonic_now_ns() >= until) break;  // never past the budget
+    return;
   }
-  if (pending > 0 && rt::monotonic_now_ns() >= deadline_ns) ++counters_.deadline_hits;
-  for (std::size_t k = 0; k < n; ++k) {
-    if (received_[k]) continue;
-    if (parser_.had_crc_error(servos_[k].id))
-      ++states_[k].counters.crc_errors;
-    else
-      ++states_[k].counters.timeouts;
+  while (!present_.combined_in && parser_.next(pkt)) {
+    if (!pkt.is_fast_status()) continue;
+    present_.combined_in = true;
+    std::array<FastStatusEntry, 256> entries;
+    const std::size_t got = split_fast_sync_status(pkt, kPresentLength, entries);
+    for (std::size_t e = 0; e < got; ++e) {
+      const int idx = index_of_id_[entries[e].id];
+      if (idx < 0 || received_[static_cast<std::size_t>(idx)]) continue;
+      received_[static_cast<std::size_t>(idx)] = 1;
+      apply_present(static_cast<std::size_t>(idx), entries[e].error, entries[e].data);
+    }
+    if (got < n) present_.crc_failed = true;
   }
-  return pending < n;
 }
 
-bool BusMaster::fast_read_present(std::int64_t deadline_ns) noexcept {
-  const std::size_t n = servos_.size();
-  parser_.reset();
-  parser_.clear_crc_error_ids();
-  parser_.set_max_length(fast_read_size_ - kHeaderSize);
-  clear_input();
-  const std::size_t tx = encode_fast_sync_read(tx_, kPresentAddress, kPresentLength, ids_);
-  const std::int64_t t0 = rt::monotonic_now_ns();
-  std::fill(received_.begin(), received_.end(), std::uint8_t{0});
-  bool crc_failed = false;
-  std::size_t got = 0;
-  if (!send(tx, fast_read_size_, n, deadline_ns)) {
-    ++counters_.write_failures;
-  } else {
-    const std::int64_t until =
-        std::min(deadline_ns, t0 + transaction_timeout_ns(tx, fast_read_size_, n));
-    bool done = false;
-    while (!done) {
-      const long r = receive(until);
-      if (r <= 0) break;
-      counters_.rx_bytes += static_cast<std::uint64_t>(r);
-      parser_.feed(rx_.data(), static_cast<std::size_t>(r));
-      Packet pkt;
-      while (!done && parser_.next(pkt)) {
-        if (!pkt.is_fast_status()) continue;
-        done = true;
-        std::array<FastStatusEntry, 256> entries;
-        got = split_fast_sync_status(pkt, kPresentLength, entries);
-        for (std::size_t e = 0; e < got; ++e) {
-          const int idx = index_of_id_[entries[e].id];
-          if (idx < 0 || received_[static_cast<std::size_t>(idx)]) continue;
-          received_[static_cast<std::size_t>(idx)] = 1;
-          apply_present(static_cast<std::size_t>(idx), entries[e].error, entries[e].data);
-        }
-        if (got < n) crc_failed = true;
-      }
-      if (!done && rt::monotonic_now_ns() >= until) break;  // never past the budget
-    }
-    crc_failed = crc_failed || parser_.had_crc_error(kBroadcastId);
+void BusMaster::wait_present() noexcept {
+  while (!present_complete()) {
+    const long r = receive(present_.until_ns);
+    if (r <= 0) break;
+    take_present(r);
+    if (!present_complete() && rt::monotonic_now_ns() >= present_.until_ns) break;  // the budget
   }
+}
+
+bool BusMaster::end_present(std::int64_t deadline_ns) noexcept {
+  const std::size_t n = servos_.size();
+  if (!present_.fast) {
+    if (!present_.sent) return false;  // counted as timeouts when the send failed
+    if (present_.pending > 0 && rt::monotonic_now_ns() >= deadline_ns) ++counters_.deadline_hits;
+    for (std::size_t k = 0; k < n; ++k) {
+      if (received_[k]) continue;
+      if (parser_.had_crc_error(servos_[k].id))
+        ++states_[k].counters.crc_errors;
+      else
+        ++states_[k].counters.timeouts;
+    }
+    return present_.pending < n;
+  }
+  const bool crc_failed =
+      present_.crc_failed || (present_.sent && parser_.had_crc_error(kBroadcastId));
   std::size_t answered = 0;
   for (std::size_t k = 0; k < n; ++k) {
     if (received_[k]) {
@@ -354,18 +357,37 @@ void BusMaster::read_slow(std::int64_t deadline_ns) noexcept {
   }
 }
 
-bool BusMaster::read(std::int64_t deadline_ns) noexcept {
+void BusMaster::begin_read(std::int64_t deadline_ns) noexcept {
   ++counters_.cycles;
   for (auto& s : states_) {
     s.fresh = false;
     if (s.age_cycles < UINT32_MAX) ++s.age_cycles;
   }
   port_.take_wait_lateness_ns();
-  const bool any = fast_read_ ? fast_read_present(deadline_ns) : sync_read_present(deadline_ns);
+  begin_present(deadline_ns);
+}
+
+bool BusMaster::take_read() noexcept {
+  while (!present_complete()) {
+    const long r = port_.read_some(rx_.data(), rx_.size(), 0);  // a past deadline: no wait
+    if (r <= 0) break;
+    take_present(r);
+  }
+  return present_complete();
+}
+
+bool BusMaster::end_read(std::int64_t deadline_ns) noexcept {
+  const bool any = end_present(deadline_ns);
   const std::uint32_t period = config_.slow_period_cycles > 0 ? config_.slow_period_cycles : 1;
   if (counters_.cycles % period == 0) read_slow(deadline_ns);
   read_wait_lateness_ns_ = port_.take_wait_lateness_ns();
   return any;
+}
+
+bool BusMaster::read(std::int64_t deadline_ns) noexcept {
+  begin_read(deadline_ns);
+  wait_present();
+  return end_read(deadline_ns);
 }
 
 bool BusMaster::write(const ActuatorCommand& command, std::int64_t deadline_ns) noexcept {

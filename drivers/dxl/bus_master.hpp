@@ -110,6 +110,18 @@ class BusMaster {
   /// Reads present current/velocity/position of all servos, then a slow item. Returns true when
   /// at least one servo answered. Loop function.
   bool read(std::int64_t deadline_ns) noexcept;
+  /// The same read in three phases, for several buses served by one thread at once
+  /// (drivers::RobotHardware): begin_read() sends the present read, take_read() takes the bytes
+  /// already received without waiting (true: every reply is in, or there is none to wait for),
+  /// end_read() counts what is missing, then does the slow item if the time allows. Between
+  /// them the caller waits for fd() to be readable, until read_until_ns() at the latest.
+  /// read() is begin_read + its own wait + end_read. Loop functions.
+  void begin_read(std::int64_t deadline_ns) noexcept;
+  bool take_read() noexcept;
+  bool read_complete() const noexcept { return present_complete(); }
+  std::int64_t read_until_ns() const noexcept { return present_.until_ns; }
+  bool end_read(std::int64_t deadline_ns) noexcept;
+  int fd() const noexcept { return port_.fd(); }
   /// Copies the joint values (SI) and statuses into `frame`. Loop function.
   void fill(SensorFrame& frame) const noexcept;
 
@@ -128,8 +140,20 @@ class BusMaster {
   static constexpr std::uint16_t kPresentLength = 10;  ///< current(2) velocity(4) position(4)
 
  private:
-  bool sync_read_present(std::int64_t deadline_ns) noexcept;
-  bool fast_read_present(std::int64_t deadline_ns) noexcept;
+  /// The present read (Sync Read, or Fast Sync Read on an all-X bus) in flight.
+  struct PresentRead {
+    bool fast = false;
+    bool sent = false;         ///< the instruction went out (else nothing to wait for)
+    std::size_t pending = 0;   ///< Sync Read: replies still missing
+    bool combined_in = false;  ///< Fast Sync Read: the combined reply arrived
+    bool crc_failed = false;   ///< Fast Sync Read: it lacked entries
+    std::int64_t until_ns = 0; ///< when waiting for it ends
+  };
+  void begin_present(std::int64_t deadline_ns) noexcept;
+  bool present_complete() const noexcept;
+  void take_present(long bytes) noexcept;  ///< parses `bytes` bytes at rx_
+  void wait_present() noexcept;            ///< receive() until complete or until_ns
+  bool end_present(std::int64_t deadline_ns) noexcept;
   void read_slow(std::int64_t deadline_ns) noexcept;
   /// One single-servo transaction; the reply lands in `reply`. Loop function.
   bool transact(std::size_t tx_size, std::uint8_t id, std::size_t reply_data_bytes,
@@ -172,6 +196,7 @@ class BusMaster {
   std::int64_t read_wait_lateness_ns_ = 0;
   std::int64_t wire_idle_ns_ = 0;  ///< when the bytes written so far are off the wire
   std::int64_t replies_done_ns_ = 0;  ///< when the pending transaction's replies should be in
+  PresentRead present_{};
 };
 
 }  // namespace capstep::dxl

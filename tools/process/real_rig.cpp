@@ -1,5 +1,6 @@
 #include "tools/process/real_rig.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <thread>
@@ -162,11 +163,11 @@ RealRig::~RealRig() = default;
 HardwareInterface& RealRig::hardware() noexcept { return *impl_->hw; }
 
 double RealRig::wire_time_per_cycle_s() const noexcept {
-  std::int64_t ns = 0;
+  std::int64_t ns = 0;  // the buses carry their traffic at the same time: the busiest one counts
   for (std::size_t b = 0; b < impl_->buses.size(); ++b) {
     const dxl::BusMaster& bus = *impl_->buses[b];
-    ns += impl_->ports[b]->wire_time_ns(bus.cycle_tx_bytes() + bus.cycle_rx_bytes()) +
-          static_cast<std::int64_t>(bus.servos().size()) * impl_->return_delay_ns;
+    ns = std::max(ns, impl_->ports[b]->wire_time_ns(bus.cycle_tx_bytes() + bus.cycle_rx_bytes()) +
+                          static_cast<std::int64_t>(bus.servos().size()) * impl_->return_delay_ns);
   }
   return static_cast<double>(ns) * 1e-9;
 }

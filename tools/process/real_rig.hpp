@@ -32,8 +32,8 @@ class RealRig {
   /// Configured and activated (torque on, holding where the robot is).
   HardwareInterface& hardware() noexcept;
   /// Wire time of one cycle's traffic (goal write + present read of every servo, with the return
-  /// delays) summed over the buses, which the loop reads one after the other (s). On real wires a
-  /// cycle shorter than this cuts reads at the deadline.
+  /// delays) on the busiest bus (s): the buses are read at once. On real wires a cycle shorter
+  /// than this cuts reads at the deadline.
   double wire_time_per_cycle_s() const noexcept;
   /// Every fault the drivers counted, for the run summary.
   void print_counters() const;
