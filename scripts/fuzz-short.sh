@@ -26,7 +26,8 @@ for t in $targets; do
     urdf_model_fuzz) cp models/*.urdf "$work"/ ;;
     config_yaml_fuzz)
       i=0
-      for f in config/balance.yaml config/robot.yaml config/sim.yaml config/actuation.yaml; do
+      for f in config/balance.yaml config/robot.yaml config/sim.yaml config/actuation.yaml \
+        config/hardware.yaml; do
         { printf "\\x$(printf %02x $i)"; cat "$f"; } >"$work/seed-$i.yaml"
         i=$((i + 1))
       done ;;
