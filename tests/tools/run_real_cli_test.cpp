@@ -385,12 +385,15 @@ TEST(RunRealRefuses, APortWithoutPermission) {
   if (geteuid() == 0) {
     // Root opens anything: run capstep as nobody, who is not in the pty's group (tty, mode
     // 620), as a user outside dialout is not in a USB adapter's.
-    if (system("setpriv --reuid=65534 --regid=65534 --clear-groups true") != 0)
-      GTEST_SKIP() << "root, and setpriv cannot drop to nobody";
     as_user = "setpriv --reuid=65534 --regid=65534 --clear-groups ";
     fs::permissions(bench.dir, fs::perms::owner_all | fs::perms::group_read |
                                    fs::perms::group_exec | fs::perms::others_read |
                                    fs::perms::others_exec);
+    const std::string can_run = as_user + "sh -c 'test -x " + CAPSTEP_EXE + " && test -r " +
+                                kSource + "/models/teensize.urdf && test -r " + kSource +
+                                "/config/robot.yaml && test -r " + bench.hardware.string() + "'";
+    if (system(can_run.c_str()) != 0)
+      GTEST_SKIP() << "root, and nobody cannot run capstep on these files (setpriv, permissions)";
   } else {
     const fs::path f = bench.dir / "ttyUSB_noperm";
     std::ofstream(f) << "x";
