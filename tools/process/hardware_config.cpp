@@ -70,7 +70,7 @@ void parse_buses(const Ctx& c, const YAML::Node& list, const control::RobotModel
                  HardwareConfig& hw) {
   if (!list.IsSequence() || list.size() == 0)
     c.fail(list, "servo_buses", "expected a list of buses",
-           "write `- {name: ..., device: /dev/ttyUSB0, baud: 4000000, joints: [...]}`");
+           "write `- {name: ..., device: /dev/ttyUSB0, baud: 4000000, joints: [...]}` per bus");
   std::vector<int> bus_of_joint(model.dof(), -1);
   std::vector<std::string> devices;
   for (std::size_t b = 0; b < list.size(); ++b) {
@@ -96,7 +96,8 @@ void parse_buses(const Ctx& c, const YAML::Node& list, const control::RobotModel
     const YAML::Node joints = n["joints"];
     const std::string jpath = yaml_join(path, "joints");
     if (!joints.IsSequence() || joints.size() == 0)
-      c.fail(joints, jpath, "expected a list of joint names", "write `joints: [left_knee, ...]`");
+      c.fail(joints, jpath, "expected a list of joint names",
+             "write `joints: [" + model.joint(0).name + ", ...]`");
     for (std::size_t k = 0; k < joints.size(); ++k) {
       const std::string kpath = jpath + "[" + std::to_string(k) + "]";
       const std::uint32_t j = resolve_joint(c, joints[k], kpath, model);
@@ -197,7 +198,7 @@ void parse_shutdown(const Ctx& c, const YAML::Node& n, const control::RobotModel
   const YAML::Node pose = n["crouch_pose_deg"];
   if (!pose.IsMap())
     c.fail(pose, "shutdown.crouch_pose_deg", "expected a mapping of joint names to degrees",
-           "write `left_knee: 80.0` pairs");
+           "write `" + model.joint(0).name + ": 30.0` pairs, one per joint");
   std::vector<std::string> seen;
   for (const auto& kv : pose) {
     const std::string path = yaml_join("shutdown.crouch_pose_deg", kv.first.Scalar());

@@ -20,7 +20,7 @@ struct BusServo {
   std::string joint;
 };
 
-/// What a bus is, for messages: "bus left_leg (/dev/ttyUSB0, 4000000 baud)".
+/// What a bus is, for messages: "bus <name> (/dev/ttyUSB0, 4000000 baud)".
 struct BusLabel {
   std::string text;
   std::string device;
