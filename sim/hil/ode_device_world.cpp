@@ -135,6 +135,10 @@ void OdeDeviceWorld::set_position_p_gain(std::size_t i, std::uint16_t p) {
   command_.stiffness[configs_[i].joint_index] =
       static_cast<double>(p) / static_cast<double>(configs_[i].nominal_p_gain);
 }
+void OdeDeviceWorld::hold_pose(const std::array<double, kMaxJoints>& q_rad, std::size_t dof) {
+  std::lock_guard lock(mutex_);
+  for (std::size_t j = 0; j < dof && j < kMaxJoints; ++j) command_.q_goal_rad[j] = q_rad[j];
+}
 double OdeDeviceWorld::stiffness(std::size_t joint) {
   std::lock_guard lock(mutex_);
   return command_.stiffness[joint];

@@ -59,6 +59,9 @@ class OdeDeviceWorld final : public ServoBackend, public ImuBackend {
   /// The P gain the master wrote scales the simulated servo's own gain (its stiffness), so
   /// compliance commanded through the driver reaches the physics.
   void set_position_p_gain(std::size_t i, std::uint16_t p) override;
+  /// Tests: the joint goals (model joint order, rad) the servos hold until a bus master writes
+  /// others, e.g. to sit the robot down before a start-up. Joints 0..dof-1.
+  void hold_pose(const std::array<double, kMaxJoints>& q_rad, std::size_t dof);
   /// The stiffness scale the simulated servo of `joint` runs at (1: its configured gain).
   double stiffness(std::size_t joint);
   // ImuBackend

@@ -22,11 +22,13 @@
 
 #include "cli.hpp"
 #include "control/model/robot_model.hpp"
+#include "control/motion/pose_ramp.hpp"
 #include "drivers/dxl/client.hpp"
 #include "drivers/dxl/control_table.hpp"
 #include "drivers/serial_port.hpp"
 #include "sim/hil/emulated_robot.hpp"
 #include "sim/sim_config.hpp"
+#include "tools/process/hardware_config.hpp"
 
 namespace capstep {
 namespace {
@@ -167,6 +169,20 @@ std::size_t servo_of(const std::string& joint, int which = 0) {
 
 TEST(RunReal, StartsUpStepsAndShutsDownThroughStandAndSitWithTorqueOffLast) {
   Bench bench("run_real_e2e");
+  // The robot lies in the crouch when capstep starts, as it was left by the last shutdown: the
+  // emulated servos take it there slowly (a robot set down, not a fall).
+  const tools::HardwareConfig hw =
+      tools::load_hardware_config(kSource + "/config/hardware.yaml", robot());
+  control::PoseRamp set_down;
+  set_down.plan(robot().standing_pose(), hw.crouch_q_rad, robot().dof(), {0.5, 2.0});
+  control::PoseRamp::Pose q{};
+  for (double t = 0.0; t <= set_down.duration_s() + 0.01; t += 0.01) {
+    set_down.sample(t, q);
+    bench.robot_devices->world().hold_pose(q, robot().dof());
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  ASSERT_EQ(bench.robot_devices->world().falls(), 0u) << "the emulated robot fell sitting down";
   const std::size_t knee_servo = servo_of("left_knee");
   bench.robot_devices->record().trace(knee_servo);
   const auto t0 = std::chrono::steady_clock::now();
@@ -227,6 +243,33 @@ TEST(RunReal, StartsUpStepsAndShutsDownThroughStandAndSitWithTorqueOffLast) {
     const double joint_rad = c.direction * last[i]->goal_rad + c.zero_offset_rad;
     EXPECT_NEAR(joint_rad * 180.0 / 3.14159265358979, 80.0, 1.0) << knee;
   }
+  // The stand-up as the knee servo received it: the first goal is where the knee was (goals =
+  // present positions before torque on: no jump), and over the first 1.2 s (the move from 80 to
+  // 40 deg takes 1.46 s) the knee straightens within the velocity bound.
+  {
+    const auto stand = bench.robot_devices->record().traced_goals();
+    ASSERT_GT(stand.size(), 100u);
+    const auto& c = configs[knee_servo];
+    auto joint = [&](double servo_rad) { return c.direction * servo_rad + c.zero_offset_rad; };
+    const double crouch_rad = hw.crouch_q_rad[robot().joint_index("left_knee")];
+    EXPECT_NEAR(joint(stand.front().goal_rad), crouch_rad, 3.0 * M_PI / 180.0)
+        << "the first goal is the present position";
+    std::size_t end = 0;
+    while (end < stand.size() && stand[end].t_ns < stand.front().t_ns + 1'200'000'000) ++end;
+    EXPECT_LT(joint(stand[end - 1].goal_rad) - joint(stand.front().goal_rad), -0.3)
+        << "the knee straightened";
+    double worst = 0.0;
+    for (std::size_t a = 0, b = 0; a < end; ++a) {
+      while (b < end && stand[b].t_ns < stand[a].t_ns + 100'000'000) ++b;
+      if (b == end) break;
+      const double dt = static_cast<double>(stand[b].t_ns - stand[a].t_ns) * 1e-9;
+      worst = std::max(worst, std::abs(joint(stand[b].goal_rad) - joint(stand[a].goal_rad)) /
+                                  (dt + 0.010));
+    }
+    EXPECT_LE(worst, 0.6) << "knee goal faster than motion.max_joint_velocity_rad_s standing up";
+    EXPECT_GT(worst, 0.3);
+  }
+
   // The sit-down as the knee servo received it: the last 1.2 s before torque went off lie within
   // the move (40 -> 80 deg at 0.6 rad/s and 2 rad/s^2 takes 1.46 s). Over any 100 ms its goal
   // moved no faster than the bound (allowing 10 ms of delivery jitter of the writes: a jump of
