@@ -28,6 +28,7 @@
 #include "sim/simulation.hpp"
 #include "tools/process/decimating_series.hpp"
 #include "tools/process/run_report.hpp"
+#include "tools/process/shutdown_watch.hpp"
 
 namespace capstep::tools {
 namespace {
@@ -59,6 +60,8 @@ struct StateSnapshot {
   control::CycleRecord record;
   std::int32_t pushes = 0, falls = 0;
   std::uint64_t log_dropped = 0;
+  RobotState state = RobotState::running;  ///< the lifecycle's (running without one)
+  std::uint32_t states_seen = 0;  ///< bit s: the loop was in state s (none is missed between reads)
 };
 
 /// The smallest value (ns) at or below which a fraction `p` of the histogram's samples lie, from
@@ -113,6 +116,14 @@ struct LoopContext {
   std::uint64_t world_falls_seen = 0;
   double resume_walk_at_s = -1.0;
   bool operator_walk = false;
+  RobotState lifecycle_state = RobotState::running;
+  std::uint32_t states_seen = 0;
+
+  /// The operator's walk command reaches the controller only when it runs (not while the robot
+  /// stands up or shuts down).
+  bool controller_free() const noexcept {
+    return options.lifecycle == nullptr || options.lifecycle->controller_runs();
+  }
 
   LoopContext(HardwareInterface& h, control::RobotCycle& c, sim::Simulation* s,
               const sim::SupportSoleTruth* t, const RobotProcessOptions& o, std::int64_t period)
@@ -140,11 +151,11 @@ struct LoopContext {
     OperatorCommand op;
     if (commands.try_read(op, 4) != 0 && op.walk != operator_walk) {
       operator_walk = op.walk;
-      cycle.set_walking(op.walk);
+      if (controller_free()) cycle.set_walking(op.walk);
     }
     if (resume_walk_at_s >= 0.0 && t >= resume_walk_at_s) {
       resume_walk_at_s = -1.0;
-      if (operator_walk) cycle.set_walking(true);
+      if (operator_walk && controller_free()) cycle.set_walking(true);
     }
     float push_n_s = 0.0F;
     bool pushed = false;
@@ -159,6 +170,15 @@ struct LoopContext {
     }
 
     control::CycleRecord record = cycle.update(frame, command);
+    if (options.lifecycle != nullptr) {
+      options.lifecycle->apply(t, frame, cycle, command);
+      const RobotState now = options.lifecycle->state();
+      // Up: the controller takes over, and walks if it was asked to meanwhile.
+      if (now == RobotState::running && lifecycle_state != RobotState::running && operator_walk)
+        cycle.set_walking(true);
+      lifecycle_state = now;
+      states_seen |= 1U << static_cast<unsigned>(now);
+    }
     if (cycle.thermal_hold() && !was_thermal_hold) ++thermal_holds;
     was_thermal_hold = cycle.thermal_hold();
     max_servo_temperature_c = std::max(max_servo_temperature_c, cycle.max_servo_temperature_c());
@@ -208,6 +228,8 @@ struct LoopContext {
     snap.pushes = pushes;
     snap.falls = falls;
     snap.log_dropped = log.dropped();
+    snap.state = lifecycle_state;
+    snap.states_seen = states_seen;
     state.write(snap);
     const std::int64_t done_ns = rt::monotonic_now_ns();
     after_read.record(done_ns - read_end_ns, info.cycle);
@@ -362,11 +384,13 @@ class Logger {
 
 void print_status(const StateSnapshot& s, const rt::LoopStats& st, double t0_s) {
   const auto& r = s.record;
-  std::printf("t %7.1f s  %-8s  support %-5s  y %+6.3f m  ydot %+6.3f m/s  steps %5u  "
+  std::printf("t %7.1f s  %-14s  support %-5s  y %+6.3f m  ydot %+6.3f m/s  steps %5u  "
               "pushes %3d  falls %2d  latency max %6.1f us  overruns %llu  log drops %llu\n",
               r.t_s - t0_s,
-              (r.flags & control::kCycleWalking) ? "stepping"
-              : (r.flags & control::kCycleThermalHold) ? "cooling" : "standing",
+              s.state != RobotState::running             ? to_string(s.state)
+              : (r.flags & control::kCycleWalking)       ? "stepping"
+              : (r.flags & control::kCycleThermalHold)   ? "cooling"
+                                                         : "standing",
               r.support_sign > 0 ? "right" : "left", double{r.y_m}, double{r.ydot_m_s}, r.steps, s.pushes,
               s.falls, static_cast<double>(st.max_latency_ns) * 1e-3,
               static_cast<unsigned long long>(st.overrun_cycles),
@@ -388,6 +412,7 @@ RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle
     std::printf("loaded the learned step corrections from %s\n", o.learner_table.c_str());
   }
   rt::LoopOptions loop_options = o.loop;
+  if (o.lifecycle != nullptr) loop_options.stop_on_signal = false;  // the shutdown runs in it
   rt::validate_loop_options(loop_options);
   // Ground truth exists only on the embedded simulation; it feeds the step efficiency there.
   std::optional<sim::SupportSoleTruth> truth;
@@ -410,10 +435,21 @@ RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle
   double next_status = 1.0, next_push = o.stand_s + 3.0 + gap(rng);
   bool walk_sent = false;
   double status_t0 = -1.0;  // robot clock at process start, for the status line
-  while (!rt::stop_signal_received() && (o.duration_s <= 0.0 || elapsed() < o.duration_s)) {
+  ShutdownWatch shutdown(o.lifecycle, o.shutdown_timeout_s);
+  for (;;) {
+    const bool stop_wanted =
+        rt::stop_signal_received() || (o.duration_s > 0.0 && elapsed() >= o.duration_s);
+    if (o.lifecycle != nullptr) {
+      StateSnapshot snap;
+      if (ctx->state.read(snap) != 0) shutdown.observe(snap.state, snap.states_seen, elapsed());
+      if (shutdown.done(stop_wanted, elapsed())) break;
+    } else if (stop_wanted) {
+      break;
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     const double now = elapsed();
-    if (o.walk && !walk_sent && now >= o.stand_s) {
+    const double standing_s = o.lifecycle == nullptr ? now : shutdown.running_for_s(now);
+    if (o.walk && !walk_sent && standing_s >= o.stand_s) {
       ctx->commands.write({true});
       walk_sent = true;
     }
