@@ -69,8 +69,12 @@ class Section {
   /// Reports the first key that no reader asked for (a typo would otherwise be silently ignored).
   void finish() const {
     if (!node_) return;
+    std::set<std::string> seen;
     for (const auto& kv : node_) {
       const auto key = kv.first.as<std::string>();
+      // yaml-cpp keeps both entries of a repeated key and lookups see the first only.
+      if (!seen.insert(key).second)
+        error(kv.first, path_ + "." + key, "duplicate key; keep one (the earlier one would win)");
       if (used_.count(key) == 0) {
         std::string known;
         for (const auto& k : used_) known += (known.empty() ? "" : ", ") + k;

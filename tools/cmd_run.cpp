@@ -15,6 +15,7 @@
 #include "sim/sim_config.hpp"
 #include "sim/simulated_hardware.hpp"
 #include "sim/simulation.hpp"
+#include "tools/cli_checks.hpp"
 #include "tools/command_registry.hpp"
 #include "tools/data_files.hpp"
 #include "tools/process/hardware_config.hpp"
@@ -166,13 +167,13 @@ const tools::CommandRegistration kRun{[](CLI::App& app) {
       ->check(CLI::IsMember({"sim", "hil", "real"}))
       ->capture_default_str();
   cmd->add_option("--duration", a->process.duration_s, "Seconds to run (0: until Ctrl-C)")
-      ->check(CLI::Range(0.0, 1e7))
+      ->check(tools::finite_in(0.0, 1e7, "s"))
       ->capture_default_str();
   cmd->add_option("--controller", a->controller,
                   "open_loop, timing, timing_step or timing_step_learning (default: the config's)");
   cmd->add_flag("--no-pushes", a->no_pushes, "No demo pushes (simulation)");
   cmd->add_option("--rate", a->rate_hz, "Loop rate in Hz (default: the servo rate of the config)")
-      ->check(CLI::Range(10.0, 4000.0));
+      ->check(tools::finite_in(10.0, 4000.0, "Hz"));
   cmd->add_option("--hardware", a->hardware,
                   "real: the hardware file (buses, CAN IMU, supply limits; config/hardware.yaml)");
   cmd->add_option("--baud", a->hil.baud, "hil: servo bus baud rate")->capture_default_str();
@@ -185,20 +186,21 @@ const tools::CommandRegistration kRun{[](CLI::App& app) {
                                                    {"pty", sim::DxlTransport::pty}}));
   cmd->add_option("--drop-status", a->hil.faults.drop_status,
                   "hil: fraction of status packets the emulator drops")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(tools::finite_in(0.0, 1.0, ""));
   cmd->add_option("--corrupt-bytes", a->hil.faults.corrupt_byte,
                   "hil: fraction of status bytes the emulator corrupts")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(tools::finite_in(0.0, 1.0, ""));
   cmd->add_option("--max-impulse", a->process.max_impulse_n_s, "Largest demo push |J| (N s)")
-      ->check(CLI::Range(0.0, 50.0))
+      ->check(tools::finite_in(0.0, 50.0, "N s"))
       ->capture_default_str();
   cmd->add_option("--stand", a->process.stand_s, "Standing time before stepping (s)")
-      ->check(CLI::Range(0.0, 60.0))
+      ->check(tools::finite_in(0.0, 60.0, "s"))
       ->capture_default_str();
   cmd->add_option("--priority", a->priority, "SCHED_FIFO priority of the loop (0: none)")
       ->check(CLI::Range(0, 99))
       ->capture_default_str();
   cmd->add_option("--cpu", a->cpu, "Pin the loop thread to this CPU (-1: no pinning)")
+      ->check(CLI::Range(-1, 1023))
       ->capture_default_str();
   cmd->add_option("--seed", a->process.seed, "Seed of the simulation and the push schedule")
       ->capture_default_str();

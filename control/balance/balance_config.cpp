@@ -58,8 +58,12 @@ class Section {
   YAML::Node node(const std::string& k) { return get(k); }
   // Call after all reads: anything left is a typo.
   void finish(const std::set<std::string>& also_allowed = {}) {
+    std::set<std::string> seen;
     for (const auto& kv : node_) {
       const std::string k = kv.first.as<std::string>();
+      // yaml-cpp keeps both entries of a repeated key and lookups see the first only.
+      if (!seen.insert(k).second)
+        fail(file_, kv.first, path(k), "duplicate key; keep one (the earlier one would win)");
       if (!used_.count(k) && !also_allowed.count(k)) {
         fail(file_, kv.first, path(k),
              "unknown key (typo?); the known keys are in config/balance.yaml");

@@ -54,6 +54,11 @@ TEST(SimConfig, ErrorsNameFileLineAndKey) {
   EXPECT_NE(error_of("physics:\n  constraint_order: sorted\n")
                 .find("test.yaml:2: physics.constraint_order: 'sorted': use random or fixed"),
             std::string::npos);
+  EXPECT_NE(error_of("physics:\n  iterations: 30\n  iterations: 0\n")
+                .find("test.yaml:3: physics.iterations: duplicate key"),
+            std::string::npos);
+  EXPECT_NE(error_of("seed: 1\nseed: 2\n").find("test.yaml:2: sim.seed: duplicate key"),
+            std::string::npos);
   EXPECT_EQ(error_of("physics:\n  iterations: 30\n"), "");
   EXPECT_EQ(error_of("physics:\n  constraint_order: fixed\n"), "");
   EXPECT_EQ(error_of("contact:\nimu: {}\n"), "");  // empty sections keep the defaults

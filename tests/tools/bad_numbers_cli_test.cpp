@@ -50,6 +50,14 @@ TEST(BadNumbersCli, AreRefusedBeforeAnyWork) {
        kCliValidation},
       {"identify --step-sizes 0.15,nan", "--step-sizes: 'nan' is not a finite number",
        kCliValidation},
+      {"run --duration nan", "--duration: 'nan' is not a finite number in [0, 1e+07] s",
+       kCliValidation},
+      {"run --rate nan", "--rate: 'nan' is not a finite number in [10, 4000] Hz", kCliValidation},
+      {"run --stand nan", "--stand: 'nan' is not a finite number in [0, 60] s", kCliValidation},
+      {"run --max-impulse nan", "--max-impulse: 'nan' is not a finite number in [0, 50] N s",
+       kCliValidation},
+      {"run --hw hil --drop-status 2", "--drop-status: '2' is not a finite number in [0, 1]",
+       kCliValidation},
   };
   for (const BadInput& c : cases) {
     const CliResult r = run_capstep(c.args);

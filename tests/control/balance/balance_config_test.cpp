@@ -69,6 +69,8 @@ TEST(BalanceConfig, ErrorsNameLineKeyAndFix) {
   expect_error(replaced("  eta: 0.2", "  eta: 0.2\n  etaa: 1"), "learner.etaa: unknown key");
   expect_error(with_line("  omega:", "  omega: fast"), "controller.omega: expected a number");
   expect_error(replaced("  hip_width: 0.16", ""), "gait.hip_width: missing");
+  // A repeated key is refused, even when the repeat is the bad value the first would hide.
+  expect_error(replaced("  omega: 3.96 ", "  omega: 3.96\n  omega: -5 "), "controller.omega: duplicate key");
   expect_error(replaced("  omega: 3.96 ", "  omega: 1e308 "),
                "omega = 1e+308 must be in (0, 20] 1/s");
   expect_error(replaced("  max_step_time: 1.0 ", "  max_step_time: 1e9 "),
