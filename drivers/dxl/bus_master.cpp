@@ -194,6 +194,7 @@ void BusMaster::begin_present(std::int64_t deadline_ns) noexcept {
   present_ = PresentRead{};
   present_.fast = fast_read_;
   present_.pending = n;
+  present_.woke_late = false;
   parser_.reset();
   parser_.clear_crc_error_ids();
   // Sync Read: stuffing can lengthen a reply by a few bytes; anything longer is a corrupted
@@ -260,7 +261,10 @@ void BusMaster::take_present(long r) noexcept {
 void BusMaster::wait_present() noexcept {
   while (!present_complete()) {
     const long r = receive(present_.until_ns);
-    if (r <= 0) break;
+    if (r <= 0) {
+      if (rt::monotonic_now_ns() - present_.until_ns > kLateWakeNs) present_.woke_late = true;
+      break;
+    }
     take_present(r);
     if (!present_complete() && rt::monotonic_now_ns() >= present_.until_ns) break;  // the budget
   }
@@ -273,10 +277,12 @@ bool BusMaster::end_present(std::int64_t deadline_ns) noexcept {
     if (present_.pending > 0 && rt::monotonic_now_ns() >= deadline_ns) ++counters_.deadline_hits;
     for (std::size_t k = 0; k < n; ++k) {
       if (received_[k]) continue;
-      if (parser_.had_crc_error(servos_[k].id))
+      if (parser_.had_crc_error(servos_[k].id)) {
         ++states_[k].counters.crc_errors;
-      else
+      } else {
         ++states_[k].counters.timeouts;
+        if (present_.woke_late) ++counters_.timeouts_late_wake;
+      }
     }
     return present_.pending < n;
   }
@@ -288,10 +294,12 @@ bool BusMaster::end_present(std::int64_t deadline_ns) noexcept {
       ++answered;
       continue;
     }
-    if (crc_failed)
+    if (crc_failed) {
       ++states_[k].counters.crc_errors;
-    else
+    } else {
       ++states_[k].counters.timeouts;
+      if (present_.woke_late) ++counters_.timeouts_late_wake;
+    }
   }
   if (answered < n) {
     ++counters_.fast_read_failures;

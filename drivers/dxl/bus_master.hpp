@@ -95,7 +95,14 @@ struct BusCounters {
   std::uint64_t tx_bytes = 0;  ///< bytes written to the bus
   std::uint64_t rx_bytes = 0;  ///< bytes read from the bus
   std::uint64_t late_bytes = 0;  ///< stale bytes found before a transaction (late replies)
+  /// Servo timeouts in reads whose wait for the replies woke more than kLateWakeNs after it
+  /// should have: the thread was not running (the host stalled), which says nothing about the
+  /// servos. The rest of the timeouts are the bus's.
+  std::uint64_t timeouts_late_wake = 0;
 };
+
+/// A wait that returns this much after its bound slept through a host stall.
+inline constexpr std::int64_t kLateWakeNs = 300'000;
 
 class BusMaster {
  public:
@@ -148,6 +155,7 @@ class BusMaster {
     bool combined_in = false;  ///< Fast Sync Read: the combined reply arrived
     bool crc_failed = false;   ///< Fast Sync Read: it lacked entries
     std::int64_t until_ns = 0; ///< when waiting for it ends
+    bool woke_late = false;    ///< a wait returned more than kLateWakeNs past until_ns
   };
   void begin_present(std::int64_t deadline_ns) noexcept;
   bool present_complete() const noexcept;

@@ -137,6 +137,14 @@ void HilRig::print_counters() const {
               static_cast<unsigned long long>(bc.deadline_hits),
               static_cast<unsigned long long>(bc.write_failures),
               static_cast<unsigned long long>(bc.late_bytes));
+  // A timeout whose wait woke far past its bound is the host's stall, not the bus's.
+  std::printf("  timeouts by cause   %llu in reads whose wait woke > %.0f us late (the host), %llu "
+              "the bus's\n",
+              static_cast<unsigned long long>(bc.timeouts_late_wake),
+              static_cast<double>(dxl::kLateWakeNs) * 1e-3,
+              static_cast<unsigned long long>(timeouts > bc.timeouts_late_wake
+                                                  ? timeouts - bc.timeouts_late_wake
+                                                  : 0));
   std::printf("  CAN IMU             %llu frames, %llu samples sent (%llu dropped frames), error "
               "frames %llu, bus-off %llu\n",
               static_cast<unsigned long long>(cc.frames),
