@@ -108,10 +108,15 @@ thermal:
 # process's clear). The supply, read from the servos, warns below supply_warn_v and stops the
 # walk below supply_stop_v for supply_debounce_s; a servo above temperature_warn_c warns before
 # the thermal guard above stops the walk.
+# Supply levels of a 3S LiPo (12.6 V full): warn at 3.6 V a cell, stop at its 3.3 V cut-off held
+# for 2 s. The walking robot's current sags the bus by ~1 V through the wiring (the simulator's
+# 0.05 Ohm) and a push's current peaks sag it further for under a second: those are not a flat
+# battery (with 0.5 s the guard stopped walks in the push experiment). A servo silent for 0.1 s is 25 missed reads at 250 Hz (1 % of
+# packets lost on a noisy bus never does that), 100 at 1 kHz.
 faults:
-  joint_silent_stop_s: 0.05
+  joint_silent_stop_s: 0.1
   imu_silent_stop_s: 0.1
-  supply_warn_v: 11.2
-  supply_stop_v: 10.5
-  supply_debounce_s: 0.5
+  supply_warn_v: 10.8
+  supply_stop_v: 9.9
+  supply_debounce_s: 2.0
   temperature_warn_c: 70.0

@@ -21,6 +21,13 @@ const char* to_string(DeviceFault f) noexcept {
   return "?";
 }
 
+namespace {
+// Dynamixel Hardware Error Status (addr 70) bit 0: the input voltage is outside the servo's
+// limits. It is a flag, not a shutdown cause, and says the same of every servo on the bus: the
+// supply monitor judges it (a walking robot's current peaks sag the bus for milliseconds).
+constexpr std::uint8_t kInputVoltageErrorBit = 1U << 0;
+}  // namespace
+
 void DeviceGuard::clear_hardware_errors() noexcept { error_latched_.fill(false); }
 
 void DeviceGuard::update(const SensorFrame& frame, double period_s) noexcept {
@@ -32,7 +39,10 @@ void DeviceGuard::update(const SensorFrame& frame, double period_s) noexcept {
   std::size_t n_volts = 0;
   for (std::size_t j = 0; j < n; ++j) {
     const JointStatus st = frame.status[j];
-    if (st == JointStatus::hardware_error || frame.hardware_error_bits[j] != 0)
+    const std::uint8_t bits = frame.hardware_error_bits[j];
+    const bool voltage_only = bits == kInputVoltageErrorBit;
+    if ((st == JointStatus::hardware_error && !voltage_only) ||
+        (bits & static_cast<std::uint8_t>(~kInputVoltageErrorBit)) != 0)
       error_latched_[j] = true;
     if (error_latched_[j] && error < 0) error = static_cast<int>(j);
     const double silent_s = static_cast<double>(frame.age_cycles[j]) * dt;

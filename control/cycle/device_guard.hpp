@@ -3,8 +3,9 @@
 ///   - a servo silent (stale or missing) for longer than faults.joint_silent_stop_s: stop walking
 ///     and stand; its last value is held (and flagged) by the driver until then. Clears when it
 ///     answers again.
-///   - a servo reporting a hardware error (status hardware_error or nonzero error bits): stop and
-///     stand; latched until clear_hardware_errors() is called and the servo no longer reports it.
+///   - a servo reporting a hardware error (status hardware_error or nonzero error bits; the input
+///     voltage bit alone is left to the supply check below): stop and stand; latched until
+///     clear_hardware_errors() is called and the servo no longer reports it.
 ///   - the IMU silent (no valid fresh sample) for longer than faults.imu_silent_stop_s: stop at
 ///     once, so a stale attitude never drives the capture step. Clears with a fresh sample.
 ///   - the supply (median of the answering servos' voltages) below faults.supply_stop_v for

@@ -254,7 +254,7 @@ RobotConfig parse_robot_config(const std::string& yaml_text, const std::string& 
         get_double(c, f["temperature_warn_c"], "faults.temperature_warn_c", 20.0, 150.0);
     if (!(p.supply_stop_v < p.supply_warn_v)) {
       c.fail(f["supply_stop_v"], "faults.supply_stop_v", "must be below supply_warn_v",
-             "warn before stopping, e.g. warn at 11.2 V and stop at 10.5 V on a 12 V supply");
+             "warn before stopping, e.g. warn at 10.8 V and stop at 9.9 V on a 3S LiPo");
     }
   }
   return cfg;

@@ -90,11 +90,11 @@ struct ThermalParams {
 /// silent before the robot stops walking and stands, and the supply and temperature levels that
 /// warn and stop. A servo's hardware error stops the walk until it is cleared on request.
 struct FaultParams {
-  double joint_silent_stop_s = 0.05;  ///< a servo's last value is held this long, then: stand
+  double joint_silent_stop_s = 0.1;   ///< a servo's last value is held this long, then: stand
   double imu_silent_stop_s = 0.1;     ///< no fresh IMU sample this long: stand
-  double supply_warn_v = 11.2;        ///< below it: a warning (status line, log)
-  double supply_stop_v = 10.5;        ///< below it for supply_debounce_s: stand
-  double supply_debounce_s = 0.5;     ///< sags shorter than this (a step's current peak) pass
+  double supply_warn_v = 10.8;        ///< below it: a warning (status line, log)
+  double supply_stop_v = 9.9;         ///< below it for supply_debounce_s: stand
+  double supply_debounce_s = 2.0;     ///< sags shorter than this (current peaks) pass
   double temperature_warn_c = 70.0;   ///< a warning before thermal.stop_walking_c
 };
 

@@ -82,6 +82,23 @@ TEST(DeviceGuard, HardwareErrorIsLatchedUntilCleared) {
   EXPECT_EQ(g.fault(), DeviceFault::joint_hardware_error);
 }
 
+// A sagging supply flags the input voltage bit on every servo for a moment: that is the supply
+// check's to judge, not a servo fault to latch.
+TEST(DeviceGuard, TheInputVoltageBitAloneIsNotAServoFault) {
+  DeviceGuard g(FaultParams{});
+  SensorFrame f = healthy_frame(20);
+  for (std::size_t j = 0; j < 20; ++j) {
+    f.hardware_error_bits[j] = 0x01;
+    f.status[j] = JointStatus::hardware_error;
+  }
+  g.update(f, kPeriod);
+  EXPECT_EQ(g.fault(), DeviceFault::none);
+  f.hardware_error_bits[3] = 0x21;  // overload as well: a fault
+  g.update(f, kPeriod);
+  EXPECT_EQ(g.fault(), DeviceFault::joint_hardware_error);
+  EXPECT_EQ(g.fault_joint(), 3);
+}
+
 TEST(DeviceGuard, ImuSilentAfterTheLimit) {
   FaultParams p;
   p.imu_silent_stop_s = 0.1;

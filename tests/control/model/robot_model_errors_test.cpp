@@ -254,7 +254,7 @@ TEST(RobotModelErrors, ThermalSectionIsOptional) {
 }
 
 TEST(RobotModelErrors, FaultLevelsAreChecked) {
-  const auto yaml = replace_once(kYamlText, "supply_stop_v: 10.5", "supply_stop_v: 11.5");
+  const auto yaml = replace_once(kYamlText, "supply_stop_v: 9.9", "supply_stop_v: 11.5");
   const auto e = load_error(kUrdfText, yaml);
   EXPECT_NE(e.find("faults.supply_stop_v: must be below supply_warn_v"), std::string::npos) << e;
   EXPECT_NE(e.find(colon_line(line_of(yaml, "supply_stop_v: 11.5"))), std::string::npos) << e;
