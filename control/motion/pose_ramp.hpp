@@ -13,6 +13,7 @@
 #include <array>
 #include <cstddef>
 
+#include "control/motion/trapezoid.hpp"
 #include "drivers/hardware_interface.hpp"
 
 namespace capstep::control {
@@ -37,15 +38,9 @@ class PoseRamp {
   const Pose& target() const noexcept { return to_; }
 
  private:
-  /// Distance along the longest joint's way at time t (0..distance_).
-  double path(double t_s) const noexcept;
-
   Pose from_{}, to_{};
   std::size_t dof_ = 0;
-  double distance_ = 0.0;  // D
-  double accel_ = 1.0;     // a_max
-  double peak_v_ = 0.0;    // the profile's top speed (v_max, or lower for a triangle)
-  double t_accel_ = 0.0;   // time to reach peak_v_
+  Trapezoid profile_;  // along the longest joint's way D
   double duration_s_ = 0.0;
 };
 
