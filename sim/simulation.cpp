@@ -67,16 +67,13 @@ Simulation::Simulation(const RobotDescription& robot, const SimConfig& config)
   reset(config_.seed);
 }
 
-void Simulation::reset_to_standing() {
-  world_.place_on_ground(standing_q_.data());
-  for (std::size_t j = 0; j < servo_states_.size(); ++j) {
-    servo_states_[j] = initial_servo_state(servo_params_[j]);
-    drives_[j] = ServoDrive{};
-  }
+void Simulation::restart_servos(const double* q_hold_rad) noexcept {
   ActuatorCommand hold{};
   hold.joint_count = static_cast<std::uint32_t>(servo_states_.size());
   for (std::size_t j = 0; j < servo_states_.size(); ++j) {
-    hold.q_goal_rad[j] = standing_q_[j];
+    servo_states_[j] = initial_servo_state(servo_params_[j]);
+    drives_[j] = ServoDrive{};
+    hold.q_goal_rad[j] = q_hold_rad[j];
     hold.stiffness[j] = 1.0;
   }
   hold.torque_enable = true;
@@ -88,7 +85,24 @@ void Simulation::reset_to_standing() {
   imu_vel_before_.setZero();
   imu_acc_.setZero();
   fall_ = FallReason::none;
+}
+
+void Simulation::reset_to_standing() {
+  world_.place_on_ground(standing_q_.data());
+  restart_servos(standing_q_.data());
   trunk_height_standing_m_ = world_.link_pose(0).translation().z();
+}
+
+void Simulation::place_lying(Lying side, const double* q_rad, double yaw_rad, double roll_rad) {
+  // Prone: the trunk pitched +90 deg about its y axis (its forward x axis points down).
+  const double pitch = side == Lying::prone ? 0.5 * std::numbers::pi : -0.5 * std::numbers::pi;
+  const Eigen::Matrix3d R_world_root =
+      (Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()) *
+       Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+       Eigen::AngleAxisd(roll_rad, Eigen::Vector3d::UnitX()))
+          .toRotationMatrix();
+  world_.place_on_ground(q_rad, R_world_root);
+  restart_servos(q_rad);
 }
 
 void Simulation::reset(std::uint64_t seed) {

@@ -29,6 +29,9 @@ namespace capstep::sim {
 enum class FallReason : std::uint8_t { none = 0, tilt = 1, non_foot_contact = 2, sank = 3 };
 const char* to_string(FallReason r) noexcept;
 
+/// Which side a lying robot lies on: prone on its front (trunk x axis down), supine on its back.
+enum class Lying : std::uint8_t { prone = 0, supine = 1 };
+
 /// What really happened (for tests and experiments only).
 struct GroundTruth {
   double time_s = 0.0;
@@ -53,6 +56,14 @@ class Simulation {
   /// After a fall: standing pose again, time and noise streams continue.
   void reset_to_standing();
 
+  /// The robot lying on the ground in the posture `q_rad` (one angle per joint), turned `yaw_rad`
+  /// about the vertical and rolled `roll_rad` about its own forward axis, at rest; servo state
+  /// cleared, the servos holding `q_rad`, the fall flag cleared (it latches again when the robot
+  /// is still lying on the next step). Time and noise streams continue. For get-up tests.
+  void place_lying(Lying side, const double* q_rad, double yaw_rad, double roll_rad);
+  /// Re-arms the fall detection (after a get-up).
+  void clear_fall() noexcept { fall_ = FallReason::none; }
+
   /// Latches the command; with servo.command_delay_cycles = 1 it takes effect one call later.
   void set_command(const ActuatorCommand& cmd) noexcept;
   /// One physics step. Loop function (noexcept, allocation-free).
@@ -74,6 +85,8 @@ class Simulation {
 
   GroundTruth ground_truth() const noexcept;
   FallReason fall() const noexcept { return fall_; }
+  /// The trunk origin's height above the ground in the standing pose (of the last reset).
+  double standing_trunk_height_m() const noexcept { return trunk_height_standing_m_; }
   double time_s() const noexcept { return world_.time_s(); }
   double step_s() const noexcept { return world_.step_s(); }
   std::size_t joint_count() const noexcept { return world_.joint_count(); }
@@ -87,6 +100,8 @@ class Simulation {
 
  private:
   ImuTruth imu_truth() const noexcept;
+  /// Servo and sensor state cleared, the servos holding `q_hold_rad`, no push, no fall.
+  void restart_servos(const double* q_hold_rad) noexcept;
   void check_fall() noexcept;
 
   SimConfig config_;

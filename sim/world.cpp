@@ -254,11 +254,17 @@ void World::read_joints() noexcept {
 }
 
 void World::place_on_ground(const double* q_rad) {
+  place_on_ground(q_rad, Eigen::Matrix3d::Identity());
+}
+
+void World::place_on_ground(const double* q_rad, const Eigen::Matrix3d& R_world_root) {
   if (robot_.fixed_root) {
     place(q_rad, Eigen::Isometry3d::Identity());  // a rig stays where it is welded
     return;
   }
-  link_poses(robot_, q_rad, Eigen::Isometry3d::Identity(), ground_scratch_, joint_scratch_);
+  Eigen::Isometry3d turned = Eigen::Isometry3d::Identity();
+  turned.linear() = R_world_root;
+  link_poses(robot_, q_rad, turned, ground_scratch_, joint_scratch_);
   const auto& X = ground_scratch_;
   double zmin = std::numeric_limits<double>::infinity();
   for (std::size_t b = 0; b < X.size(); ++b) {
@@ -267,7 +273,7 @@ void World::place_on_ground(const double* q_rad) {
     }
   }
   if (!std::isfinite(zmin)) zmin = 0.0;
-  Eigen::Isometry3d root = Eigen::Isometry3d::Identity();
+  Eigen::Isometry3d root = turned;
   root.translation().z() = -zmin;
   place(q_rad, root);
 }

@@ -55,6 +55,8 @@ class World {
   /// As place(), with the root upright and shifted so the lowest collision point is at z = 0
   /// (resting on the ground) and the root above the origin.
   void place_on_ground(const double* q_rad);
+  /// As place_on_ground(), with the root turned by `R_world_root` (a robot lying on the ground).
+  void place_on_ground(const double* q_rad, const Eigen::Matrix3d& R_world_root);
   void reset_time() noexcept { time_s_ = 0.0; }
 
   /// Seeds this world's own stream of ODE's random generator (QuickStep's constraint reordering;

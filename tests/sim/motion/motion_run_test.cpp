@@ -1,0 +1,111 @@
+// The shipped motions in ODE (lockstep, open loop): the get-ups from prone and from supine stand
+// the robot up from ten randomised falls each; the kicks and sit-down/stand-up end standing.
+#include "sim/motion_run.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "control/motion/motion_file.hpp"
+#include "tests/sim/robot_fixture.hpp"
+
+namespace capstep::sim {
+namespace {
+
+using testing::shipped_model;
+using testing::shipped_robot;
+using testing::shipped_sim_config;
+
+constexpr double kPeriodS = 0.001;
+
+control::Motion shipped_motion(const std::string& name) {
+  return control::load_motion(shipped_model(),
+                              std::string(CAPSTEP_SOURCE_DIR) + "/motions/" + name + ".yaml");
+}
+
+/// CAPSTEP_MOTION_TRACE=1 prints the trunk's tilt, height and contacts every 0.1 s (for tuning).
+void trace(const Simulation& sim, std::size_t keyframe, void*) {
+  const auto step = static_cast<long>(std::llround(sim.time_s() * 1000.0));
+  if (step % 200 != 0) return;
+  const auto& X = sim.world().link_pose(0);
+  const double tilt = std::acos(std::clamp(X.linear()(2, 2), -1.0, 1.0));
+  const auto& c = sim.world().contacts();
+  std::string worst;
+  double wf = 0.0;
+  for (std::size_t j = 0; j < sim.joint_count(); ++j) {
+    const double f = std::abs(sim.servo_state(j).torque_nm) / sim.servo_params(j).torque_limit_nm;
+    if (f > wf) wf = f, worst = sim.world().robot().joints[j].name;
+  }
+  const Eigen::Vector3d head = X * Eigen::Vector3d(0, 0, 0.3);
+  std::printf("t %6.2f kf %zu tilt %5.1f fwd %+.2f left %+.2f up %+.2f hip z %.3f head z %.3f feet %d other %d Fz "
+              "%.0f/%.0f N  %s %.2f\n",
+              sim.time_s(), keyframe, tilt * 180.0 / M_PI, X.linear()(0, 2), X.linear()(1, 2), X.linear()(2, 2), X.translation().z(),
+              head.z(), c.foot_points,
+              c.other_points, c.force_on_foot[0].z(), c.force_on_foot[1].z(), worst.c_str(), wf);
+}
+
+MotionObserver observer() { return std::getenv("CAPSTEP_MOTION_TRACE") ? trace : nullptr; }
+
+std::string describe(const MotionRunResult& r) {
+  char b[256];
+  std::snprintf(b, sizeof b,
+                "played %.2f s, tilt %.1f deg, trunk z %.3f m, feet %d, other %d, peak torque "
+                "%.0f %% (joint %d), %.2f s at the torque limit",
+                r.duration_s, r.final_tilt_rad * 180.0 / M_PI, r.final_trunk_height_m,
+                r.final_foot_points, r.final_other_points, 100.0 * r.peak_torque_fraction,
+                r.peak_torque_joint, r.time_at_torque_limit_s);
+  return b;
+}
+
+void get_up_from(Lying side, const std::string& motion_name) {
+  const control::Motion motion = shipped_motion(motion_name);
+  Simulation sim(shipped_robot(), shipped_sim_config());
+  const auto& standing = shipped_robot().standing_q_rad;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    sim.reset(seed);
+    place_lying_randomised(sim, side, standing.data(), seed, 0.1, 0.15, 1.0);
+    const MotionRunResult r = play_motion_in_sim(sim, motion, kPeriodS, 2.0, {}, observer());
+    std::printf("%s seed %2llu: %s\n", motion_name.c_str(),
+                static_cast<unsigned long long>(seed), describe(r).c_str());
+    EXPECT_TRUE(r.standing) << motion_name << " seed " << seed << ": " << describe(r);
+  }
+}
+
+TEST(MotionInSim, GetUpFromProneOnTenSeeds) { get_up_from(Lying::prone, "getup_prone"); }
+
+TEST(MotionInSim, GetUpFromSupineOnTenSeeds) { get_up_from(Lying::supine, "getup_supine"); }
+
+}  // namespace
+}  // namespace capstep::sim
+
+namespace capstep::sim {
+namespace {
+
+/// Plays `names` one after the other from standing; each must end upright on its feet without a
+/// fall, the last one standing (a crouch is upright but lower).
+void from_standing(std::initializer_list<const char*> names) {
+  Simulation sim(testing::shipped_robot(), testing::shipped_sim_config());
+  sim.reset(7);
+  sim.advance(0.5);
+  for (const char* name : names) {
+    const control::Motion motion = shipped_motion(name);
+    StandingCheck check;
+    if (name != *(names.end() - 1)) check.min_height_fraction = 0.5;
+    const MotionRunResult r = play_motion_in_sim(sim, motion, kPeriodS, 1.0, check, observer());
+    std::printf("%s: %s\n", name, describe(r).c_str());
+    EXPECT_TRUE(r.standing) << name << ": " << describe(r);
+    EXPECT_EQ(sim.fall(), FallReason::none) << name << ": " << to_string(sim.fall());
+  }
+}
+
+TEST(MotionInSim, SitDownThenStandUpEndsStanding) { from_standing({"sit_down", "stand_up"}); }
+
+TEST(MotionInSim, KickWithTheLeftFootWithoutAFall) { from_standing({"kick_left"}); }
+
+TEST(MotionInSim, KickWithTheRightFootWithoutAFall) { from_standing({"kick_right"}); }
+
+}  // namespace
+}  // namespace capstep::sim
