@@ -51,4 +51,4 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/capstepConfigVersio
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/capstepConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/capstepConfigVersion.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/capstep)
-install(DIRECTORY models config DESTINATION ${CMAKE_INSTALL_DATADIR}/capstep)
+install(DIRECTORY models config motions DESTINATION ${CMAKE_INSTALL_DATADIR}/capstep)

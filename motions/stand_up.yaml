@@ -4,9 +4,13 @@ description: to the standing pose, knees first slowly (they carry the weight)
 bounds:
   all: {velocity_rad_s: 1.5, acceleration_rad_s2: 6.0}
 keyframes:
-  # Lean forward first (hips), so the CoM stays ahead of the heels while the knees straighten.
-  - duration_s: 0.6
-    joints_deg: {left_hip_pitch: -75, right_hip_pitch: -75, left_ankle_pitch: -45,
+  # Into the crouch of sit_down with the trunk 10 deg forward and the arms ahead, so the CoM stays
+  # ahead of the heels while the knees straighten (from a crouch that is a small move; from
+  # standing the robot first goes down).
+  - duration_s: 1.5
+    hold_s: 0.3
+    joints_deg: {left_hip_pitch: -75, right_hip_pitch: -75, left_knee: 110, right_knee: 110,
+                 left_ankle_pitch: -45,
                  right_ankle_pitch: -45, left_shoulder_pitch: -50, right_shoulder_pitch: -50}
   - duration_s: 1.5
     stiffness: 1.0

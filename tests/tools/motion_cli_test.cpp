@@ -1,0 +1,61 @@
+// `capstep motion check` accepts every shipped motion and names file, line, key and fix for a bad
+// one (exit 2); `capstep motion play` plays a shipped motion in the simulation and says how it
+// ended, and refuses the hardware it cannot play on yet.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <string>
+
+#include "tests/tools/cli.hpp"
+
+namespace capstep::test {
+namespace {
+
+TEST(MotionCli, CheckAcceptsAShippedMotionAndReportsItsKeyframes) {
+  const CliResult r = run_capstep("motion check sit_down");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("1 keyframes, 20 joints"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("keyframe 0 (line "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("ok: "), std::string::npos) << r.output;
+}
+
+TEST(MotionCli, CheckNamesTheFileLineAndKeyOfABadMotion) {
+  const auto path = fresh_path("capstep_bad_motion.yaml");
+  std::ofstream(path) << "keyframes:\n"
+                         "  - duration_s: 1.0\n"
+                         "    joints_deg: {left_knee: 40, left_kneee: 10}\n";
+  const CliResult r = run_capstep("motion check " + path.string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find(path.string() +
+                          ":3: keyframes[0].joints_deg.left_kneee: the model has no actuated "
+                          "joint 'left_kneee'"),
+            std::string::npos)
+      << r.output;
+  std::ofstream(path) << "keyframes:\n  - duration_s: 1.0\n    joints_deg: {left_knee: 200}\n";
+  const CliResult limit = run_capstep("motion check " + path.string());
+  EXPECT_EQ(limit.status, 2) << limit.output;
+  EXPECT_NE(limit.output.find(":3: keyframes[0].joints_deg.left_knee: value 200 out of range"),
+            std::string::npos)
+      << limit.output;
+}
+
+TEST(MotionCli, PlaySitDownThenReportsTheEnd) {
+  const CliResult r = run_capstep("motion play sit_down --hw sim --seed 3");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("motion sit_down from standing (seed 3): played 2.000 s"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find(" 0 other contact points"), std::string::npos) << r.output;
+  const CliResult up = run_capstep("motion play stand_up --hw sim");
+  EXPECT_EQ(up.status, 0) << up.output;
+  EXPECT_NE(up.output.find("standing: yes"), std::string::npos) << up.output;
+}
+
+TEST(MotionCli, PlayRefusesHardwareItCannotPlayOnYet) {
+  const CliResult r = run_capstep("motion play sit_down --hw real");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find("only --hw sim plays motions so far"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace capstep::test
