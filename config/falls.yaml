@@ -11,3 +11,4 @@ still_time_s: 0.5               # ... for this long
 side_margin_deg: 30.0           # trunk x axis within this of the horizontal: lying on a side
 rate_filter_tau_s: 0.02         # low-pass of the tilt rate (the IMU shakes at tens of Hz)
 protect_stiffness: 0.3          # stiffness scale while falling: a softer impact
+protect_timeout_s: 1.5          # capstep run --fall-protect: still protecting after this: down, reset

@@ -17,10 +17,9 @@ double tilt_of(const Simulation& sim) noexcept {
 
 }  // namespace
 
-MotionRunResult play_motion_in_sim(Simulation& sim, const control::Motion& motion,
-                                   double period_s, double settle_s,
-                                   const StandingCheck& check, MotionObserver observe,
-                                   void* context) noexcept {
+MotionRunResult play_motion_in_sim(Simulation& sim, const control::Motion& motion, double period_s,
+                                   double settle_s, const StandingCheck& check,
+                                   MotionObserver observe, void* context) noexcept {
   MotionRunResult r;
   const std::size_t n = sim.joint_count();
   control::MotionPlayer player;
@@ -36,8 +35,10 @@ MotionRunResult play_motion_in_sim(Simulation& sim, const control::Motion& motio
   bool playing = true;
   while (after < settle_periods) {
     playing = player.step(period_s, cmd) && playing;
-    if (playing) r.duration_s = player.elapsed_s();
-    else ++after;
+    if (playing)
+      r.duration_s = player.elapsed_s();
+    else
+      ++after;
     sim.set_command(cmd);
     sim.advance(period_s);
     for (std::size_t j = 0; j < n; ++j) {
@@ -46,12 +47,11 @@ MotionRunResult play_motion_in_sim(Simulation& sim, const control::Motion& motio
     }
     bool at_limit = false;
     for (std::size_t j = 0; j < n; ++j)
-      at_limit = at_limit ||
-                 std::abs(sim.servo_state(j).torque_nm) >= 0.99 * sim.servo_params(j).torque_limit_nm;
+      at_limit = at_limit || std::abs(sim.servo_state(j).torque_nm) >=
+                                 0.99 * sim.servo_params(j).torque_limit_nm;
     if (at_limit) r.time_at_torque_limit_s += period_s;
     const Eigen::Vector3d w = sim.world().body_angular_velocity(0);
-    r.max_tilt_rate_rad_s =
-        std::max(r.max_tilt_rate_rad_s, std::hypot(w.x(), w.y()));
+    r.max_tilt_rate_rad_s = std::max(r.max_tilt_rate_rad_s, std::hypot(w.x(), w.y()));
     for (const auto& f : sim.world().contacts().force_on_foot)
       r.max_foot_force_n = std::max(r.max_foot_force_n, f.z());
     if (observe != nullptr) observe(sim, player.keyframe(), context);
@@ -60,9 +60,10 @@ MotionRunResult play_motion_in_sim(Simulation& sim, const control::Motion& motio
   r.final_trunk_height_m = sim.world().link_pose(0).translation().z();
   r.final_foot_points = sim.world().contacts().foot_points;
   r.final_other_points = sim.world().contacts().other_points;
-  r.standing = r.final_tilt_rad <= check.max_tilt_rad &&
-               r.final_trunk_height_m >= check.min_height_fraction * sim.standing_trunk_height_m() &&
-               r.final_foot_points > 0 && r.final_other_points == 0;
+  r.standing =
+      r.final_tilt_rad <= check.max_tilt_rad &&
+      r.final_trunk_height_m >= check.min_height_fraction * sim.standing_trunk_height_m() &&
+      r.final_foot_points > 0 && r.final_other_points == 0;
   return r;
 }
 

@@ -17,14 +17,14 @@ namespace capstep::sim {
 
 /// What a robot standing upright looks like from ground truth.
 struct StandingCheck {
-  double max_tilt_rad = 0.2;           ///< trunk z within this of the vertical
-  double min_height_fraction = 0.8;    ///< trunk origin at least this part of its standing height
+  double max_tilt_rad = 0.2;         ///< trunk z within this of the vertical
+  double min_height_fraction = 0.8;  ///< trunk origin at least this part of its standing height
 };
 
 /// Ground truth gathered while playing.
 struct MotionRunResult {
-  double duration_s = 0.0;            ///< until the player finished
-  double final_tilt_rad = 0.0;        ///< trunk tilt at the end of the settle time
+  double duration_s = 0.0;      ///< until the player finished
+  double final_tilt_rad = 0.0;  ///< trunk tilt at the end of the settle time
   double final_trunk_height_m = 0.0;
   double max_tilt_rate_rad_s = 0.0;
   int final_foot_points = 0;          ///< ground contact points on the feet at the end
@@ -32,17 +32,16 @@ struct MotionRunResult {
   double peak_torque_fraction = 0.0;  ///< max over servos and time of |torque| / stall torque
   int peak_torque_joint = -1;
   double time_at_torque_limit_s = 0.0;  ///< any servo at >= 99 % of its stall torque
-  double max_foot_force_n = 0.0;      ///< vertical ground force on one foot
-  bool standing = false;              ///< upright, high enough, on its feet only
+  double max_foot_force_n = 0.0;        ///< vertical ground force on one foot
+  bool standing = false;                ///< upright, high enough, on its feet only
 };
 
 /// Plays `motion` from the servos' present goals (full stiffness), then holds the last keyframe
 /// for `settle_s`; the control period is `period_s` (a whole number of physics steps).
 /// `observe`, when set, is called after every period with `context` (a trace for tuning).
 using MotionObserver = void (*)(const Simulation& sim, std::size_t keyframe, void* context);
-MotionRunResult play_motion_in_sim(Simulation& sim, const control::Motion& motion,
-                                   double period_s, double settle_s,
-                                   const StandingCheck& check = {},
+MotionRunResult play_motion_in_sim(Simulation& sim, const control::Motion& motion, double period_s,
+                                   double settle_s, const StandingCheck& check = {},
                                    MotionObserver observe = nullptr,
                                    void* context = nullptr) noexcept;
 

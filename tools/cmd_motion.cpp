@@ -107,14 +107,14 @@ void run_play(const MotionArgs& a) {
   const sim::MotionRunResult r = sim::play_motion_in_sim(sim, m, period_s, a.settle_s);
   std::printf("motion %s from %s (seed %lld): played %.3f s\n", m.name.c_str(), a.from.c_str(),
               a.seed, r.duration_s);
-  std::printf("end: trunk tilt %.1f deg, trunk height %.3f m, %d foot and %d other contact points\n",
-              r.final_tilt_rad * kDeg, r.final_trunk_height_m, r.final_foot_points,
-              r.final_other_points);
-  std::printf("servos: peak torque %.0f %% of the limit (%s), %.3f s with a servo at the limit\n",
-              100.0 * r.peak_torque_fraction,
-              r.peak_torque_joint >= 0 ? model.joint(std::size_t(r.peak_torque_joint)).name.c_str()
-                                       : "-",
-              r.time_at_torque_limit_s);
+  std::printf(
+      "end: trunk tilt %.1f deg, trunk height %.3f m, %d foot and %d other contact points\n",
+      r.final_tilt_rad * kDeg, r.final_trunk_height_m, r.final_foot_points, r.final_other_points);
+  std::printf(
+      "servos: peak torque %.0f %% of the limit (%s), %.3f s with a servo at the limit\n",
+      100.0 * r.peak_torque_fraction,
+      r.peak_torque_joint >= 0 ? model.joint(std::size_t(r.peak_torque_joint)).name.c_str() : "-",
+      r.time_at_torque_limit_s);
   std::printf("standing: %s\n", r.standing ? "yes" : "no");
 }
 
@@ -123,8 +123,7 @@ const capstep::tools::CommandRegistration kMotion{[](CLI::App& app) {
   motion->require_subcommand(1);
   auto check_args = std::make_shared<MotionArgs>();
   auto* check = motion->add_subcommand("check", "Validate a motion file against the robot model");
-  check->add_option("file", check_args->motion, "Motion file (or a name in motions/)")
-      ->required();
+  check->add_option("file", check_args->motion, "Motion file (or a name in motions/)")->required();
   check->add_option("--urdf", check_args->files.urdf, "Robot URDF")->capture_default_str();
   check->add_option("--robot-config", check_args->files.robot_config, "Robot config")
       ->capture_default_str();

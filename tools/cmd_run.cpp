@@ -12,6 +12,8 @@
 #include "rt/stop_signal.hpp"
 #include "sim/actuation_check.hpp"
 #include "sim/model_adapter.hpp"
+#include "control/behavior/fall_config.hpp"
+#include "control/motion/motion_file.hpp"
 #include "sim/sim_config.hpp"
 #include "sim/simulated_hardware.hpp"
 #include "sim/simulation.hpp"
@@ -40,6 +42,9 @@ struct RunArgs {
   double rate_hz = 0.0;  // 0: the servo rate of config/robot.yaml
   tools::HilOptions hil;
   std::string hardware;  // --hw real: the hardware file
+  bool fall_protect = false;  // sim: protective pose once the fall monitor sees a fall
+  std::string fall_config = tools::data_file("config/falls.yaml");
+  std::string protect_motion = tools::data_file("motions/fall_protect.yaml");
 };
 
 /// Exit code of a refused start-up (a device, a servo, the supply): distinct from a usage error
@@ -133,9 +138,17 @@ void run(RunArgs& a) {
                               {sim::Pacing::real_time, 1.0 / rate_hz});
     hw.configure();
     hw.activate();
-    std::printf("capstep run: %s controller on the embedded ODE simulation, %.0f Hz, %.0f s%s\n",
+    control::FallConfig falls;
+    control::Motion protect;
+    if (a.fall_protect) {
+      falls = control::load_fall_config(a.fall_config);
+      protect = control::load_motion(model, a.protect_motion);
+      o.fall_config = &falls;
+      o.protect_motion = &protect;
+    }
+    std::printf("capstep run: %s controller on the embedded ODE simulation, %.0f Hz, %.0f s%s%s\n",
                 control::to_string(balance.mode), rate_hz, o.duration_s,
-                o.pushes ? ", random pushes" : "");
+                o.pushes ? ", random pushes" : "", a.fall_protect ? ", fall protection" : "");
     const auto summary = tools::run_robot_process(hw, cycle, simulation.get(), o);
     tools::print_summary(summary, "sim");
     std::printf("  outputs             %s (run_log.csv, summary.json, plots)\n", o.out_dir.c_str());
@@ -172,6 +185,13 @@ const tools::CommandRegistration kRun{[](CLI::App& app) {
   cmd->add_option("--controller", a->controller,
                   "open_loop, timing, timing_step or timing_step_learning (default: the config's)");
   cmd->add_flag("--no-pushes", a->no_pushes, "No demo pushes (simulation)");
+  cmd->add_flag("--fall-protect", a->fall_protect,
+                "sim: take a protective pose with low gains once a fall is seen "
+                "(config/falls.yaml, motions/fall_protect.yaml); the robot is still reset after "
+                "the fall");
+  cmd->add_option("--fall-config", a->fall_config, "Fall monitor config")->capture_default_str();
+  cmd->add_option("--protect-motion", a->protect_motion, "Protective pose motion")
+      ->capture_default_str();
   cmd->add_option("--rate", a->rate_hz, "Loop rate in Hz (default: the servo rate of the config)")
       ->check(tools::finite_in(10.0, 4000.0, "Hz"));
   cmd->add_option("--hardware", a->hardware,

@@ -19,7 +19,7 @@ FallConfig fall_config_from_string(const std::string& text, const std::string& f
   check_keys(c, root, "",
              {"early_tilt_deg", "falling_tilt_rate_deg_s", "falling_tilt_deg", "lying_tilt_deg",
               "still_rate_deg_s", "still_time_s", "side_margin_deg", "rate_filter_tau_s",
-              "protect_stiffness"});
+              "protect_stiffness", "protect_timeout_s"});
   FallConfig f;
   auto deg = [&](const char* key, double lo, double hi) {
     return get_double(c, root[key], key, lo, hi) * kDegToRad;
@@ -33,6 +33,7 @@ FallConfig fall_config_from_string(const std::string& text, const std::string& f
   f.side_margin_rad = deg("side_margin_deg", 1.0, 89.0);
   f.rate_filter_tau_s = get_double(c, root["rate_filter_tau_s"], "rate_filter_tau_s", 0.0, 1.0);
   f.protect_stiffness = get_double(c, root["protect_stiffness"], "protect_stiffness", 0.0, 1.0);
+  f.protect_timeout_s = get_double(c, root["protect_timeout_s"], "protect_timeout_s", 0.1, 60.0);
   if (f.falling_tilt_rad <= f.early_tilt_rad) {
     c.fail(root["falling_tilt_deg"], "falling_tilt_deg", "not above early_tilt_deg",
            "make falling_tilt_deg larger than early_tilt_deg");

@@ -70,8 +70,7 @@ void reset_fall_monitor(FallMonitorState& s) noexcept {
 }
 
 bool is_lying(FallPhase p) noexcept {
-  return p == FallPhase::lying_prone || p == FallPhase::lying_supine ||
-         p == FallPhase::lying_side;
+  return p == FallPhase::lying_prone || p == FallPhase::lying_supine || p == FallPhase::lying_side;
 }
 
 const char* to_string(FallPhase p) noexcept {

@@ -12,9 +12,8 @@
 ///   side       : the trunk's forward axis x points down (prone), up (supine), else on a side
 ///   upright    : tilt < early_tilt_rad again (after a get-up)
 /// update() is a loop function: noexcept, allocation-free, no text.
-#include <cstdint>
-
 #include <Eigen/Core>
+#include <cstdint>
 
 #include "control/behavior/fall_config.hpp"
 

@@ -17,9 +17,9 @@
 namespace capstep::control {
 
 struct Keyframe {
-  std::array<double, kMaxJoints> q_rad{};       ///< goal of the joints with sets_q
-  std::array<bool, kMaxJoints> sets_q{};        ///< false: the joint keeps its previous goal
-  std::array<double, kMaxJoints> stiffness{};   ///< stiffness scale in [0, 1] where sets_stiffness
+  std::array<double, kMaxJoints> q_rad{};      ///< goal of the joints with sets_q
+  std::array<bool, kMaxJoints> sets_q{};       ///< false: the joint keeps its previous goal
+  std::array<double, kMaxJoints> stiffness{};  ///< stiffness scale in [0, 1] where sets_stiffness
   std::array<bool, kMaxJoints> sets_stiffness{};
   double duration_s = 0.0;  ///< <= 0: as fast as the bounds allow (never faster than the bounds)
   double hold_s = 0.0;      ///< stand still at the keyframe this long afterwards

@@ -2,12 +2,12 @@
 
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 
 #include "control/model/yaml_checks.hpp"
-#include <numbers>
 
 namespace capstep::control {
 namespace {
@@ -47,8 +47,8 @@ void read_bounds(const YamlContext& c, const RobotModel& model, const YAML::Node
     for (std::size_t j = j0; j < j1; ++j) {
       if (n["velocity_rad_s"]) {
         const double limit = model.joint(j).velocity_rad_s;
-        m.max_velocity_rad_s[j] = get_double(c, n["velocity_rad_s"], path + ".velocity_rad_s",
-                                             1e-3, limit > 0.0 ? limit : 1e3);
+        m.max_velocity_rad_s[j] = get_double(c, n["velocity_rad_s"], path + ".velocity_rad_s", 1e-3,
+                                             limit > 0.0 ? limit : 1e3);
       }
       if (n["acceleration_rad_s2"]) {
         m.max_acceleration_rad_s2[j] =
@@ -147,7 +147,8 @@ Motion motion_from_string(const RobotModel& model, const std::string& text,
   if (root["bounds"]) read_bounds(c, model, root["bounds"], m);
   const YAML::Node kf = root["keyframes"];
   if (!kf.IsSequence() || kf.size() == 0) {
-    c.fail(kf, "keyframes", "expected a non-empty list", "list the keyframes as `- joints_deg: ...`");
+    c.fail(kf, "keyframes", "expected a non-empty list",
+           "list the keyframes as `- joints_deg: ...`");
   }
   m.keyframes.reserve(kf.size());
   for (std::size_t i = 0; i < kf.size(); ++i) {
@@ -160,7 +161,8 @@ Motion motion_from_string(const RobotModel& model, const std::string& text,
 Motion load_motion(const RobotModel& model, const std::string& path) {
   std::ifstream in(path);
   if (!in) {
-    throw std::runtime_error(path + ": cannot read the motion file; check the path (motions/*.yaml)");
+    throw std::runtime_error(path +
+                             ": cannot read the motion file; check the path (motions/*.yaml)");
   }
   std::stringstream s;
   s << in.rdbuf();

@@ -30,8 +30,8 @@ void MotionPlayer::begin_keyframe() noexcept {
   }
   for (std::size_t j = 0; j < dof; ++j) {
     const double d = k.sets_q[j] ? std::abs(k.q_rad[j] - from_[j]) : 0.0;
-    profile_[j] = plan_in_time(d, T, motion_->max_velocity_rad_s[j],
-                               motion_->max_acceleration_rad_s2[j]);
+    profile_[j] =
+        plan_in_time(d, T, motion_->max_velocity_rad_s[j], motion_->max_acceleration_rad_s2[j]);
   }
   move_s_ = T;
   t_s_ = 0.0;
@@ -57,8 +57,7 @@ bool MotionPlayer::step(double dt_s, ActuatorCommand& out) noexcept {
       t_s_ = rest;
     }
     if (playing_) {
-      for (std::size_t j = 0; j < dof; ++j)
-        q_[j] = from_[j] + sign_[j] * profile_[j].path(t_s_);
+      for (std::size_t j = 0; j < dof; ++j) q_[j] = from_[j] + sign_[j] * profile_[j].path(t_s_);
     }
   }
   out.joint_count = static_cast<std::uint32_t>(dof);

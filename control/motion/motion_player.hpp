@@ -51,7 +51,7 @@ class MotionPlayer {
   double move_s_ = 0.0;     // the current keyframe's move time T
   double elapsed_s_ = 0.0;  // since start()
   Pose q_{}, stiffness_{};
-  Pose from_{}, sign_{};    // the segment's start and direction per joint
+  Pose from_{}, sign_{};  // the segment's start and direction per joint
   std::array<Trapezoid, kMaxJoints> profile_{};
 };
 

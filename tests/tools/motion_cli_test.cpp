@@ -59,3 +59,32 @@ TEST(MotionCli, PlayRefusesHardwareItCannotPlayOnYet) {
 
 }  // namespace
 }  // namespace capstep::test
+
+namespace capstep::test {
+namespace {
+
+double json_value(const std::string& json, const std::string& key) {
+  const std::string k = "\"" + key + "\": ";
+  const auto at = json.find(k);
+  return at == std::string::npos ? -1e300 : std::stod(json.substr(at + k.size()));
+}
+
+// `capstep run --fall-protect` on the simulation: pushes hard enough to tip the robot over are
+// seen as falls before the simulation's fall detection, the protective pose is taken, the robot
+// is reset as before, and the loop still allocates nothing.
+TEST(MotionCli, RunWithFallProtectionSeesTheFallsEarly) {
+  const auto out = fresh_path("capstep_run_fall_protect");
+  const CliResult r = run_capstep(
+      "run --duration 12 --fall-protect --max-impulse 30 --seed 2 --no-png --no-status --out " +
+      out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string js = read_text(out / "summary.json");
+  ASSERT_GE(json_value(js, "falls"), 1) << js;
+  EXPECT_GE(json_value(js, "falls_seen_early"), 1) << js;
+  EXPECT_GT(json_value(js, "mean_fall_warning_s"), 0.0) << js;
+  EXPECT_EQ(json_value(js, "loop_allocations_after_warmup"), 0) << js;
+  EXPECT_NE(r.output.find("fall protection"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace capstep::test

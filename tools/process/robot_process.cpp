@@ -15,6 +15,8 @@
 #include <thread>
 #include <type_traits>
 
+#include "control/behavior/fall_monitor.hpp"
+#include "control/motion/motion_player.hpp"
 #include "rt/allocation_counter.hpp"
 #include "rt/clock.hpp"
 #include "rt/latency_histogram.hpp"
@@ -114,6 +116,13 @@ struct LoopContext {
   bool was_thermal_hold = false;
   double max_servo_temperature_c = 0.0;
   std::uint64_t world_falls_seen = 0;
+  // Fall protection (options.fall_config and protect_motion).
+  control::FallMonitorState fall_monitor;
+  control::MotionPlayer protect_player;
+  bool protecting = false;
+  double fall_seen_at_s = -1.0;
+  std::int32_t falls_seen_early = 0;
+  double fall_warning_sum_s = 0.0;
   double resume_walk_at_s = -1.0;
   bool operator_walk = false;
   RobotState lifecycle_state = RobotState::running;
@@ -130,6 +139,30 @@ struct LoopContext {
       : hw(h), cycle(c), sim(s), truth(t), options(o), period_ns(period), log(o.log_capacity),
         reserve_ns(period / 4),
         world_falls_seen(o.world_falls ? o.world_falls->load(std::memory_order_relaxed) : 0) {}
+
+  /// The fall monitor on the cycle's attitude; once it says falling, the protective motion
+  /// (softened) replaces the controller's command until the fall reset.
+  void protect(double t, ActuatorCommand& out) noexcept {
+    const auto& att = cycle.attitude();
+    // After a reset the estimate restarts; until its first sample it still holds the fallen
+    // attitude, which must not read as a new fall.
+    if (!att.initialised) return;
+    control::update_fall_monitor(*options.fall_config, fall_monitor, att.R_world_trunk,
+                                 att.omega_trunk_in_trunk, static_cast<double>(period_ns) * 1e-9);
+    if (!protecting && fall_monitor.phase == control::FallPhase::falling) {
+      control::MotionPlayer::Pose q{}, stiffness{};
+      for (std::size_t j = 0; j < out.joint_count && j < kMaxJoints; ++j)
+        q[j] = out.q_goal_rad[j], stiffness[j] = out.stiffness[j];
+      protect_player.start(*options.protect_motion, q, stiffness);
+      protecting = true;
+      fall_seen_at_s = t;
+    }
+    if (!protecting) return;
+    protect_player.step(static_cast<double>(period_ns) * 1e-9, out);
+    for (std::size_t j = 0; j < out.joint_count && j < kMaxJoints; ++j)
+      out.stiffness[j] = std::min(out.stiffness[j], options.fall_config->protect_stiffness);
+    out.use_goal_current = false;
+  }
 
   /// Every I/O wait ends early enough for the rest of the cycle: the read's budget is the time
   /// left minus the measured p99.9 of compute + write (+ the read's own wake-up overshoot).
@@ -179,6 +212,7 @@ struct LoopContext {
       lifecycle_state = now;
       states_seen |= 1U << static_cast<unsigned>(now);
     }
+    if (options.fall_config != nullptr && options.protect_motion != nullptr) protect(t, command);
     if (cycle.thermal_hold() && !was_thermal_hold) ++thermal_holds;
     was_thermal_hold = cycle.thermal_hold();
     max_servo_temperature_c = std::max(max_servo_temperature_c, cycle.max_servo_temperature_c());
@@ -194,10 +228,20 @@ struct LoopContext {
       entry.true_ydot_m_s = s.ydot_m_s;
     }
 
-    if (sim != nullptr && sim->fall() != sim::FallReason::none) {
+    // With fall protection, a robot that sank into the protective pose without the simulation
+    // seeing a fall is down too.
+    const bool protected_down =
+        protecting && t - fall_seen_at_s > options.fall_config->protect_timeout_s;
+    if (sim != nullptr && (sim->fall() != sim::FallReason::none || protected_down)) {
       // The paper's protocol: reset to standing, then walk again.
       ++falls;
       record.flags |= control::kCycleFell;
+      if (protecting) {
+        ++falls_seen_early;
+        fall_warning_sum_s += t - fall_seen_at_s;
+      }
+      protecting = false;
+      control::reset_fall_monitor(fall_monitor);
       sim->reset_to_standing();
       cycle.reset();
       resume_walk_at_s = t + options.stand_s;
@@ -208,6 +252,8 @@ struct LoopContext {
         world_falls_seen = f;
         ++falls;
         record.flags |= control::kCycleFell;
+        protecting = false;
+        control::reset_fall_monitor(fall_monitor);
         cycle.reset();
         resume_walk_at_s = t + options.stand_s;
       }
@@ -502,6 +548,9 @@ RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle
   s.log_dropped = ctx->log.dropped();
   s.pushes = ctx->pushes;
   s.falls = ctx->falls;
+  s.falls_seen_early = ctx->falls_seen_early;
+  s.mean_fall_warning_s =
+      ctx->falls_seen_early > 0 ? ctx->fall_warning_sum_s / ctx->falls_seen_early : 0.0;
   s.thermal_holds = ctx->thermal_holds;
   s.max_servo_temperature_c = ctx->max_servo_temperature_c;
   s.steps = static_cast<int>(logger.steps());
@@ -530,6 +579,9 @@ void print_summary(const RobotProcessSummary& s, const std::string& hw_name) {
   std::printf("  steps               %d\n", s.steps);
   std::printf("  pushes              %d\n", s.pushes);
   std::printf("  falls               %d\n", s.falls);
+  if (s.falls_seen_early > 0)
+    std::printf("  falls seen early    %d (protective pose %.3f s before the fall reset, mean)\n",
+                s.falls_seen_early, s.mean_fall_warning_s);
   std::printf("  servo temperature   max %.0f C, %d thermal stop(s) (config/robot.yaml `thermal`)\n",
               s.max_servo_temperature_c, s.thermal_holds);
   const char* source = s.efficiency_on_ground_truth ? "ground truth" : "estimate";

@@ -12,7 +12,9 @@
 #include <cstdint>
 #include <string>
 
+#include "control/behavior/fall_config.hpp"
 #include "control/cycle/robot_cycle.hpp"
+#include "control/motion/motion.hpp"
 #include "drivers/hardware_interface.hpp"
 #include "rt/periodic_loop.hpp"
 #include "tools/process/lifecycle.hpp"
@@ -47,6 +49,12 @@ struct RobotProcessOptions {
   /// at once. Null: none (sim, hil: a signal stops the loop).
   Lifecycle* lifecycle = nullptr;
   double shutdown_timeout_s = 30.0;  ///< with `lifecycle`: torque off if shutdown takes longer
+  /// Falls seen early (simulation, `capstep run --fall-protect`): the fall monitor
+  /// (control/behavior/fall_monitor.hpp) watches the estimated attitude; once it says falling,
+  /// `protect_motion` replaces the controller's command, its stiffness capped at
+  /// fall_config->protect_stiffness, until the fall reset. Both null: off. Must outlive the run.
+  const control::FallConfig* fall_config = nullptr;
+  const control::Motion* protect_motion = nullptr;
 };
 
 struct RobotProcessSummary {
@@ -66,6 +74,10 @@ struct RobotProcessSummary {
   double compute_p50_us = 0.0, compute_p99_us = 0.0, compute_p99_9_us = 0.0, compute_max_us = 0.0;
   std::uint64_t log_records = 0, log_dropped = 0;
   int pushes = 0, falls = 0, steps = 0;
+  /// With fall protection: falls the monitor saw before the simulation's fall detection, and the
+  /// mean time it saw them earlier (detection -> the simulation's fall flag).
+  int falls_seen_early = 0;
+  double mean_fall_warning_s = 0.0;
   int thermal_holds = 0;                ///< walks stopped by the servo temperature guard
   double max_servo_temperature_c = 0.0; ///< hottest servo reading of the run
   double step_efficiency = 0.0, step_efficiency_ci_lo = 0.0, step_efficiency_ci_hi = 0.0;

@@ -102,6 +102,8 @@ void write_run_report(const fs::path& out, const RobotProcessSummary& s, const R
      << "  \"steps\": " << s.steps << ",\n"
      << "  \"pushes\": " << s.pushes << ",\n"
      << "  \"falls\": " << s.falls << ",\n"
+     << "  \"falls_seen_early\": " << s.falls_seen_early << ",\n"
+     << "  \"mean_fall_warning_s\": " << json_num(s.mean_fall_warning_s) << ",\n"
      << "  \"thermal_holds\": " << s.thermal_holds << ",\n"
      << "  \"max_servo_temperature_c\": " << s.max_servo_temperature_c << ",\n"
      << "  \"step_efficiency\": " << json_num(s.efficiency_pushes ? s.step_efficiency : std::nan(""))

@@ -18,7 +18,9 @@ const FallConfig& config() {
   return c;
 }
 
-Eigen::Matrix3d pitched(double rad) { return Eigen::AngleAxisd(rad, Eigen::Vector3d::UnitY()).toRotationMatrix(); }
+Eigen::Matrix3d pitched(double rad) {
+  return Eigen::AngleAxisd(rad, Eigen::Vector3d::UnitY()).toRotationMatrix();
+}
 
 /// Tilts about y from `from` to `to` at `rate` (rad/s), 1 kHz; the phase at the end.
 FallPhase tip(FallMonitorState& s, double from, double to, double rate) {
@@ -46,7 +48,8 @@ TEST(FallMonitor, ASlowLeanIsNotAFallAFastTipIsEarly) {
     if (f.phase == FallPhase::falling) detected_at = a;
   }
   EXPECT_GT(detected_at, config().early_tilt_rad);
-  EXPECT_LT(detected_at, config().early_tilt_rad + 0.1) << "as soon as it leans past the early tilt";
+  EXPECT_LT(detected_at, config().early_tilt_rad + 0.1)
+      << "as soon as it leans past the early tilt";
   EXPECT_EQ(f.falls, 1U);
 }
 
@@ -65,7 +68,8 @@ TEST(FallMonitor, LyingStillOnTheFrontTheBackOrASideAndUpAgain) {
     EXPECT_EQ(s.falls, 1U);
   }
   FallMonitorState side;
-  const Eigen::Matrix3d on_side = Eigen::AngleAxisd(half_pi, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  const Eigen::Matrix3d on_side =
+      Eigen::AngleAxisd(half_pi, Eigen::Vector3d::UnitX()).toRotationMatrix();
   update_fall_monitor(config(), side, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Zero(), 1e-3);
   for (int i = 0; i < 1000; ++i)
     update_fall_monitor(config(), side, on_side, Eigen::Vector3d::Zero(), 1e-3);
@@ -84,9 +88,9 @@ TEST(FallConfig, BadKeysNameFileLineAndFix) {
   const std::string good =
       "early_tilt_deg: 20\nfalling_tilt_rate_deg_s: 60\nfalling_tilt_deg: 40\nlying_tilt_deg: 65\n"
       "still_rate_deg_s: 15\nstill_time_s: 0.5\nside_margin_deg: 30\nrate_filter_tau_s: 0.02\n"
-      "protect_stiffness: 0.3\n";
+      "protect_stiffness: 0.3\nprotect_timeout_s: 1.5\n";
   EXPECT_EQ(error_of(good), "");
-  EXPECT_NE(error_of(good + "tilt: 3\n").find("config/falls.yaml:10: tilt: unknown key"),
+  EXPECT_NE(error_of(good + "tilt: 3\n").find("config/falls.yaml:11: tilt: unknown key"),
             std::string::npos);
   EXPECT_NE(error_of(good.substr(good.find('\n') + 1)).find("early_tilt_deg: missing key"),
             std::string::npos);

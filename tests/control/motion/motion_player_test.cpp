@@ -19,7 +19,8 @@ using Pose = MotionPlayer::Pose;
 Motion make_motion(std::size_t dof, double v, double a) {
   Motion m;
   m.dof = dof;
-  for (std::size_t j = 0; j < dof; ++j) m.max_velocity_rad_s[j] = v, m.max_acceleration_rad_s2[j] = a;
+  for (std::size_t j = 0; j < dof; ++j)
+    m.max_velocity_rad_s[j] = v, m.max_acceleration_rad_s2[j] = a;
   return m;
 }
 

@@ -14,8 +14,8 @@ namespace capstep::sim {
 namespace {
 
 struct FallRun {
-  double detected_s = -1.0;       ///< the monitor said falling
-  double impact_s = -1.0;         ///< the first non-foot contact (ground truth)
+  double detected_s = -1.0;  ///< the monitor said falling
+  double impact_s = -1.0;    ///< the first non-foot contact (ground truth)
   control::FallPhase end = control::FallPhase::upright;
   std::size_t allocations = 0;
 };
@@ -49,8 +49,8 @@ TEST(FallMonitorInSim, APushForwardIsSeenBeforeImpactAndEndsProne) {
   const FallRun r = push_over(25.0, 4);
   ASSERT_GT(r.impact_s, 0.0) << "the push did not tip the robot over";
   ASSERT_GT(r.detected_s, 0.0);
-  EXPECT_LT(r.detected_s, r.impact_s - 0.05) << "detected at " << r.detected_s << " s, impact at "
-                                              << r.impact_s << " s";
+  EXPECT_LT(r.detected_s, r.impact_s - 0.05)
+      << "detected at " << r.detected_s << " s, impact at " << r.impact_s << " s";
   EXPECT_EQ(r.end, control::FallPhase::lying_prone) << control::to_string(r.end);
   EXPECT_EQ(r.allocations, 0U);
   std::printf("forward: detected %.3f s, impact %.3f s\n", r.detected_s, r.impact_s);
@@ -67,10 +67,10 @@ TEST(FallMonitorInSim, APushBackwardsEndsSupine) {
 TEST(FallMonitorInSim, SteppingWithARecoveredPushIsNoFall) {
   const control::FallConfig fc =
       control::load_fall_config(std::string(CAPSTEP_SOURCE_DIR) + "/config/falls.yaml");
-  LockstepRig rig(testing::shipped_model(),
-                  control::load_balance_config(std::string(CAPSTEP_SOURCE_DIR) +
-                                               "/config/balance.yaml"),
-                  testing::shipped_sim_config(), 6);
+  LockstepRig rig(
+      testing::shipped_model(),
+      control::load_balance_config(std::string(CAPSTEP_SOURCE_DIR) + "/config/balance.yaml"),
+      testing::shipped_sim_config(), 6);
   control::FallMonitorState fm;
   ASSERT_TRUE(rig.run_for(0.5));
   rig.cycle().set_walking(true);

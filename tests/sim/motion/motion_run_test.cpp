@@ -40,11 +40,13 @@ void trace(const Simulation& sim, std::size_t keyframe, void*) {
     if (f > wf) wf = f, worst = sim.world().robot().joints[j].name;
   }
   const Eigen::Vector3d head = X * Eigen::Vector3d(0, 0, 0.3);
-  std::printf("t %6.2f kf %zu tilt %5.1f fwd %+.2f left %+.2f up %+.2f hip z %.3f head z %.3f feet %d other %d Fz "
-              "%.0f/%.0f N  %s %.2f\n",
-              sim.time_s(), keyframe, tilt * 180.0 / M_PI, X.linear()(0, 2), X.linear()(1, 2), X.linear()(2, 2), X.translation().z(),
-              head.z(), c.foot_points,
-              c.other_points, c.force_on_foot[0].z(), c.force_on_foot[1].z(), worst.c_str(), wf);
+  std::printf(
+      "t %6.2f kf %zu tilt %5.1f fwd %+.2f left %+.2f up %+.2f hip z %.3f head z %.3f feet %d "
+      "other %d Fz "
+      "%.0f/%.0f N  %s %.2f\n",
+      sim.time_s(), keyframe, tilt * 180.0 / M_PI, X.linear()(0, 2), X.linear()(1, 2),
+      X.linear()(2, 2), X.translation().z(), head.z(), c.foot_points, c.other_points,
+      c.force_on_foot[0].z(), c.force_on_foot[1].z(), worst.c_str(), wf);
 }
 
 MotionObserver observer() { return std::getenv("CAPSTEP_MOTION_TRACE") ? trace : nullptr; }
@@ -68,8 +70,8 @@ void get_up_from(Lying side, const std::string& motion_name) {
     sim.reset(seed);
     place_lying_randomised(sim, side, standing.data(), seed, 0.1, 0.15, 1.0);
     const MotionRunResult r = play_motion_in_sim(sim, motion, kPeriodS, 2.0, {}, observer());
-    std::printf("%s seed %2llu: %s\n", motion_name.c_str(),
-                static_cast<unsigned long long>(seed), describe(r).c_str());
+    std::printf("%s seed %2llu: %s\n", motion_name.c_str(), static_cast<unsigned long long>(seed),
+                describe(r).c_str());
     EXPECT_TRUE(r.standing) << motion_name << " seed " << seed << ": " << describe(r);
   }
 }
@@ -94,8 +96,10 @@ TEST(MotionInSim, PlacesTheRobotLyingProneOrSupineRandomisedPerSeed) {
       place_lying_randomised(sim, side, standing.data(), seed, 0.1, 0.15, 1.0);
       const Eigen::Matrix3d R = sim.world().link_pose(0).linear();
       // The trunk's forward axis (x) points down when prone, up when supine.
-      if (side == Lying::prone) EXPECT_LT(R(2, 0), -0.8) << "seed " << seed;
-      else EXPECT_GT(R(2, 0), 0.8) << "seed " << seed;
+      if (side == Lying::prone)
+        EXPECT_LT(R(2, 0), -0.8) << "seed " << seed;
+      else
+        EXPECT_GT(R(2, 0), 0.8) << "seed " << seed;
       EXPECT_LT(std::abs(R(2, 2)), 0.4) << "the trunk lies flat, seed " << seed;
       EXPECT_LT(sim.world().link_pose(0).translation().z(), 0.2);
       EXPECT_LT(sim.world().com_velocity().norm(), 0.05) << "at rest after settling";
