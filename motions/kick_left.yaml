@@ -1,5 +1,4 @@
-# DRAFT, falls when the kicking foot lifts (docs/motions.md, "Kicks: what was measured").
-# Kick with the left foot: the weight onto the right foot (both hip and ankle rolls), lift the
+# Kick with the left foot: roll the trunk over the right foot with both feet down, lift the
 # left foot, swing it forward fast, back, down, weight back to the middle. Format: docs/motions.md.
 description: left-foot kick from the standing pose
 bounds:
@@ -9,21 +8,18 @@ bounds:
     left_knee: {velocity_rad_s: 4.5, acceleration_rad_s2: 60.0}
     left_ankle_pitch: {velocity_rad_s: 4.5, acceleration_rad_s2: 60.0}
 keyframes:
-  # Shift: both legs tilt a little, more weight on the right foot, the trunk still upright.
-  - duration_s: 1.0
-    hold_s: 0.2
-    joints_deg: {left_hip_roll: 2, right_hip_roll: 2, left_ankle_roll: -2, right_ankle_roll: -2}
-  # Roll the trunk 20 deg over the right leg while the left foot still carries a little (its
-  # knee bends to shorten the leg as its hip rises), the right arm out: upright, the upper body
-  # and the lifted leg would hang ~11 Nm on the right hip roll, more than one MX-106 holds.
-  # Sole flat: trunk roll + hip roll + ankle roll = 0 on each leg.
-  - duration_s: 1.2
+  # Roll the trunk 20 deg over the right leg with both feet down: the right knee bends, the left
+  # leg straightens and pushes that side of the pelvis up (the right hip roll alone cannot: with
+  # the trunk upright the upper body and a lifted leg hang ~11 N m on it, one MX-106 gives 8.4),
+  # both legs tilt 4 deg to bring the CoM over the right foot; soles flat: hip + ankle roll = 20.
+  - duration_s: 1.5
     hold_s: 0.3
-    joints_deg: {right_hip_roll: -16, right_ankle_roll: -4, left_hip_roll: -20, left_ankle_roll: 0,
-                 right_shoulder_roll: -90,
-                 left_hip_pitch: -32, left_knee: 65, left_ankle_pitch: -33}
+    joints_deg: {right_hip_roll: -16, right_ankle_roll: -4, left_hip_roll: -16, left_ankle_roll: -4,
+                 right_hip_pitch: -27, right_knee: 55, right_ankle_pitch: -28,
+                 left_hip_pitch: -12, left_knee: 25, left_ankle_pitch: -13,
+                 right_shoulder_roll: -60}
   # Lift the left foot.
-  - duration_s: 0.6
+  - duration_s: 0.8
     hold_s: 0.3
     joints_deg: {left_hip_pitch: -45, left_knee: 80, left_ankle_pitch: -35}
   # Wind up, then kick.
@@ -34,11 +30,14 @@ keyframes:
   - duration_s: 0.5
     hold_s: 0.2
     joints_deg: {left_hip_pitch: -45, left_knee: 80, left_ankle_pitch: -35}
-  # Foot down, weight back to the middle.
+  # Foot down where the rolled stance has it, then both legs, the rolls and the arm back to the
+  # standing pose: the weight back to the middle.
   - duration_s: 0.6
     hold_s: 0.2
-    joints_deg: {left_hip_pitch: -20, left_knee: 40, left_ankle_pitch: -20}
+    joints_deg: {left_hip_pitch: -12, left_knee: 25, left_ankle_pitch: -13}
   - duration_s: 1.5
     hold_s: 0.3
-    joints_deg: {right_hip_roll: -23, right_ankle_roll: -2, left_hip_roll: -22, left_ankle_roll: 0,
-                 right_shoulder_roll: -90}
+    joints_deg: {left_hip_roll: 0, left_ankle_roll: 0, right_hip_roll: 0, right_ankle_roll: 0,
+                 left_hip_pitch: -20, left_knee: 40, left_ankle_pitch: -20,
+                 right_hip_pitch: -20, right_knee: 40, right_ankle_pitch: -20,
+                 right_shoulder_roll: -8}

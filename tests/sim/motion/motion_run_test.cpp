@@ -136,11 +136,59 @@ void from_standing(std::initializer_list<const char*> names) {
 
 TEST(MotionInSim, SitDownThenStandUpEndsStanding) { from_standing({"sit_down", "stand_up"}); }
 
-// Disabled until the kicks keep the robot up: the drafts fall when the kicking foot lifts
-// (docs/motions.md). Run with --gtest_also_run_disabled_tests.
-TEST(MotionInSim, DISABLED_KickWithTheLeftFootWithoutAFall) { from_standing({"kick_left"}); }
+/// How far the kicking foot rises and swings ahead of the support foot (body CoMs, along the
+/// trunk's heading), gathered every period.
+struct KickSwing {
+  std::size_t kick_body = 0, support_body = 0;
+  double max_lift_m = 0.0, max_ahead_m = 0.0;
+};
 
-TEST(MotionInSim, DISABLED_KickWithTheRightFootWithoutAFall) { from_standing({"kick_right"}); }
+void watch_kick(const Simulation& sim, std::size_t, void* context) {
+  auto& k = *static_cast<KickSwing*>(context);
+  const Eigen::Vector3d kick = sim.world().body_com(k.kick_body);
+  const Eigen::Vector3d support = sim.world().body_com(k.support_body);
+  Eigen::Vector3d heading = sim.world().link_pose(0).linear().col(0);
+  heading.z() = 0.0;
+  heading.normalize();
+  k.max_lift_m = std::max(k.max_lift_m, kick.z() - support.z());
+  k.max_ahead_m = std::max(k.max_ahead_m, (kick - support).dot(heading));
+}
+
+/// The simulated body of a foot: the sole link's parent in the model.
+std::size_t foot_body(control::Foot f) {
+  const control::RobotModel& m = shipped_model();
+  const control::Link& sole = m.link(static_cast<std::size_t>(m.sole_link(f)));
+  const std::string& name = m.link(static_cast<std::size_t>(sole.parent)).name;
+  return static_cast<std::size_t>(shipped_robot().find_body(name));
+}
+
+/// A kick on three seeds: the kicking foot rises and swings ahead, the robot ends standing and
+/// never falls.
+void kick(const char* name, control::Foot kicking) {
+  const control::Motion motion = shipped_motion(name);
+  const control::Foot support =
+      kicking == control::Foot::left ? control::Foot::right : control::Foot::left;
+  Simulation sim(shipped_robot(), shipped_sim_config());
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    sim.reset(seed);
+    sim.advance(0.5);
+    KickSwing k;
+    k.kick_body = foot_body(kicking);
+    k.support_body = foot_body(support);
+    const MotionRunResult r = play_motion_in_sim(sim, motion, kPeriodS, 1.0, {}, watch_kick, &k);
+    std::printf("%s seed %llu: %s; foot lifted %.3f m, %.3f m ahead\n", name,
+                static_cast<unsigned long long>(seed), describe(r).c_str(), k.max_lift_m,
+                k.max_ahead_m);
+    EXPECT_TRUE(r.standing) << name << " seed " << seed << ": " << describe(r);
+    EXPECT_EQ(sim.fall(), FallReason::none) << name << " seed " << seed;
+    EXPECT_GT(k.max_lift_m, 0.05) << "the kicking foot did not rise";
+    EXPECT_GT(k.max_ahead_m, 0.15) << "the kicking foot did not swing ahead";
+  }
+}
+
+TEST(MotionInSim, KickWithTheLeftFootWithoutAFall) { kick("kick_left", control::Foot::left); }
+
+TEST(MotionInSim, KickWithTheRightFootWithoutAFall) { kick("kick_right", control::Foot::right); }
 
 }  // namespace
 }  // namespace capstep::sim
