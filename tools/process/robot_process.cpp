@@ -323,10 +323,11 @@ void preflight_writable(const fs::path& file, const std::string& what) {
 }
 
 /// The logger's memory bounds (flat over hours): plot rows of the lateral state, and the newest
-/// pushes that keep their trajectories and energy series. At 100 Hz, 20000 rows are 200 s at full
-/// resolution; a 1 h run plots at 0.2-0.4 s. 400 pushes are 20-30 minutes of demo pushes.
-constexpr std::size_t kPlotRows = 20000;
-constexpr std::size_t kPushesWithTrajectories = 400;
+/// pushes that keep their trajectories and energy series (~17 kB each: 3 s at 200 Hz and 100 Hz).
+/// At 100 Hz, 10000 rows are 100 s at full resolution; a 1 h run plots at 0.4-0.7 s. 30 pushes
+/// are the last ~2 minutes of demo pushes. Together about 0.8 MB.
+constexpr std::size_t kPlotRows = 10000;
+constexpr std::size_t kPushesWithTrajectories = 30;
 
 /// Drains the log ring into run_log.csv and the push segmenter (lowest priority). The segmenter
 /// reads the ground truth when the run has it (the embedded simulation), as the push experiment
