@@ -75,9 +75,20 @@ soles:
   right: right_sole
 
 # Attitude and heading estimator (control/estimation): Mahony complementary filter on SO(3).
+# The accelerometer reads gravity plus the trunk's acceleration. Stepping, the trunk accelerates
+# sideways at about omega^2 y ~ 1 m/s^2 for a whole step (the pendulum, the sway), which a tilt
+# gain of 1/s takes for a tilt of up to 0.1 rad and follows: the estimated CoM carried an error
+# locked to the gait phase, +-3 mm (std 3.9 mm) on this robot and +-8 mm on a compliant-ankle one,
+# against ground truth. While stepping the gains drop to the *_stepping ones: tilt time constant
+# 10 s (many steps), and the gyro bias learnt standing is held, because a false tilt of a / g =
+# 0.1 rad, the size of the bias window, winds the integrator up (one half of each step integrated,
+# the other not). The gyro carries the attitude within a step (docs/capture_steps.md, "The
+# attitude estimate while stepping").
 estimator:
-  kp_acc: 1.0                   # accelerometer correction gain (1/s): tilt time constant ~1 s
-  ki_acc: 0.1                   # gyro-bias integral gain from the tilt error (1/s^2)
+  kp_acc: 1.0                   # accelerometer correction gain (1/s) standing: time constant ~1 s
+  ki_acc: 0.1                   # gyro-bias integral gain from the tilt error (1/s^2) standing
+  kp_acc_stepping: 0.1          # the same while stepping (1/s)
+  ki_acc_stepping: 0.0          # (1/s^2): the bias is held while stepping
   acc_gate_m_s2: 1.5            # skip the correction when | |acc| - g | exceeds this (impacts)
   kp_mag: 0.5                   # heading correction gain (1/s)
   ki_mag: 0.05                  # gyro-bias (yaw axis) integral gain from the heading error

@@ -198,7 +198,7 @@ const CycleRecord& RobotCycle::update(const SensorFrame& frame, ActuatorCommand&
     if (frame.status[j] != JointStatus::ok) flags |= kCycleJointStale;
   }
   if (frame.imu.stale) flags |= kCycleImuStale;
-  update_attitude(attitude_model_, attitude_, frame.imu, dt);
+  update_attitude(attitude_model_, attitude_, frame.imu, dt, walking_);
   state_.R_world_trunk = attitude_.R_world_trunk;
   state_.omega_trunk_in_trunk = attitude_.omega_trunk_in_trunk;
 

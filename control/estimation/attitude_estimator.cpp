@@ -86,7 +86,7 @@ double tilt_compensated_heading(const Eigen::Matrix3d& R_world_trunk,
 }
 
 void update_attitude(const AttitudeEstimatorModel& model, AttitudeEstimatorData& d,
-                     const ImuSample& s, double dt_s) noexcept {
+                     const ImuSample& s, double dt_s, bool stepping) noexcept {
   if (!s.valid) return;
   const EstimatorParams& p = model.params;
   ++d.updates;
@@ -140,11 +140,11 @@ void update_attitude(const AttitudeEstimatorModel& model, AttitudeEstimatorData&
     const Eigen::Vector3d v = R.row(2).transpose();  // R^T e_z
     const Eigen::Vector3d e = (acc / acc_norm).cross(v);
     if (e.squaredNorm() < kBiasWindow * kBiasWindow) {  // no wind-up while converging from far
-      d.gyro_bias_in_trunk -= p.ki_acc * e * dt_corr;
+      d.gyro_bias_in_trunk -= (stepping ? p.ki_acc_stepping : p.ki_acc) * e * dt_corr;
       d.gyro_bias_in_trunk =
           d.gyro_bias_in_trunk.cwiseMax(-p.bias_limit_rad_s).cwiseMin(p.bias_limit_rad_s);
     }
-    correction += p.kp_acc * e;
+    correction += (stepping ? p.kp_acc_stepping : p.kp_acc) * e;
     d.acc_used = true;
   } else {
     ++d.acc_rejected;

@@ -76,9 +76,11 @@ void reset_attitude(AttitudeEstimatorData& data, const Eigen::Matrix3d& R_world_
 
 /// One filter step over dt_s with a sample in the IMU's own axes. Invalid samples are ignored;
 /// stale samples and samples with a non-finite gyro propagate the last rate without corrections;
-/// non-finite accelerometer or magnetometer readings fail their gates. Loop function.
+/// non-finite accelerometer or magnetometer readings fail their gates. `stepping`: the robot is
+/// walking, and the accelerometer's tilt and bias gains are kp_acc_stepping and ki_acc_stepping
+/// (its sideways acceleration is not a tilt). Loop function.
 void update_attitude(const AttitudeEstimatorModel& model, AttitudeEstimatorData& data,
-                     const ImuSample& sample, double dt_s) noexcept;
+                     const ImuSample& sample, double dt_s, bool stepping = false) noexcept;
 
 /// Tilt-compensated magnetometer heading (see top for the convention) for an attitude whose tilt
 /// is taken from R_world_trunk (its yaw is ignored) and a field measured in the trunk frame.

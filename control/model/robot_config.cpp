@@ -211,10 +211,13 @@ RobotConfig parse_robot_config(const std::string& yaml_text, const std::string& 
 
   const YAML::Node est = root["estimator"];
   check_keys(c, est, "estimator",
-             {"kp_acc", "ki_acc", "acc_gate_m_s2", "kp_mag", "ki_mag", "mag_gate", "bias_limit_rad_s"});
+             {"kp_acc", "ki_acc", "kp_acc_stepping", "ki_acc_stepping", "acc_gate_m_s2", "kp_mag",
+              "ki_mag", "mag_gate", "bias_limit_rad_s"});
   auto& e = cfg.estimator;
   e.kp_acc = get_double(c, est["kp_acc"], "estimator.kp_acc", 0.0, 100.0);
   e.ki_acc = get_double(c, est["ki_acc"], "estimator.ki_acc", 0.0, 10.0);
+  e.kp_acc_stepping = get_double(c, est["kp_acc_stepping"], "estimator.kp_acc_stepping", 0.0, 100.0);
+  e.ki_acc_stepping = get_double(c, est["ki_acc_stepping"], "estimator.ki_acc_stepping", 0.0, 10.0);
   e.acc_gate_m_s2 = get_double(c, est["acc_gate_m_s2"], "estimator.acc_gate_m_s2", 0.01, 100.0);
   e.kp_mag = get_double(c, est["kp_mag"], "estimator.kp_mag", 0.0, 100.0);
   e.ki_mag = get_double(c, est["ki_mag"], "estimator.ki_mag", 0.0, 10.0);

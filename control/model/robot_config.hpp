@@ -63,6 +63,9 @@ struct SoleConfig {
 struct EstimatorParams {
   double kp_acc = 1.0;            ///< accelerometer correction gain (1/s)
   double ki_acc = 0.1;            ///< gyro bias integral gain (1/s^2)
+  /// The same two while stepping: the trunk's sideways acceleration is not a tilt (robot.yaml).
+  double kp_acc_stepping = 0.1;   ///< (1/s)
+  double ki_acc_stepping = 0.0;   ///< (1/s^2)
   double acc_gate_m_s2 = 1.5;     ///< no correction when | |acc| - g | is larger (impacts)
   double kp_mag = 0.5;            ///< heading correction gain (1/s)
   double ki_mag = 0.05;           ///< gyro bias integral gain from the heading error (1/s^2)

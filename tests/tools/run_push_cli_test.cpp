@@ -126,14 +126,15 @@ std::vector<std::vector<std::string>> csv_rows(const fs::path& p) {
 TEST(ToolsPushCli, NextPushWaitsUntilTheRobotHasRecovered) {
   constexpr double kRecovery = 0.5, kMaxWindow = 5.0, kStep = 0.431;
   // Undisturbed: two steps after the push to be calm, then at most one step to the drawn phase;
-  // steps under feedback run up to 10 % longer than the nominal 2 tau.
-  constexpr double kUndisturbedWindow = 3 * 1.1 * kStep;
+  // undisturbed steps under timing_step run longer than the nominal 2 tau (capstep walk, seed 3,
+  // 30 s: median 0.49 s, 90th percentile 0.54 s, 1.25 x 2 tau).
+  constexpr double kUndisturbedWindow = 3 * 1.25 * kStep;
   const fs::path calm = fresh_path("capstep_push_calm"), pushed = fresh_path("capstep_push_pushed");
   const std::string common =
       "push --controllers timing_step --pushes 8 --settle 1.5 --recovery 0.5 "
       "--max-window 5 --seed 3 --no-png ";
   ASSERT_EQ(run_capstep(common + "--max-impulse 0 --out " + calm.string()).status, 0);
-  const CliResult r = run_capstep(common + "--max-impulse 4 --out " + pushed.string());
+  const CliResult r = run_capstep(common + "--max-impulse 6 --out " + pushed.string());
   ASSERT_EQ(r.status, 0) << r.output;
   const fs::path job = fs::path("jobs") / "timing_step-run0" / "pushes.csv";
   const auto quiet = csv_rows(calm / job);

@@ -88,6 +88,8 @@ soles:
 estimator:
   kp_acc: 1.0                   # accelerometer correction gain (1/s): tilt time constant ~1 s
   ki_acc: 0.1                   # gyro-bias integral gain from the tilt error (1/s^2)
+  kp_acc_stepping: 1.0          # VARIANT: measured with the standing gains while stepping
+  ki_acc_stepping: 0.1
   acc_gate_m_s2: 1.5            # skip the correction when | |acc| - g | exceeds this (impacts)
   kp_mag: 0.5                   # heading correction gain (1/s)
   ki_mag: 0.05                  # gyro-bias (yaw axis) integral gain from the heading error

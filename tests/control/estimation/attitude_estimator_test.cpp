@@ -150,6 +150,42 @@ TEST(AttitudeEstimator, TiltConvergenceRateDoesNotDependOnTheImuRate) {
   EXPECT_NEAR(err[1], err[0], 0.1 * kDeg);
 }
 
+// Stepping: an upright trunk accelerating sideways at +-a for each step of T (the pendulum's
+// omega^2 y, ~1 m/s^2 on the teen-size robot). The accelerometer then points a / g off the
+// vertical. With the stepping gains (a tilt gain kp, the bias held) the filter is a first-order
+// loop and follows that false tilt by at most (a / g) tanh(kp T / 2), the periodic steady state
+// of a square wave. With the standing gains the error is much larger: kp is ten times higher, and
+// the bias integrator winds up (a / g = 0.10 rad is the size of the bias window, so one half of
+// each step is integrated and the other not).
+double stepping_tilt_error(bool stepping, double* kp_used) {
+  Sim sim;
+  sim.em.use_magnetometer = false;
+  const Eigen::Matrix3d truth = rpy(0.0, 0.0, 0.0);
+  reset_attitude(sim.d, truth);
+  constexpr double kA = 1.0, kT = 0.43;
+  double worst = 0.0;
+  for (int i = 0; i < 40000; ++i) {
+    const double t = i * 0.001;
+    const double side = std::fmod(t, 2 * kT) < kT ? 1.0 : -1.0;
+    update_attitude(sim.em, sim.d,
+                    sim.sample(truth, Eigen::Vector3d::Zero(), 0.0, Eigen::Vector3d(0, side * kA, 0)),
+                    0.001, stepping);
+    if (t > 30.0) worst = std::max(worst, tilt_error(sim.d.R_world_trunk, truth));  // settled
+  }
+  *kp_used = stepping ? sim.em.params.kp_acc_stepping : sim.em.params.kp_acc;
+  return worst;
+}
+
+TEST(AttitudeEstimator, SidewaysAccelerationWhileSteppingIsNotTakenForATilt) {
+  double kp_stand = 0.0, kp_step = 0.0;
+  const double standing = stepping_tilt_error(false, &kp_stand);
+  const double stepping = stepping_tilt_error(true, &kp_step);
+  ASSERT_LT(kp_step, kp_stand);
+  const double bound = std::tanh(kp_step * 0.43 / 2) / kStandardGravity;
+  EXPECT_NEAR(stepping, bound, 0.15 * bound);
+  EXPECT_GT(standing, 5.0 * stepping) << "the standing gains take the steps' acceleration for tilt";
+}
+
 TEST(AttitudeEstimator, TiltCompensatedHeadingClosedForm) {
   const double decl = 3.0 * kDeg;
   for (double yaw : {-170.0, -45.0, 0.0, 60.0, 179.0}) {
