@@ -28,6 +28,7 @@ find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
 pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+pkg_check_modules(ASSIMP REQUIRED IMPORTED_TARGET assimp)
 
 add_subdirectory(rt)
 add_subdirectory(drivers)

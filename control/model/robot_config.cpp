@@ -136,7 +136,7 @@ RobotConfig parse_robot_config(const std::string& yaml_text, const std::string& 
   check_keys(c, root, "",
              {"servo_rate_hz", "supply_voltage_v", "joints", "standing_pose_deg", "imu", "compass",
               "soles", "estimator", "kinematics"},
-             {"thermal", "faults"});
+             {"thermal", "faults", "mesh_search_path"});
   RobotConfig cfg;
   cfg.servo_rate_hz = get_double(c, root["servo_rate_hz"], "servo_rate_hz", 10.0, 4000.0);
   cfg.supply_voltage_v = get_double(c, root["supply_voltage_v"], "supply_voltage_v", 11.1, 14.8);
@@ -150,7 +150,7 @@ RobotConfig parse_robot_config(const std::string& yaml_text, const std::string& 
   for (std::size_t i = 0; i < joints.size(); ++i) {
     const YAML::Node j = joints[i];
     const std::string path = "joints[" + std::to_string(i) + "]";
-    check_keys(c, j, path, {"name", "model", "servos"});
+    check_keys(c, j, path, {"name", "model", "servos"}, {"limits_deg"});
     JointConfig jc;
     jc.name = get_string(c, j["name"], path + ".name");
     jc.line = j.Mark().line + 1;
@@ -181,6 +181,19 @@ RobotConfig parse_robot_config(const std::string& yaml_text, const std::string& 
           kDegToRad;
       jc.servos.push_back(sc);
     }
+    if (const YAML::Node lim = j["limits_deg"]) {
+      const std::string lp = path + ".limits_deg";
+      if (!lim.IsSequence() || lim.size() != 2) {
+        c.fail(lim, lp, "expected 2 numbers", "write `limits_deg: [lower, upper]` in degrees");
+      }
+      jc.has_limits = true;
+      jc.limits_line = lim.Mark().line + 1;
+      jc.lower_rad = get_double(c, lim[0], lp + "[0]", -360.0, 360.0) * kDegToRad;
+      jc.upper_rad = get_double(c, lim[1], lp + "[1]", -360.0, 360.0) * kDegToRad;
+      if (!(jc.lower_rad < jc.upper_rad)) {
+        c.fail(lim, lp, "lower limit >= upper limit", "write `[lower, upper]` with lower < upper");
+      }
+    }
     cfg.joints.push_back(std::move(jc));
   }
 
@@ -192,6 +205,7 @@ RobotConfig parse_robot_config(const std::string& yaml_text, const std::string& 
       c.fail(kv.first, "standing_pose_deg." + jn, "joint not listed under `joints`",
              "use a joint name from the `joints` list");
     }
+    cfg.standing_pose_lines.push_back(kv.first.Mark().line + 1);
     cfg.standing_pose_rad.emplace_back(
         jn, get_double(c, kv.second, "standing_pose_deg." + jn, -180.0, 180.0) * kDegToRad);
   }
@@ -208,6 +222,18 @@ RobotConfig parse_robot_config(const std::string& yaml_text, const std::string& 
   cfg.soles.right = get_string(c, soles["right"], "soles.right");
   cfg.soles.line_left = soles["left"].Mark().line + 1;
   cfg.soles.line_right = soles["right"].Mark().line + 1;
+
+  if (const YAML::Node msp = root["mesh_search_path"]) {
+    if (!msp.IsSequence()) {
+      c.fail(msp, "mesh_search_path", "expected a list of folders",
+             "write `mesh_search_path: [folder, ...]` (relative to this file or absolute)");
+    }
+    cfg.mesh_search_path_line = msp.Mark().line + 1;
+    for (std::size_t i = 0; i < msp.size(); ++i) {
+      cfg.mesh_search_path.push_back(
+          get_string(c, msp[i], "mesh_search_path[" + std::to_string(i) + "]"));
+    }
+  }
 
   const YAML::Node est = root["estimator"];
   check_keys(c, est, "estimator",

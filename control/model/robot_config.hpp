@@ -43,6 +43,11 @@ struct JointConfig {
   ServoModel model = ServoModel::mx106_2;
   std::vector<ServoConfig> servos;
   int line = 0;  ///< line in the config file (for error messages)
+  /// Optional `limits_deg: [lower, upper]`: the limits of a URDF `continuous` joint (which has
+  /// none), or tighter limits for a revolute one (within its URDF limits).
+  bool has_limits = false;
+  double lower_rad = 0.0, upper_rad = 0.0;
+  int limits_line = 0;
 };
 
 struct SensorConfig {
@@ -103,8 +108,13 @@ struct RobotConfig {
   double supply_voltage_v = 12.0;
   std::vector<JointConfig> joints;
   std::vector<std::pair<std::string, double>> standing_pose_rad;  ///< joint name, angle
+  std::vector<int> standing_pose_lines;  ///< line of each standing_pose_rad entry
   SensorConfig imu, compass;
   SoleConfig soles;
+  /// Optional `mesh_search_path`: folders (absolute, or relative to the config file's folder) in
+  /// which a `package://NAME/...` mesh path looks for the folder NAME, before ROS_PACKAGE_PATH.
+  std::vector<std::string> mesh_search_path;
+  int mesh_search_path_line = 0;
   EstimatorParams estimator;
   KinematicsParams kinematics;
   ThermalParams thermal;  ///< optional section `thermal` (defaults above)

@@ -9,10 +9,13 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <filesystem>
 #include <map>
+#include <numbers>
 #include <sstream>
 #include <stdexcept>
 
+#include "control/model/mesh_shape.hpp"
 #include "control/model/urdf_scan.hpp"
 
 namespace capstep::control {
@@ -95,10 +98,10 @@ class RobotModelBuilder {
 
   void check_joint_types() const {
     for (const auto& j : scan_.joints) {
-      if (j.type != "revolute" && j.type != "fixed") {
+      if (j.type != "revolute" && j.type != "continuous" && j.type != "fixed") {
         fail(j.line, "joint '" + j.name + "' has unsupported type '" + j.type + "'",
-             "capstep models revolute and fixed joints only (use revolute with limits instead of "
-             "continuous; a floating base is implicit)");
+             "capstep models revolute, continuous and fixed joints only (a floating base is "
+             "implicit)");
       }
     }
   }
@@ -128,15 +131,20 @@ class RobotModelBuilder {
         fail_cfg(jc.line, "joint '" + jc.name + "' is not in " + file_,
                  "fix the name or add the joint to the URDF");
       }
-      if (j->type != urdf::Joint::REVOLUTE) {
+      if (j->type != urdf::Joint::REVOLUTE && j->type != urdf::Joint::CONTINUOUS) {
         fail_cfg(jc.line, "joint '" + jc.name + "' is a fixed joint in " + file_,
-                 "list only revolute joints under `joints`");
+                 "list only revolute and continuous joints under `joints`");
+      }
+      if (j->type == urdf::Joint::CONTINUOUS && !jc.has_limits) {
+        fail_cfg(jc.line, "joint '" + jc.name + "' is continuous in " + file_ + ":" +
+                              std::to_string(scan_.line_of_joint(jc.name)) + " and has no limits",
+                 "add `limits_deg: [lower, upper]` to its entry (the range the robot may use)");
       }
       config_index_[jc.name] = static_cast<int>(config_index_.size());
     }
     for (const auto& j : scan_.joints) {
-      if (j.type == "revolute" && !config_index_.count(j.name)) {
-        fail(j.line, "revolute joint '" + j.name + "' has no servo in " + cfg_file_,
+      if ((j.type == "revolute" || j.type == "continuous") && !config_index_.count(j.name)) {
+        fail(j.line, j.type + " joint '" + j.name + "' has no servo in " + cfg_file_,
              "add `- {name: " + j.name + ", model: ..., servos: [...]}` under `joints`");
       }
     }
@@ -224,9 +232,13 @@ class RobotModelBuilder {
           s.size = {static_cast<const urdf::Sphere&>(*c->geometry).radius, 0.0, 0.0};
           break;
         }
+        case urdf::Geometry::MESH: {
+          mesh_box(static_cast<const urdf::Mesh&>(*c->geometry), ul->name, line, s);
+          break;
+        }
         default:
-          fail(line, "link '" + ul->name + "' has a mesh collision shape",
-               "use box, cylinder or sphere collision shapes");
+          fail(line, "link '" + ul->name + "' has an unknown collision geometry",
+               "use box, cylinder, sphere or mesh collision shapes");
       }
       const int dims = s.type == ShapeType::box ? 3 : s.type == ShapeType::cylinder ? 2 : 1;
       for (int k = 0; k < dims; ++k) {
@@ -239,6 +251,37 @@ class RobotModelBuilder {
       }
     }
     ++m_.link_count_;
+  }
+
+  // A mesh becomes its vertices' bounding box (mesh_shape.hpp says why), placed in the link.
+  void mesh_box(const urdf::Mesh& mesh, const std::string& link, int line, CollisionShape& s) const {
+    std::vector<std::string> dirs;
+    const std::filesystem::path cfg_dir = std::filesystem::path(cfg_file_).parent_path();
+    for (const auto& d : m_.config_.mesh_search_path) {
+      dirs.push_back(std::filesystem::path(d).is_absolute() ? d : (cfg_dir / d).string());
+    }
+    std::vector<std::string> tried;
+    const std::string path = detail::resolve_mesh_path(mesh.filename, file_, dirs, tried);
+    if (path.empty()) {
+      std::string looked;
+      for (const auto& t : tried) looked += (looked.empty() ? "" : ", ") + t;
+      fail(line, "link '" + link + "' collision mesh '" + mesh.filename + "' not found (looked at: " +
+                     (looked.empty() ? "nothing: no search folder" : looked) + ")",
+           "fix the path (relative paths are relative to the URDF), or for package:// add the "
+           "folder holding the package to mesh_search_path in " + cfg_file_ +
+           " or to ROS_PACKAGE_PATH");
+    }
+    detail::MeshBounds b;
+    try {
+      b = detail::mesh_bounds(path, to_vec(mesh.scale));
+    } catch (const std::exception& e) {
+      fail(line, "link '" + link + "' collision mesh '" + path + "': " + e.what(),
+           "give an STL or DAE file assimp reads");
+    }
+    const Eigen::Vector3d centre = 0.5 * (b.min + b.max);
+    s.type = ShapeType::box;
+    s.size = b.max - b.min;
+    s.X_link_shape.p += s.X_link_shape.R * centre;
   }
 
   void add_subtree(const urdf::ModelInterface& urdf, const urdf::LinkConstSharedPtr& ul, int index) {
@@ -264,7 +307,8 @@ class RobotModelBuilder {
   int add_joint(const urdf::Joint& uj, int parent_link) {
     const int line = scan_.line_of_joint(uj.name);
     int index = 0;
-    if (uj.type == urdf::Joint::REVOLUTE) {
+    const bool actuated = uj.type == urdf::Joint::REVOLUTE || uj.type == urdf::Joint::CONTINUOUS;
+    if (actuated) {
       index = config_index_.at(uj.name);
     } else {
       if (m_.joint_count_ >= kMaxModelJoints) {
@@ -289,14 +333,29 @@ class RobotModelBuilder {
       fail(line, "joint '" + uj.name + "' has a zero axis", "give <axis xyz=\"...\"> a unit vector");
     }
     j.axis_in_child = axis.normalized();
-    if (!uj.limits) {
+    const JointConfig& jc = m_.config_.joints[static_cast<std::size_t>(index)];
+    const ServoRating r = servo_rating(jc.model, m_.config_.supply_voltage_v);
+    const bool continuous = uj.type == urdf::Joint::CONTINUOUS;
+    if (!uj.limits && !continuous) {
       fail(line, "revolute joint '" + uj.name + "' has no <limit>",
            "add <limit lower upper effort velocity>");
     }
-    j.lower_rad = uj.limits->lower;
-    j.upper_rad = uj.limits->upper;
-    j.effort_nm = uj.limits->effort;
-    j.velocity_rad_s = uj.limits->velocity;
+    if (continuous) {
+      // No position limits in the URDF: the config's. Effort and velocity from the URDF if given,
+      // else the servos'.
+      j.lower_rad = jc.lower_rad;
+      j.upper_rad = jc.upper_rad;
+      j.effort_nm = uj.limits && uj.limits->effort > 0.0
+                        ? uj.limits->effort
+                        : r.stall_torque_nm * static_cast<double>(jc.servos.size());
+      j.velocity_rad_s =
+          uj.limits && uj.limits->velocity > 0.0 ? uj.limits->velocity : r.no_load_speed_rad_s;
+    } else {
+      j.lower_rad = uj.limits->lower;
+      j.upper_rad = uj.limits->upper;
+      j.effort_nm = uj.limits->effort;
+      j.velocity_rad_s = uj.limits->velocity;
+    }
     if (!(std::abs(j.lower_rad) <= kMaxJointLimitRad) || !(std::abs(j.upper_rad) <= kMaxJointLimitRad) ||
         !(j.effort_nm >= 0.0 && std::isfinite(j.effort_nm)) ||
         !(j.velocity_rad_s >= 0.0 && std::isfinite(j.velocity_rad_s))) {
@@ -306,7 +365,16 @@ class RobotModelBuilder {
     if (!(j.lower_rad < j.upper_rad)) {
       fail(line, "joint '" + uj.name + "' has lower limit >= upper limit", "fix <limit lower upper>");
     }
-    const JointConfig& jc = m_.config_.joints[static_cast<std::size_t>(index)];
+    if (jc.has_limits && !continuous) {
+      if (jc.lower_rad < j.lower_rad - 1e-12 || jc.upper_rad > j.upper_rad + 1e-12) {
+        std::ostringstream w;
+        w << "joints: '" << uj.name << "' limits_deg lie outside its URDF <limit> ("
+          << file_ << ":" << line << ")";
+        fail_cfg(jc.limits_line, w.str(), "narrow limits_deg to the URDF limits, or remove it");
+      }
+      j.lower_rad = jc.lower_rad;
+      j.upper_rad = jc.upper_rad;
+    }
     ServoSpec& s = j.servo;
     s.model = jc.model;
     s.count = static_cast<std::uint32_t>(jc.servos.size());
@@ -315,7 +383,6 @@ class RobotModelBuilder {
       s.direction[k] = static_cast<std::int8_t>(jc.servos[k].direction);
       s.zero_offset_rad[k] = jc.servos[k].zero_offset_rad;
     }
-    const ServoRating r = servo_rating(jc.model, m_.config_.supply_voltage_v);
     s.stall_torque_nm = r.stall_torque_nm;
     s.no_load_speed_rad_s = r.no_load_speed_rad_s;
     const double max_effort = r.stall_torque_nm * s.count;
@@ -351,6 +418,22 @@ class RobotModelBuilder {
                  "or add a massless <link> on a fixed joint there");
       }
       m_.sole_link_[static_cast<std::size_t>(f)] = sole;
+      // The foot: the sole frame's first ancestor (or itself) with collision geometry, up to the
+      // first link that moves (the ankle roll joint's child).
+      bool collides = false;
+      for (int l = sole; l > 0; l = m_.links_[static_cast<std::size_t>(l)].parent) {
+        const Link& lk = m_.links_[static_cast<std::size_t>(l)];
+        if (lk.shape_count > 0) collides = true;
+        if (collides || m_.joints_[static_cast<std::size_t>(lk.parent_joint)].type != JointType::fixed) {
+          if (!collides) {
+            fail(scan_.line_of_link(lk.name),
+                 "foot link '" + lk.name + "' (of sole '" + name + "') has no <collision>",
+                 "give the foot a <collision> (box or mesh) whose bottom is the sole: without it the "
+                 "robot falls through the floor");
+          }
+          break;
+        }
+      }
       // The leg's revolute joints, root to foot.
       std::vector<int> chain;
       for (int l = sole; l > 0; l = m_.links_[static_cast<std::size_t>(l)].parent) {
@@ -378,12 +461,16 @@ class RobotModelBuilder {
     };
     m_.imu_ = mount(cfg.imu, "imu");
     m_.compass_ = mount(cfg.compass, "compass");
-    for (const auto& [name, rad] : cfg.standing_pose_rad) {
+    for (std::size_t k = 0; k < cfg.standing_pose_rad.size(); ++k) {
+      const auto& [name, rad] = cfg.standing_pose_rad[k];
       const int j = m_.find_joint(name);
       const Joint& jt = m_.joints_[static_cast<std::size_t>(j)];
       if (rad < jt.lower_rad || rad > jt.upper_rad) {
-        fail_cfg(1, "standing_pose_deg." + name + " lies outside the joint limits of the URDF",
-                 "choose an angle within the URDF <limit>");
+        std::ostringstream lim;
+        lim << "choose an angle within the joint's limits [" << jt.lower_rad * 180.0 / std::numbers::pi << ", "
+            << jt.upper_rad * 180.0 / std::numbers::pi << "] deg";
+        fail_cfg(cfg.standing_pose_lines[k],
+                 "standing_pose_deg." + name + " lies outside the joint limits", lim.str());
       }
       m_.standing_pose_[static_cast<std::size_t>(j)] = rad;
     }

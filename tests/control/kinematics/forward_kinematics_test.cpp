@@ -5,11 +5,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <fstream>
 #include <random>
 #include <sstream>
 
 #include "tests/control/kinematics/kdl_reference.hpp"
+#include "tests/models/kidsize_paths.hpp"
 
 namespace capstep::control {
 namespace {
@@ -135,6 +137,22 @@ TEST(ForwardKinematics, GeneralJointsMatchKdl) {
   EXPECT_LT(e.com_vel, 1e-9);
   EXPECT_LT(e.omega, 1e-9);
   EXPECT_LT(e.v, 1e-9);
+}
+
+// The second robot (tests/models): offset hip axes, continuous joints, a base_link root, a rotated
+// IMU frame, mesh feet.
+TEST(ForwardKinematics, KidsizeRobotMatchesKdl) {
+  const RobotModel m = RobotModel::load(capstep::test::kKidsizeUrdf, capstep::test::kKidsizeRobotYaml);
+  const WorstErrors e = compare_with_kdl(m, slurp(capstep::test::kKidsizeUrdf), 1000, 19);
+  EXPECT_LT(e.p, 1e-9);
+  EXPECT_LT(e.R, 1e-9);
+  EXPECT_LT(e.com, 1e-9);
+  EXPECT_LT(e.com_vel, 1e-9);
+  EXPECT_LT(e.omega, 1e-9);
+  EXPECT_LT(e.v, 1e-9);
+  RecordProperty("worst_com_error_m", std::to_string(e.com));
+  std::printf("kidsize vs KDL, 1000 configurations: worst CoM error %.3g m, link position %.3g m\n",
+              e.com, e.p);
 }
 
 TEST(ForwardKinematics, ComVelocityMatchesFiniteDifference) {

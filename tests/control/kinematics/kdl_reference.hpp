@@ -44,7 +44,8 @@ struct KdlReference {
     const std::string marker = "</robot>";
     xml.replace(xml.rfind(marker), marker.size(),
                 "  <link name=\"kdl_dummy_root\"/>\n  <joint name=\"kdl_dummy_joint\" type=\"fixed\">\n"
-                "    <parent link=\"kdl_dummy_root\"/>\n    <child link=\"trunk\"/>\n  </joint>\n</robot>");
+                "    <parent link=\"kdl_dummy_root\"/>\n    <child link=\"" + model.link(0).name +
+                "\"/>\n  </joint>\n</robot>");
     if (!kdl_parser::treeFromString(xml, tree)) throw std::runtime_error("kdl_parser failed");
     const auto& segs = tree.getSegments();
     // Depth-first from the dummy root.

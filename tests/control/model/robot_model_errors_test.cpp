@@ -190,10 +190,10 @@ TEST(RobotModelErrors, NonTreeTwoRoots) {
 
 TEST(RobotModelErrors, UnsupportedJointType) {
   const auto urdf = replace_once(kUrdfText, "<joint name=\"neck_yaw\" type=\"revolute\">",
-                                 "<joint name=\"neck_yaw\" type=\"continuous\">");
+                                 "<joint name=\"neck_yaw\" type=\"prismatic\">");
   const auto e = load_error(urdf, kYamlText);
   EXPECT_NE(e.find(colon_line(line_of(urdf, "<joint name=\"neck_yaw\""))), std::string::npos) << e;
-  EXPECT_NE(e.find("'neck_yaw' has unsupported type 'continuous'"), std::string::npos) << e;
+  EXPECT_NE(e.find("'neck_yaw' has unsupported type 'prismatic'"), std::string::npos) << e;
 }
 
 TEST(RobotModelErrors, ConfigJointAbsentFromUrdf) {

@@ -1,0 +1,199 @@
+// What a lab's own URDF brings: continuous joints (limits from the robot config), mesh collision
+// geometry (relative, package:// through the config's search path or ROS_PACKAGE_PATH), feet
+// that must collide, and errors naming the file, the line and the fix. On the second robot
+// (tests/models) and edits of it.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+#include "control/model/robot_model.hpp"
+#include "tests/models/kidsize_paths.hpp"
+
+namespace capstep::control {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+const std::string kUrdf = slurp(test::kKidsizeUrdf);
+const std::string kYaml = slurp(test::kKidsizeRobotYaml);
+
+std::string replace_once(std::string s, const std::string& from, const std::string& to) {
+  const auto pos = s.find(from);
+  EXPECT_NE(pos, std::string::npos) << "test setup: '" << from << "' not found";
+  if (pos != std::string::npos) s.replace(pos, from.size(), to);
+  return s;
+}
+
+// Replaces `from` inside the <collision> of `link` (the visual keeps its mesh).
+std::string in_collision(std::string s, const std::string& link, const std::string& from,
+                         const std::string& to) {
+  const auto at = s.find("<collision>", s.find("<link name=\"" + link + "\">"));
+  const auto pos = s.find(from, at);
+  EXPECT_NE(pos, std::string::npos) << "test setup: '" << from << "' not found";
+  if (pos != std::string::npos) s.replace(pos, from.size(), to);
+  return s;
+}
+
+int line_of(const std::string& text, const std::string& needle) {
+  const auto pos = text.find(needle);
+  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(pos), '\n'));
+}
+
+std::string colon_line(int line) {
+  std::ostringstream s;
+  s << ':' << line << ':';
+  return s.str();
+}
+
+// Writes the texts next to the shipped files (so relative and package:// paths resolve the same)
+// and loads them; returns the error ("" if it loaded).
+std::string load_error(const std::string& urdf, const std::string& yaml, RobotModel* out = nullptr) {
+  const fs::path u = fs::path(test::kKidsizeDir) / "urdf" / ("edited_" + std::to_string(getpid()) + ".urdf");
+  const fs::path y = fs::path(test::kKidsizeDir) / "config" / ("edited_" + std::to_string(getpid()) + ".yaml");
+  std::ofstream(u) << urdf;
+  std::ofstream(y) << yaml;
+  std::string err;
+  try {
+    RobotModel m = RobotModel::load(u.string(), y.string());
+    if (out != nullptr) *out = std::move(m);
+  } catch (const std::runtime_error& e) {
+    err = e.what();
+  }
+  fs::remove(u);
+  fs::remove(y);
+  return err;
+}
+
+TEST(AnyRobotModel, TheSecondRobotLoads) {
+  const RobotModel m = RobotModel::load(test::kKidsizeUrdf, test::kKidsizeRobotYaml);
+  EXPECT_EQ(m.dof(), 18u);
+  EXPECT_NEAR(m.total_mass(), 3.3, 1e-12);
+  // Continuous hip yaw: the config's limits.
+  const Joint& yaw = m.joint(m.joint_index("l_hip_yaw_joint"));
+  EXPECT_EQ(yaw.type, JointType::revolute);
+  EXPECT_NEAR(yaw.lower_rad, -45.0 * std::numbers::pi / 180.0, 1e-12);
+  EXPECT_NEAR(yaw.upper_rad, 45.0 * std::numbers::pi / 180.0, 1e-12);
+  EXPECT_NEAR(yaw.effort_nm, 6.0, 1e-9);
+}
+
+// The generator's foot plate: 0.12 x 0.07 x 0.01 m, centred 15 mm ahead of the ankle with its
+// bottom on the sole, 32 mm below the ankle; one foot's mesh path relative to the URDF, the
+// other's through package:// and the config's mesh_search_path.
+TEST(AnyRobotModel, MeshFeetBecomeTheirBoundingBoxes) {
+  const RobotModel m = RobotModel::load(test::kKidsizeUrdf, test::kKidsizeRobotYaml);
+  for (const char* foot : {"l_foot_link", "r_foot_link"}) {
+    const Link& l = m.link(m.link_index(foot));
+    ASSERT_EQ(l.shape_count, 1u) << foot;
+    const CollisionShape& s = l.shapes[0];
+    EXPECT_EQ(s.type, ShapeType::box);
+    EXPECT_NEAR(s.size.x(), 0.12, 1e-7) << foot;  // the STL stores floats
+    EXPECT_NEAR(s.size.y(), 0.07, 1e-7) << foot;
+    EXPECT_NEAR(s.size.z(), 0.01, 1e-7) << foot;
+    EXPECT_NEAR(s.X_link_shape.p.x(), 0.015, 1e-7) << foot;
+    EXPECT_NEAR(s.X_link_shape.p.z(), -0.032 + 0.005, 1e-7) << foot;
+  }
+}
+
+TEST(AnyRobotModel, MeshScaleIsApplied) {
+  const std::string urdf = in_collision(kUrdf, "l_foot_link", "filename=\"../meshes/foot.stl\" scale=\"1 1 1\"",
+                                        "filename=\"../meshes/foot.stl\" scale=\"2 1 0.5\"");
+  RobotModel m;
+  ASSERT_EQ(load_error(urdf, kYaml, &m), "");
+  const Link& l = m.link(m.link_index("l_foot_link"));
+  EXPECT_NEAR(l.shapes[0].size.x(), 0.24, 1e-7);
+  EXPECT_NEAR(l.shapes[0].size.z(), 0.005, 1e-7);
+}
+
+TEST(AnyRobotModel, PackagePathsResolveThroughRosPackagePath) {
+  // Without the config's search path, package:// falls back to ROS_PACKAGE_PATH.
+  const std::string yaml = replace_once(kYaml, "mesh_search_path: [../..]\n", "");
+  const char* old = std::getenv("ROS_PACKAGE_PATH");
+  const std::string saved = old ? old : "";
+  unsetenv("ROS_PACKAGE_PATH");
+  const std::string e = load_error(kUrdf, yaml);
+  EXPECT_NE(e.find(colon_line(line_of(kUrdf, "<link name=\"r_foot_link\">"))), std::string::npos) << e;
+  EXPECT_NE(e.find("collision mesh 'package://kidsize_description/meshes/foot.stl' not found"),
+            std::string::npos) << e;
+  EXPECT_NE(e.find("mesh_search_path"), std::string::npos) << e;
+  EXPECT_NE(e.find("ROS_PACKAGE_PATH"), std::string::npos) << e;
+  setenv("ROS_PACKAGE_PATH", (std::string("/nonexistent:") + CAPSTEP_SOURCE_DIR + "/tests/models").c_str(), 1);
+  EXPECT_EQ(load_error(kUrdf, yaml), "");
+  if (old) {
+    setenv("ROS_PACKAGE_PATH", saved.c_str(), 1);
+  } else {
+    unsetenv("ROS_PACKAGE_PATH");
+  }
+}
+
+TEST(AnyRobotModel, MissingMeshNamesTheLinkLineAndThePathsTried) {
+  const std::string urdf = in_collision(kUrdf, "l_foot_link", "../meshes/foot.stl", "../meshes/nofoot.stl");
+  const std::string e = load_error(urdf, kYaml);
+  EXPECT_NE(e.find(colon_line(line_of(urdf, "<link name=\"l_foot_link\">"))), std::string::npos) << e;
+  EXPECT_NE(e.find("link 'l_foot_link' collision mesh '../meshes/nofoot.stl' not found"),
+            std::string::npos) << e;
+  EXPECT_NE(e.find("meshes/nofoot.stl)"), std::string::npos) << e;  // the path looked at
+}
+
+TEST(AnyRobotModel, UnreadableMeshIsAnError) {
+  const fs::path bad = fs::path(test::kKidsizeDir) / "meshes" / ("bad_" + std::to_string(getpid()) + ".stl");
+  std::ofstream(bad) << "not a mesh";
+  const std::string urdf =
+      in_collision(kUrdf, "l_foot_link", "../meshes/foot.stl", "../meshes/" + bad.filename().string());
+  const std::string e = load_error(urdf, kYaml);
+  fs::remove(bad);
+  EXPECT_NE(e.find(colon_line(line_of(urdf, "<link name=\"l_foot_link\">"))), std::string::npos) << e;
+  EXPECT_NE(e.find("give an STL or DAE file assimp reads"), std::string::npos) << e;
+}
+
+TEST(AnyRobotModel, ContinuousJointWithoutConfigLimitsNamesTheConfigLine) {
+  const std::string from = "{name: neck_yaw_joint, model: MX-28-2.0, servos: [{id: 17, direction: 1, zero_offset_deg: 0.0}], limits_deg: [-120.0, 120.0]}";
+  const std::string yaml = replace_once(kYaml, from, "{name: neck_yaw_joint, model: MX-28-2.0, servos: [{id: 17, direction: 1, zero_offset_deg: 0.0}]}");
+  const std::string e = load_error(kUrdf, yaml);
+  EXPECT_NE(e.find(colon_line(line_of(yaml, "{name: neck_yaw_joint"))), std::string::npos) << e;
+  EXPECT_NE(e.find("joint 'neck_yaw_joint' is continuous"), std::string::npos) << e;
+  EXPECT_NE(e.find("limits_deg: [lower, upper]"), std::string::npos) << e;
+}
+
+TEST(AnyRobotModel, ConfigLimitsMustLieWithinUrdfLimits) {
+  const std::string yaml = replace_once(
+      kYaml, "{name: l_knee_joint, model: MX-64-2.0, servos: [{id: 4, direction: 1, zero_offset_deg: 0.0}]}",
+      "{name: l_knee_joint, model: MX-64-2.0, servos: [{id: 4, direction: 1, zero_offset_deg: 0.0}], limits_deg: [-10.0, 90.0]}");
+  const std::string e = load_error(kUrdf, yaml);
+  EXPECT_NE(e.find(colon_line(line_of(yaml, "{name: l_knee_joint"))), std::string::npos) << e;
+  EXPECT_NE(e.find("'l_knee_joint' limits_deg lie outside its URDF <limit>"), std::string::npos) << e;
+}
+
+TEST(AnyRobotModel, AFootWithoutCollisionIsALoadError) {
+  // Drop the left foot's <collision> (keep the visual).
+  std::string urdf = kUrdf;
+  const auto link = urdf.find("<link name=\"l_foot_link\">");
+  const auto start = urdf.find("<collision>", link);
+  const auto end = urdf.find("</collision>", start) + std::string("</collision>").size();
+  urdf.erase(start, end - start);
+  const std::string e = load_error(urdf, kYaml);
+  EXPECT_NE(e.find(colon_line(line_of(urdf, "<link name=\"l_foot_link\">"))), std::string::npos) << e;
+  EXPECT_NE(e.find("foot link 'l_foot_link' (of sole 'l_sole') has no <collision>"), std::string::npos) << e;
+}
+
+TEST(AnyRobotModel, StandingPoseOutsideTheLimitsNamesItsLine) {
+  const std::string yaml = replace_once(kYaml, "l_knee_joint: 40.0", "l_knee_joint: 170.0");
+  const std::string e = load_error(kUrdf, yaml);
+  EXPECT_NE(e.find(colon_line(line_of(yaml, "l_knee_joint: 170.0"))), std::string::npos) << e;
+  EXPECT_NE(e.find("standing_pose_deg.l_knee_joint lies outside the joint limits"), std::string::npos) << e;
+  EXPECT_NE(e.find("[0, 131.78"), std::string::npos) << e;
+}
+
+}  // namespace
+}  // namespace capstep::control
