@@ -6,7 +6,8 @@
 ///            or, where no compass is used, the estimator's initial yaw.
 /// - trunk:   the model's root link; origin at hip-yaw level on the body's midline, x forward,
 ///            y left, z up when standing upright.
-/// - hip:     per leg, origin at the intersection of the three hip axes, axes parallel to trunk.
+/// - hip:     per leg, origin at the hip pitch joint's origin at q = 0 (the intersection of the
+///            three hip axes where they meet in one point), axes parallel to trunk.
 /// - sole:    per foot, on the sole plate under the ankle axes; z normal to the sole, x forward.
 /// - support: origin at the support foot's sole frame, z against gravity, x the sole's x projected
 ///            onto the horizontal plane (the frame the capture-step controller works in).

@@ -48,6 +48,7 @@ struct LegIkResult {
   bool limits_clamped = false;   ///< at least one angle was clamped to its URDF limit
   std::uint8_t clamped_joints = 0;  ///< bit i: angle i (hip yaw = 0 ... ankle roll = 5) clamped
   double reach_error_m = 0.0;    ///< how far the ankle centre was moved by the reach clamp
+  std::uint8_t iterations = 0;   ///< numerical IK (leg_ik_numeric.hpp): iterations used
   bool clamped() const noexcept { return reach_clamped || limits_clamped; }
 };
 

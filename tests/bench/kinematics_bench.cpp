@@ -3,7 +3,9 @@
 // (tests/control/kinematics/kdl_reference.hpp: one pass over the KDL tree's segments in a
 // precomputed parent-first order with Segment::pose and KDL::Frame products,
 // FrameVel/Segment::twist for velocities -- no solver call per link, no map lookups). Plus the
-// batched sincos against libm, and the analytic leg IK.
+// batched sincos against libm, and the leg IK: the analytic solver and the numerical one
+// (damped least squares, warm-started) on the same gait-like foot trajectory, and the numerical one
+// on the second robot (tests/models), whose legs the analytic solver cannot do.
 //
 // Run: build/tests/bench/kinematics_bench --benchmark_repetitions=5
 //        --benchmark_report_aggregates_only=true
@@ -11,6 +13,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <numbers>
 #include <random>
 #include <sstream>
 #include <utility>
@@ -18,6 +21,8 @@
 
 #include "control/kinematics/forward_kinematics.hpp"
 #include "control/kinematics/leg_ik.hpp"
+#include "control/kinematics/leg_ik_numeric.hpp"
+#include "tests/models/kidsize_paths.hpp"
 #include "control/kinematics/sincos.hpp"
 #include "tests/control/kinematics/kdl_reference.hpp"
 
@@ -227,6 +232,89 @@ void BM_leg_ik(benchmark::State& st) {
   }
 }
 BENCHMARK(BM_leg_ik);
+
+const RobotModel& kidsize() {
+  static const RobotModel m =
+      RobotModel::load(capstep::test::kKidsizeUrdf, capstep::test::kKidsizeRobotYaml);
+  return m;
+}
+
+// A stepping foot's targets in the hip frame, one per 1 ms cycle: around the standing sole, the
+// foot swinging +-2 cm sideways, lifting 2 cm and rolling +-0.05 rad at 1 Hz.
+std::vector<Transform> gait_targets(const LegChain& leg, const RobotModel& m) {
+  std::array<double, 6> q{};
+  for (std::size_t k = 0; k < 6; ++k) q[k] = m.standing_pose()[static_cast<std::size_t>(leg.q_index[k])];
+  Transform standing;
+  leg_fk(leg, q, standing);
+  std::vector<Transform> out(1000);
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const double ph = 2.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(out.size());
+    out[i].p = standing.p + Eigen::Vector3d(0.01 * std::sin(ph), 0.02 * std::sin(ph),
+                                            0.01 * (1.0 - std::cos(ph)));
+    out[i].R = Eigen::AngleAxisd(0.05 * std::sin(ph), Eigen::Vector3d::UnitX()).toRotationMatrix() *
+               standing.R;
+  }
+  return out;
+}
+
+void BM_leg_ik_analytic_gait(benchmark::State& st) {
+  const LegIkModel leg = make_leg_ik_model(model(), Foot::left);
+  const std::vector<Transform> targets = gait_targets(make_leg_chain(model(), Foot::left), model());
+  std::array<double, 6> a{};
+  std::size_t i = 0;
+  for (auto _ : st) {
+    benchmark::DoNotOptimize(leg_ik(leg, targets[i], a));
+    benchmark::DoNotOptimize(a);
+    i = (i + 1) % targets.size();
+  }
+}
+BENCHMARK(BM_leg_ik_analytic_gait);
+
+// Warm-started from the previous cycle's answer, as ModelLegIk runs it in the loop.
+void numeric_gait(benchmark::State& st, const RobotModel& m) {
+  const LegChain leg = make_leg_chain(m, Foot::left);
+  const std::vector<Transform> targets = gait_targets(leg, m);
+  const LegIkNumericParams params;
+  std::array<double, 6> q{};
+  for (std::size_t k = 0; k < 6; ++k) q[k] = m.standing_pose()[static_cast<std::size_t>(leg.q_index[k])];
+  std::size_t i = 0;
+  double iterations = 0.0;
+  for (auto _ : st) {
+    const LegIkResult r = leg_ik_numeric(leg, params, targets[i], q);
+    iterations += r.iterations;
+    benchmark::DoNotOptimize(q);
+    i = (i + 1) % targets.size();
+  }
+  st.counters["iterations"] = benchmark::Counter(iterations, benchmark::Counter::kAvgIterations);
+}
+void BM_leg_ik_numeric_gait_teensize(benchmark::State& st) { numeric_gait(st, model()); }
+BENCHMARK(BM_leg_ik_numeric_gait_teensize);
+void BM_leg_ik_numeric_gait_kidsize(benchmark::State& st) { numeric_gait(st, kidsize()); }
+BENCHMARK(BM_leg_ik_numeric_gait_kidsize);
+
+// The worst case the loop can meet: a target far from the warm start (the first cycle, or after a
+// reset), solved from the standing pose.
+void BM_leg_ik_numeric_cold_kidsize(benchmark::State& st) {
+  const LegChain leg = make_leg_chain(kidsize(), Foot::left);
+  std::vector<Transform> targets = gait_targets(leg, kidsize());
+  for (std::size_t i = 0; i < targets.size(); ++i) targets[i].p.z() += 0.03 * std::sin(0.37 * i);
+  const LegIkNumericParams params;
+  std::array<double, 6> standing{};
+  for (std::size_t k = 0; k < 6; ++k) {
+    standing[k] = kidsize().standing_pose()[static_cast<std::size_t>(leg.q_index[k])];
+  }
+  std::size_t i = 0;
+  double iterations = 0.0;
+  for (auto _ : st) {
+    std::array<double, 6> q = standing;
+    const LegIkResult r = leg_ik_numeric(leg, params, targets[(i * 37) % targets.size()], q);
+    iterations += r.iterations;
+    benchmark::DoNotOptimize(q);
+    ++i;
+  }
+  st.counters["iterations"] = benchmark::Counter(iterations, benchmark::Counter::kAvgIterations);
+}
+BENCHMARK(BM_leg_ik_numeric_cold_kidsize);
 
 }  // namespace
 
