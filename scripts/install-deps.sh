@@ -5,7 +5,7 @@ set -eu
 PKGS="build-essential cmake pkg-config git clang libclang-rt-14-dev
 libeigen3-dev libode-dev liburdfdom-dev libyaml-cpp-dev libcli11-dev
 libgtest-dev libgmock-dev googletest libbenchmark-dev
-liborocos-kdl-dev libkdl-parser-dev rt-tests gnuplot-nox libassimp-dev
+liborocos-kdl-dev libkdl-parser-dev rt-tests gnuplot-nox libassimp-dev libtinyxml2-dev
 qemu-system-x86 cpio"
 missing=""
 for p in $PKGS; do

@@ -2,6 +2,7 @@
 // names the file, the line where known, the element, what is wrong and the fix.
 #include "control/model/robot_model.hpp"
 
+#include <tinyxml2.h>
 #include <urdf_parser/urdf_parser.h>
 
 #include <Eigen/Eigenvalues>
@@ -72,8 +73,18 @@ class RobotModelBuilder {
     check_joint_types();
     const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(xml_);
     if (!urdf) {
-      fail(1, "urdfdom could not parse the robot description (its messages are printed above)",
-           "fix the XML/URDF syntax it reports");
+      // urdfdom says what and where only on its console: find the line with tinyxml2 (the XML
+      // error), else name the <robot> element.
+      tinyxml2::XMLDocument doc;
+      if (doc.Parse(xml_.c_str(), xml_.size()) != tinyxml2::XML_SUCCESS) {
+        fail(doc.ErrorLineNum(), std::string("the XML is malformed: ") + doc.ErrorStr(),
+             "fix the XML syntax of the element starting at this line (an unclosed or "
+             "mismatched end tag)");
+      }
+      const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
+      fail(robot != nullptr ? robot->GetLineNum() : 1,
+           "urdfdom could not parse the robot description (its messages are printed above)",
+           "fix the URDF element it reports");
     }
     m_.name_ = urdf->getName();
     order_joints(*urdf);

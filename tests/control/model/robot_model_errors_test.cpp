@@ -320,8 +320,16 @@ TEST(RobotModelErrors, MissingFile) {
 }
 
 TEST(RobotModelErrors, MalformedXml) {
-  const auto e = load_error(replace_once(kUrdfText, "</robot>", ""), kYamlText);
-  EXPECT_NE(e.find("urdfdom could not parse"), std::string::npos) << e;
+  // A mismatched end tag: the line of the element it does not close (tinyxml2's), not line 1.
+  const auto urdf = replace_once(kUrdfText, "</inertial>", "</inertia>");
+  const auto e = load_error(urdf, kYamlText);
+  EXPECT_NE(e.find(colon_line(line_of(urdf, "<inertial>")) + ": the XML is malformed"),
+            std::string::npos) << e;
+  // Well-formed XML urdfdom refuses: the <robot> element's line.
+  const auto no_name = replace_once(kUrdfText, "<robot name=\"capstep_teensize\">", "\n\n<robot>");
+  const auto e2 = load_error(no_name, kYamlText);
+  EXPECT_NE(e2.find(colon_line(line_of(no_name, "<robot>")) + ": urdfdom could not parse"),
+            std::string::npos) << e2;
 }
 
 }  // namespace
