@@ -25,6 +25,7 @@
 #include "control/actuation/actuation_config.hpp"
 #include "control/balance/alpha_delta_identifier.hpp"
 #include "control/balance/balance_config.hpp"
+#include "control/balance/balance_model_check.hpp"
 #include "control/balance/lateral_dynamics_fit.hpp"
 #include "control/balance/step_size_response.hpp"
 #include "control/cycle/robot_cycle.hpp"
@@ -169,9 +170,10 @@ IdentifySetup load_setup(const IdentifyArgs& a) {
   sim::SimConfig sim_cfg = sim::load_sim_config(a.sim_config);
   if (a.seed >= 0) sim_cfg.seed = static_cast<std::uint64_t>(a.seed);
   sim_cfg.validate();
-  control::BalanceConfig bc = control::load_balance_config(a.balance_config);
+  control::RobotModel model = control::RobotModel::load(a.urdf, a.robot_config);
+  control::BalanceConfig bc = control::load_balance_config(a.balance_config, model);
   bc.mode = control::BalanceMode::open_loop;
-  return {sim_cfg, control::RobotModel::load(a.urdf, a.robot_config), bc};
+  return {sim_cfg, std::move(model), bc};
 }
 
 void run_identify(const IdentifyArgs& a) {

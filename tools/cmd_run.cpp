@@ -7,6 +7,7 @@
 
 #include "control/actuation/actuation_config.hpp"
 #include "control/balance/balance_config.hpp"
+#include "control/balance/balance_model_check.hpp"
 #include "control/cycle/robot_cycle.hpp"
 #include "control/model/robot_model.hpp"
 #include "rt/stop_signal.hpp"
@@ -108,7 +109,7 @@ void run_real(RunArgs& a, const control::RobotModel& model,
 
 void run(RunArgs& a) {
   const control::RobotModel model = control::RobotModel::load(a.files.urdf, a.files.robot_config);
-  control::BalanceConfig balance = control::load_balance_config(a.files.balance_config);
+  control::BalanceConfig balance = control::load_balance_config(a.files.balance_config, model);
   if (!a.controller.empty() && !control::parse_balance_mode(a.controller, balance.mode))
     throw std::invalid_argument("--controller " + a.controller +
                                 ": use open_loop, timing, timing_step or timing_step_learning");

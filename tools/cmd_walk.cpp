@@ -13,6 +13,7 @@
 
 #include "control/actuation/actuation_config.hpp"
 #include "control/balance/balance_config.hpp"
+#include "control/balance/balance_model_check.hpp"
 #include "control/cycle/robot_cycle.hpp"
 #include "control/model/robot_model.hpp"
 #include "sim/lockstep_rig.hpp"
@@ -102,7 +103,7 @@ WalkResult walk(const control::RobotModel& model, const control::BalanceConfig& 
 
 void run_walk(const WalkArgs& a) {
   const control::RobotModel model = control::RobotModel::load(a.files.urdf, a.files.robot_config);
-  const control::BalanceConfig base = control::load_balance_config(a.files.balance_config);
+  const control::BalanceConfig base = control::load_balance_config(a.files.balance_config, model);
   const control::ActuationConfig actuation =
       control::load_actuation_config(a.files.actuation_config, model);
   const sim::SimConfig sim_base = sim::load_sim_config(a.files.sim_config);

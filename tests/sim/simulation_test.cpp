@@ -184,5 +184,16 @@ TEST(Simulation, StrongPushIsDetectedAsAFallAndResetStandsAgain) {
   EXPECT_LT(sim.ground_truth().trunk_tilt_rad, 2.0 * std::numbers::pi / 180.0);
 }
 
+// A robot whose bodies have no collision shapes (the model loader refuses such feet; a
+// description built another way may still have none) sinks through the floor: a fall.
+TEST(Simulation, ARobotWithoutCollisionShapesSinksAndThatIsAFall) {
+  RobotDescription robot = shipped_robot();
+  for (auto& b : robot.bodies) b.shapes.clear();
+  Simulation sim(robot, shipped_sim_config());
+  for (int k = 0; k < 4000 && sim.fall() == FallReason::none; ++k) sim.step();
+  EXPECT_EQ(sim.fall(), FallReason::sank);
+  EXPECT_STREQ(to_string(sim.fall()), "trunk sank below half its standing height");
+}
+
 }  // namespace
 }  // namespace capstep::sim

@@ -42,10 +42,11 @@ bool written_values(const std::string& out, double* alpha, double* delta) {
 const std::string kShort = " --duration 8 --skip-steps 4";
 
 TEST(IdentifyCli, WritesAlphaAndDeltaIntoTheConfigAndKeepsEverythingElse) {
-  // Step limits wide enough for whatever orbit the robot walks.
-  const fs::path cfg = config_copy("capstep_identify_write.yaml", "min_step_size", "0.05");
+  // The step limits down to the feet's width (the narrowest the model check allows); the open
+  // loop's feet land 0.119-0.120 m apart, about at it, so --force writes whatever 2 delta is.
+  const fs::path cfg = config_copy("capstep_identify_write.yaml", "min_step_size", "0.12");
   const std::string before = read_text(cfg);
-  const auto r = run_capstep("identify" + kShort + " --config " + cfg.string());
+  const auto r = run_capstep("identify" + kShort + " --force --config " + cfg.string());
   ASSERT_EQ(r.status, 0) << r.output;
   double alpha = 0, delta = 0;
   ASSERT_TRUE(written_values(r.output, &alpha, &delta)) << r.output;
@@ -100,7 +101,7 @@ TEST(IdentifyCli, AFallIsExitThreeAndLeavesTheConfigAlone) {
 }
 
 TEST(IdentifyCli, StepSizeSweepFitsLandingAndApexAgainstTheCommandAndWritesNothing) {
-  const fs::path cfg = config_copy("capstep_identify_sweep.yaml", "min_step_size", "0.05");
+  const fs::path cfg = config_copy("capstep_identify_sweep.yaml", "min_step_size", "0.12");
   const std::string before = read_text(cfg);
   const auto r =
       run_capstep("identify" + kShort + " --step-sizes 0.15,0.16,0.17 --config " + cfg.string());

@@ -1,7 +1,8 @@
-// `capstep sim stand` tells a robot that does not stand: a URDF without collision shapes sinks
-// through the floor, which is a fall (exit 3), not "fell: no".
+// `capstep sim stand` on a URDF without collision shapes: refused at load (the feet would sink
+// through the floor; the simulator's sink detection is tested in tests/sim/simulation_test.cpp).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <regex>
 #include <string>
@@ -11,7 +12,7 @@
 namespace capstep::test {
 namespace {
 
-TEST(SimStandCli, ARobotWithoutCollisionShapesFallsThroughTheFloorAndSaysSo) {
+TEST(SimStandCli, ARobotWithoutCollisionShapesIsRefusedWithTheFootAndItsLine) {
   const std::string urdf = read_text(std::string(CAPSTEP_SOURCE_DIR) + "/models/teensize.urdf");
   const std::string stripped =
       std::regex_replace(urdf, std::regex("<collision>[\\s\\S]*?</collision>"), "");
@@ -19,8 +20,11 @@ TEST(SimStandCli, ARobotWithoutCollisionShapesFallsThroughTheFloorAndSaysSo) {
   const auto path = fresh_path("capstep_no_collision.urdf");
   std::ofstream(path) << stripped;
   const CliResult r = run_capstep("sim stand --duration 2 --urdf " + path.string());
-  EXPECT_EQ(r.status, 3) << r.output;
-  EXPECT_NE(r.output.find("fell: yes (trunk sank below half its standing height"),
+  EXPECT_NE(r.status, 0) << r.output;
+  const auto foot = stripped.find("<link name=\"left_foot\">");
+  const int line = 1 + static_cast<int>(std::count(stripped.begin(), stripped.begin() + static_cast<long>(foot), '\n'));
+  EXPECT_NE(r.output.find(path.string() + ":" + std::to_string(line) +
+                          ": foot link 'left_foot' (of sole 'left_sole') has no <collision>"),
             std::string::npos)
       << r.output;
   const CliResult ok = run_capstep("sim stand --duration 2");
