@@ -1,0 +1,98 @@
+// `capstep init` on the second robot (tests/models): the configs it writes load with capstep's
+// loaders, carry the model's geometry with where each value came from, and are not overwritten
+// by accident; a URDF without sole frames is refused with the fix.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <string>
+
+#include "control/actuation/actuation_config.hpp"
+#include "control/balance/balance_model_check.hpp"
+#include "control/kinematics/robot_geometry.hpp"
+#include "control/model/robot_model.hpp"
+#include "tests/models/kidsize_paths.hpp"
+#include "tests/tools/cli.hpp"
+
+namespace capstep::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+double value_of(const std::string& text, const std::string& key) {
+  std::smatch m;
+  EXPECT_TRUE(std::regex_search(text, m, std::regex("\n  " + key + ": ([-0-9.e]+)"))) << key;
+  return m.empty() ? 0.0 : std::stod(m[1]);
+}
+
+TEST(InitCli, WritesConfigsThatLoadAndSayWhereTheValuesCameFrom) {
+  const fs::path out = fresh_path("capstep_init_kidsize");
+  const CliResult r = run_capstep("init --urdf " + kKidsizeUrdf + " --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto model = control::RobotModel::load(kKidsizeUrdf, (out / "robot.yaml").string());
+  EXPECT_EQ(model.dof(), 18u);
+  const control::RobotGeometry g = control::measure_robot_geometry(model);
+  // Loads as the commands load it (checked against the model).
+  const control::BalanceConfig b =
+      control::load_balance_config((out / "balance.yaml").string(), model);
+  (void)control::load_actuation_config((out / "actuation.yaml").string(), model);
+  EXPECT_NEAR(b.gait.hip_width, 0.09, 1e-4);
+  EXPECT_NEAR(b.gait.leg_height, g.leg_height_m, 1e-4);
+  EXPECT_NEAR(b.controller.omega_gravity, g.omega, 1e-3);
+  EXPECT_GE(b.controller.min_step_size, g.foot_width_m);
+  const std::string robot = read_text(out / "robot.yaml");
+  const std::string balance = read_text(out / "balance.yaml");
+  // The guesses, from the URDF's structure: soles, the IMU frame, the continuous joints' limits,
+  // the servos from the effort limits, the package's folder for package:// meshes.
+  EXPECT_NE(robot.find("soles:\n  left: l_sole\n  right: r_sole"), std::string::npos) << robot;
+  EXPECT_NE(robot.find("link: imu_frame"), std::string::npos) << robot;
+  EXPECT_NE(robot.find("rpy_deg: [0.0, 0.0, -90.0]"), std::string::npos) << robot;
+  EXPECT_NE(robot.find("{name: l_hip_yaw_joint, model: MX-64-2.0"), std::string::npos) << robot;
+  EXPECT_NE(robot.find("{name: neck_yaw_joint, model: MX-28-2.0"), std::string::npos) << robot;
+  EXPECT_NE(robot.find("limits_deg: [-180.0, 180.0]"), std::string::npos) << robot;
+  EXPECT_NE(robot.find("mesh_search_path: ["), std::string::npos) << robot;
+  // The checked standing pose: knees forward, soles level, the CoM over the feet.
+  EXPECT_NE(robot.find("l_knee_joint: 40.0"), std::string::npos) << robot;
+  EXPECT_NE(robot.find("l_hip_pitch_joint: -20.0"), std::string::npos) << robot;
+  EXPECT_TRUE(g.soles_level);
+  EXPECT_EQ(control::check_standing_pose(g), "");
+  // Every geometric value says where it came from.
+  EXPECT_NE(balance.find("# sqrt(g / h), h = "), std::string::npos) << balance;
+  EXPECT_NE(balance.find("# half the hip width"), std::string::npos) << balance;
+  EXPECT_NE(balance.find("# the foot width (0.07 m, its collision geometry) + 1 cm"), std::string::npos)
+      << balance;
+  EXPECT_NE(balance.find("# m, hip frame to sole, standing pose"), std::string::npos) << balance;
+  EXPECT_NEAR(value_of(balance, "min_step_size"), 0.08, 1e-9);
+}
+
+TEST(InitCli, RefusesToOverwriteWithoutForce) {
+  const fs::path out = fresh_path("capstep_init_twice");
+  ASSERT_EQ(run_capstep("init --urdf " + kKidsizeUrdf + " --out " + out.string()).status, 0);
+  const CliResult again = run_capstep("init --urdf " + kKidsizeUrdf + " --out " + out.string());
+  EXPECT_EQ(again.status, 2) << again.output;
+  EXPECT_NE(again.output.find("robot.yaml exists; pass --force to overwrite it"), std::string::npos)
+      << again.output;
+  EXPECT_EQ(run_capstep("init --force --urdf " + kKidsizeUrdf + " --out " + out.string()).status, 0);
+}
+
+TEST(InitCli, AUrdfWithoutSoleFramesIsRefusedWithTheFix) {
+  std::string urdf = read_text(kKidsizeUrdf);
+  for (const std::string side : {"l", "r"}) {
+    const std::string link = "<link name=\"" + side + "_sole\"/>";
+    urdf.erase(urdf.find(link), link.size());
+    const auto j = urdf.find("<joint name=\"" + side + "_sole_joint\"");
+    urdf.erase(j, urdf.find("</joint>", j) + 8 - j);
+  }
+  const fs::path dir = fresh_path("capstep_init_nosole");
+  fs::create_directories(dir / "urdf");
+  const fs::path u = dir / "urdf" / "robot.urdf";
+  std::ofstream(u) << urdf;
+  const CliResult r = run_capstep("init --urdf " + u.string() + " --out " + (dir / "cfg").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_NE(r.output.find(u.string() + ": no sole frames found"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("origin on the sole, z normal to it"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace capstep::test
