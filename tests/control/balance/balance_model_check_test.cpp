@@ -8,17 +8,13 @@
 #include <regex>
 #include <sstream>
 
+#include "tests/control/model/text_edits.hpp"
 #include "tests/models/kidsize_paths.hpp"
 
 namespace capstep::control {
 namespace {
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::slurp;
 
 const RobotModel& teensize() {
   static const RobotModel m =

@@ -99,15 +99,19 @@ WorstErrors compare_with_kdl(const RobotModel& m, const std::string& urdf_xml, i
   return e;
 }
 
+void expect_all_below(const WorstErrors& e, double tol) {
+  EXPECT_LT(e.p, tol);
+  EXPECT_LT(e.R, tol);
+  EXPECT_LT(e.com, tol);
+  EXPECT_LT(e.com_vel, tol);
+  EXPECT_LT(e.omega, tol);
+  EXPECT_LT(e.v, tol);
+}
+
 TEST(ForwardKinematics, MatchesKdlOn1000RandomConfigurations) {
   const RobotModel m = RobotModel::load(kUrdf, kConfig);
   const WorstErrors e = compare_with_kdl(m, slurp(kUrdf), 1000, 42);
-  EXPECT_LT(e.p, 1e-9);
-  EXPECT_LT(e.R, 1e-9);
-  EXPECT_LT(e.com, 1e-9);
-  EXPECT_LT(e.com_vel, 1e-9);
-  EXPECT_LT(e.omega, 1e-9);
-  EXPECT_LT(e.v, 1e-9);
+  expect_all_below(e, 1e-9);
   RecordProperty("worst_link_position_error_m", std::to_string(e.p));
   RecordProperty("worst_com_error_m", std::to_string(e.com));
 }
@@ -131,12 +135,7 @@ TEST(ForwardKinematics, GeneralJointsMatchKdl) {
   joint("neck_yaw", "<axis xyz=\"0 0 1\"/>", "<axis xyz=\"0 0 -1\"/>");
   const RobotModel m = RobotModel::from_strings(urdf, slurp(kConfig), "general.urdf", "robot.yaml");
   const WorstErrors e = compare_with_kdl(m, urdf, 200, 3);
-  EXPECT_LT(e.p, 1e-9);
-  EXPECT_LT(e.R, 1e-9);
-  EXPECT_LT(e.com, 1e-9);
-  EXPECT_LT(e.com_vel, 1e-9);
-  EXPECT_LT(e.omega, 1e-9);
-  EXPECT_LT(e.v, 1e-9);
+  expect_all_below(e, 1e-9);
 }
 
 // The second robot (tests/models): offset hip axes, continuous joints, a base_link root, a rotated
@@ -144,12 +143,7 @@ TEST(ForwardKinematics, GeneralJointsMatchKdl) {
 TEST(ForwardKinematics, KidsizeRobotMatchesKdl) {
   const RobotModel m = RobotModel::load(capstep::test::kKidsizeUrdf, capstep::test::kKidsizeRobotYaml);
   const WorstErrors e = compare_with_kdl(m, slurp(capstep::test::kKidsizeUrdf), 1000, 19);
-  EXPECT_LT(e.p, 1e-9);
-  EXPECT_LT(e.R, 1e-9);
-  EXPECT_LT(e.com, 1e-9);
-  EXPECT_LT(e.com_vel, 1e-9);
-  EXPECT_LT(e.omega, 1e-9);
-  EXPECT_LT(e.v, 1e-9);
+  expect_all_below(e, 1e-9);
   RecordProperty("worst_com_error_m", std::to_string(e.com));
   std::printf("kidsize vs KDL, 1000 configurations: worst CoM error %.3g m, link position %.3g m\n",
               e.com, e.p);

@@ -12,29 +12,19 @@
 #include <sstream>
 
 #include "control/model/robot_model.hpp"
+#include "tests/control/model/text_edits.hpp"
 #include "tests/models/kidsize_paths.hpp"
 
 namespace capstep::control {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::line_of;
+using test::replace_once;
+using test::slurp;
 
 const std::string kUrdf = slurp(test::kKidsizeUrdf);
 const std::string kYaml = slurp(test::kKidsizeRobotYaml);
-
-std::string replace_once(std::string s, const std::string& from, const std::string& to) {
-  const auto pos = s.find(from);
-  EXPECT_NE(pos, std::string::npos) << "test setup: '" << from << "' not found";
-  if (pos != std::string::npos) s.replace(pos, from.size(), to);
-  return s;
-}
 
 // Replaces `from` inside the <collision> of `link` (the visual keeps its mesh).
 std::string in_collision(std::string s, const std::string& link, const std::string& from,
@@ -46,16 +36,8 @@ std::string in_collision(std::string s, const std::string& link, const std::stri
   return s;
 }
 
-int line_of(const std::string& text, const std::string& needle) {
-  const auto pos = text.find(needle);
-  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(pos), '\n'));
-}
-
-std::string colon_line(int line) {
-  std::ostringstream s;
-  s << ':' << line << ':';
-  return s.str();
-}
+// ":<line>:" (the line of an error, not a prefix of a longer number).
+std::string colon_line(int line) { return test::colon_line(line) + ":"; }
 
 // Writes the texts next to the shipped files (so relative and package:// paths resolve the same)
 // and loads them; returns the error ("" if it loaded).

@@ -9,43 +9,23 @@
 #include <stdexcept>
 
 #include "control/model/robot_model.hpp"
+#include "tests/control/model/text_edits.hpp"
 
 namespace capstep::control {
 namespace {
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::colon_line;
+using test::line_of;
+using test::replace_once;
+using test::slurp;
 
 const std::string kUrdfText = slurp(std::string(CAPSTEP_SOURCE_DIR) + "/models/teensize.urdf");
 const std::string kYamlText = slurp(std::string(CAPSTEP_SOURCE_DIR) + "/config/robot.yaml");
-
-std::string replace_once(std::string s, const std::string& from, const std::string& to) {
-  const auto pos = s.find(from);
-  EXPECT_NE(pos, std::string::npos) << "test setup: '" << from << "' not found";
-  if (pos != std::string::npos) s.replace(pos, from.size(), to);
-  return s;
-}
 
 std::string replace_all(std::string s, const std::string& from, const std::string& to) {
   for (auto p = s.find(from); p != std::string::npos; p = s.find(from, p + to.size()))
     s.replace(p, from.size(), to);
   return s;
-}
-
-int line_of(const std::string& text, const std::string& needle) {
-  const auto pos = text.find(needle);
-  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(pos), '\n'));
-}
-
-// ":<line>" (built with a stream: GCC 12 warns falsely on string concatenation here).
-std::string colon_line(int line) {
-  std::ostringstream s;
-  s << ':' << line;
-  return s.str();
 }
 
 struct TempFile {
