@@ -3,7 +3,11 @@
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
+#include <tinyxml2.h>
+
+#include <algorithm>
 #include <assimp/Importer.hpp>
+#include <cctype>
 #include <cstdlib>
 #include <filesystem>
 #include <stdexcept>
@@ -53,6 +57,23 @@ void extend_bounds(const aiNode* node, const aiScene* scene, const aiMatrix4x4& 
   for (unsigned c = 0; c < node->mNumChildren; ++c) extend_bounds(node->mChildren[c], scene, T, b);
 }
 
+bool is_collada(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext == ".dae";
+}
+
+// A COLLADA file's <asset><unit meter="..."/>: metres per file unit (1 without one).
+double collada_unit_m(const std::string& path) {
+  tinyxml2::XMLDocument doc;
+  if (doc.LoadFile(path.c_str()) != tinyxml2::XML_SUCCESS) return 1.0;
+  const tinyxml2::XMLElement* root = doc.RootElement();
+  const tinyxml2::XMLElement* asset = root ? root->FirstChildElement("asset") : nullptr;
+  const tinyxml2::XMLElement* unit = asset ? asset->FirstChildElement("unit") : nullptr;
+  const double m = unit ? unit->DoubleAttribute("meter", 1.0) : 1.0;
+  return m > 0.0 ? m : 1.0;
+}
+
 }  // namespace
 
 std::string resolve_mesh_path(const std::string& uri, const std::string& urdf_path,
@@ -93,9 +114,30 @@ MeshBounds mesh_bounds(const std::string& path, const Eigen::Vector3d& scale) {
     throw std::runtime_error(std::string("cannot read mesh: ") + importer.GetErrorString());
   }
   MeshBounds b;
-  extend_bounds(scene->mRootNode, scene, aiMatrix4x4(), b);
+  Eigen::Vector3d s = scale;
+  if (is_collada(path)) {
+    // As rviz and MoveIt load COLLADA: without the root node's transform, which is assimp's
+    // rotation from the file's <up_axis> to y-up (ROS meshes are z-up in the link frame whatever
+    // the tag says) and its unit scale; the <unit> scale applied instead.
+    const aiNode* root = scene->mRootNode;
+    for (unsigned m = 0; m < root->mNumMeshes; ++m) {
+      const aiMesh* mesh = scene->mMeshes[root->mMeshes[m]];
+      for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
+        const Eigen::Vector3d q(mesh->mVertices[v].x, mesh->mVertices[v].y, mesh->mVertices[v].z);
+        b.min = b.vertices == 0 ? q : Eigen::Vector3d(b.min.cwiseMin(q));
+        b.max = b.vertices == 0 ? q : Eigen::Vector3d(b.max.cwiseMax(q));
+        ++b.vertices;
+      }
+    }
+    for (unsigned c = 0; c < root->mNumChildren; ++c) {
+      extend_bounds(root->mChildren[c], scene, aiMatrix4x4(), b);
+    }
+    s *= collada_unit_m(path);
+  } else {
+    extend_bounds(scene->mRootNode, scene, aiMatrix4x4(), b);
+  }
   if (b.vertices == 0) throw std::runtime_error("mesh has no vertices");
-  const Eigen::Vector3d lo = b.min.cwiseProduct(scale), hi = b.max.cwiseProduct(scale);
+  const Eigen::Vector3d lo = b.min.cwiseProduct(s), hi = b.max.cwiseProduct(s);
   b.min = lo.cwiseMin(hi);
   b.max = lo.cwiseMax(hi);
   return b;

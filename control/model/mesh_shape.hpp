@@ -3,7 +3,9 @@
 /// shapes. Configure-time only (file I/O, allocation, exceptions).
 ///
 /// A mesh becomes one box: the bounding box of its vertices in the mesh's own frame (after the
-/// URDF scale and the file's node transforms), centred where the vertices are. ODE collides boxes
+/// URDF scale and the file's node transforms), centred where the vertices are. COLLADA files are
+/// read as rviz and MoveIt read them: the file's <unit> applies, its <up_axis> does not (assimp's
+/// root rotation to y-up is dropped; ROS meshes are z-up in the link frame). ODE collides boxes
 /// with the ground and with each other robustly and with few contacts (4 per foot on the floor);
 /// feet, the only shapes that touch the ground in normal use, are box-like plates. Why not convex
 /// hulls: docs/simulation.md, "Mesh collision geometry".

@@ -88,6 +88,49 @@ TEST(AnyRobotModel, MeshFeetBecomeTheirBoundingBoxes) {
   }
 }
 
+// The foot plate as a COLLADA file in millimetres with <up_axis>Z_UP: read as rviz and MoveIt read
+// it (the unit applies; assimp's rotation to y-up does not), the same box as the STL's.
+std::string collada_plate_mm() {
+  std::ostringstream pos;
+  for (const double x : {-45.0, 75.0})
+    for (const double y : {-35.0, 35.0})
+      for (const double z : {-32.0, -22.0}) pos << x << ' ' << y << ' ' << z << ' ';
+  return R"(<?xml version="1.0" encoding="utf-8"?>
+<COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
+  <asset><unit name="millimeter" meter="0.001"/><up_axis>Z_UP</up_axis></asset>
+  <library_geometries><geometry id="plate"><mesh>
+    <source id="p"><float_array id="pa" count="24">)" + pos.str() + R"(</float_array>
+      <technique_common><accessor source="#pa" count="8" stride="3"><param name="X" type="float"/>
+      <param name="Y" type="float"/><param name="Z" type="float"/></accessor></technique_common>
+    </source>
+    <vertices id="v"><input semantic="POSITION" source="#p"/></vertices>
+    <triangles count="12"><input semantic="VERTEX" source="#v" offset="0"/>
+      <p>0 1 3 0 3 2 4 6 7 4 7 5 0 4 5 0 5 1 2 3 7 2 7 6 0 2 6 0 6 4 1 5 7 1 7 3</p></triangles>
+  </mesh></geometry></library_geometries>
+  <library_visual_scenes><visual_scene id="s"><node id="n"><instance_geometry url="#plate"/></node>
+  </visual_scene></library_visual_scenes>
+  <scene><instance_visual_scene url="#s"/></scene>
+</COLLADA>
+)";
+}
+
+TEST(AnyRobotModel, ColladaMeshesKeepTheirAxesAndTakeTheirUnit) {
+  const fs::path dae = fs::path(test::kKidsizeDir) / "meshes" / ("plate_" + std::to_string(getpid()) + ".dae");
+  std::ofstream(dae) << collada_plate_mm();
+  const std::string urdf =
+      in_collision(kUrdf, "l_foot_link", "../meshes/foot.stl", "../meshes/" + dae.filename().string());
+  RobotModel m;
+  const std::string e = load_error(urdf, kYaml, &m);
+  fs::remove(dae);
+  ASSERT_EQ(e, "");
+  const CollisionShape& s = m.link(m.link_index("l_foot_link")).shapes[0];
+  EXPECT_NEAR(s.size.x(), 0.12, 1e-7);
+  EXPECT_NEAR(s.size.y(), 0.07, 1e-7);
+  EXPECT_NEAR(s.size.z(), 0.01, 1e-7);
+  EXPECT_NEAR(s.X_link_shape.p.x(), 0.015, 1e-7);
+  EXPECT_NEAR(s.X_link_shape.p.z(), -0.027, 1e-7);
+}
+
 TEST(AnyRobotModel, MeshScaleIsApplied) {
   const std::string urdf = in_collision(kUrdf, "l_foot_link", "filename=\"../meshes/foot.stl\" scale=\"1 1 1\"",
                                         "filename=\"../meshes/foot.stl\" scale=\"2 1 0.5\"");
