@@ -96,21 +96,24 @@ void run_init(const InitArgs& a) {
   capstep::sim::load_sim_config(sim.string()).validate();
   std::printf("capstep init: %s (%zu joints, %.3f kg)\n", a.urdf.c_str(), model.dof(),
               model.total_mass());
-  std::printf("  CoM height %.4f m (omega %.3f 1/s), hip width %.4f m, leg height %.4f m "
-              "(straight %.4f m), foot %.3f x %.3f m\n",
-              g.com_height_m, g.omega, g.hip_width_m, g.leg_height_m, g.straight_leg_m,
-              g.foot_length_m, g.foot_width_m);
+  std::printf(
+      "  CoM height %.4f m (omega %.3f 1/s), hip width %.4f m, leg height %.4f m "
+      "(straight %.4f m), foot %.3f x %.3f m\n",
+      g.com_height_m, g.omega, g.hip_width_m, g.leg_height_m, g.straight_leg_m, g.foot_length_m,
+      g.foot_width_m);
   for (const auto& n : sk.notes) std::printf("  note: %s\n", n.c_str());
   std::printf("  wrote %s, %s, %s, %s\n", robot.c_str(), balance.c_str(), actuation.c_str(),
               sim.c_str());
-  std::printf("  next: capstep identify --urdf %s --robot-config %s --config %s "
-              "--actuation-config %s --sim-config %s\n",
-              a.urdf.c_str(), robot.c_str(), balance.c_str(), actuation.c_str(), sim.c_str());
+  std::printf(
+      "  next: capstep identify --urdf %s --robot-config %s --config %s "
+      "--actuation-config %s --sim-config %s\n",
+      a.urdf.c_str(), robot.c_str(), balance.c_str(), actuation.c_str(), sim.c_str());
 }
 
 const capstep::tools::CommandRegistration kInit{[](CLI::App& app) {
   auto args = std::make_shared<InitArgs>();
-  auto* cmd = app.add_subcommand("init", "Write the robot, balance and actuation configs for a URDF");
+  auto* cmd =
+      app.add_subcommand("init", "Write the robot, balance and actuation configs for a URDF");
   cmd->add_option("--urdf", args->urdf, "The robot's URDF")->required();
   cmd->add_option("--out", args->out, "Folder to write robot.yaml, balance.yaml, actuation.yaml")
       ->required();

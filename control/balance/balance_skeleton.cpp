@@ -9,12 +9,12 @@ namespace capstep::control {
 namespace {
 
 // The shipped robot's choices the new robot's are scaled from (config/balance.yaml).
-constexpr double kShippedOmegaT = 3.96 * 0.43;    // omega x open_loop_step_time
+constexpr double kShippedOmegaT = 3.96 * 0.43;  // omega x open_loop_step_time
 constexpr double kShippedMinStepTimeOmega = 3.96 * 0.15;
 constexpr double kSwayOfDelta = 0.06 / 0.08;      // sway_amplitude / delta
 constexpr double kStepHeightOfLeg = 0.03 / 0.57;  // step_height / leg_height
 constexpr double kSagittalOfFoot = 0.06 / 0.22;   // sagittal_max_step / foot length
-constexpr double kMaxStepShare = 0.45;  // of the legs' lateral reach beyond the hip width
+constexpr double kMaxStepShare = 0.45;            // of the legs' lateral reach beyond the hip width
 
 }  // namespace
 
@@ -24,14 +24,16 @@ std::string make_balance_skeleton(const RobotGeometry& g, const std::string& urd
   const double alpha = delta / std::cosh(0.5 * g.omega * T);
   const double min_step = std::ceil((g.foot_width_m + 0.01) * 1000.0 - 1e-3) / 1000.0;  // mm up
   const double max_step =
-      std::floor((g.hip_width_m + kMaxStepShare * (g.max_lateral_step_m - g.hip_width_m)) * 1000.0) /
+      std::floor((g.hip_width_m + kMaxStepShare * (g.max_lateral_step_m - g.hip_width_m)) *
+                 1000.0) /
       1000.0;
   const double nominal = std::clamp(g.hip_width_m, min_step, max_step);
   const double energy_scale = std::pow(g.omega * delta / (3.96 * 0.08), 2.0);
   std::ostringstream y;
   y.precision(4);
   y << "# capstep balance configuration written by `capstep init` from " << urdf_path << ".\n"
-    << "# Geometric values from the model in its standing pose (trunk upright); timing scaled from\n"
+    << "# Geometric values from the model in its standing pose (trunk upright); timing scaled "
+       "from\n"
     << "# the shipped robot by omega (the same omega T); alpha and delta: `capstep identify`.\n"
     << "# Keys and maths: docs/capture_steps.md; the derivation: docs/your-robot.md.\n"
     << "mode: timing_step\n"
@@ -40,7 +42,8 @@ std::string make_balance_skeleton(const RobotGeometry& g, const std::string& urd
     << "  omega: " << g.omega << "   # sqrt(g / h), h = " << g.com_height_m
     << " m: the CoM above the soles, standing pose\n"
     << "  identified_c: 0.0   # capstep identify fits it\n"
-    << "  alpha: " << alpha << "   # delta / cosh(omega T / 2): the LIP's apex for a step of T (identify measures it)\n"
+    << "  alpha: " << alpha
+    << "   # delta / cosh(omega T / 2): the LIP's apex for a step of T (identify measures it)\n"
     << "  delta: " << delta << "   # half the hip width (" << g.hip_width_m
     << " m, the hip frames' distance); identify measures it\n"
     << "  open_loop_step_time: " << T << "   # s, " << kShippedOmegaT
@@ -69,16 +72,20 @@ std::string make_balance_skeleton(const RobotGeometry& g, const std::string& urd
     << "   # m, hip frame to sole, standing pose (straight leg: " << g.straight_leg_m << " m)\n"
     << "  step_height: " << kStepHeightOfLeg * g.leg_height_m
     << "   # m, leg_height x the shipped 0.03 / 0.57\n"
-    << "  sway_amplitude: " << kSwayOfDelta * delta << "   # m, 0.75 delta (the shipped 0.06 of 0.08)\n"
-    << "  min_step_time: " << kShippedMinStepTimeOmega / g.omega << "   # s, the shipped 0.15 s scaled by omega\n"
+    << "  sway_amplitude: " << kSwayOfDelta * delta
+    << "   # m, 0.75 delta (the shipped 0.06 of 0.08)\n"
+    << "  min_step_time: " << kShippedMinStepTimeOmega / g.omega
+    << "   # s, the shipped 0.15 s scaled by omega\n"
     << "  max_step_time: 0.8\n"
     << "  touchdown_hysteresis: 0.005\n  early_touchdown_phase: 0.6\n  lift_start_phase: 0.0\n"
     << "  sagittal_gain: 0.5\n"
     << "  sagittal_max_step: " << kSagittalOfFoot * g.foot_length_m << "   # m, foot length ("
     << g.foot_length_m << " m) x the shipped 0.06 / 0.22\n"
     << "  sagittal_position_gain: 0.1\n  trunk_lean: 0.0\n  step_rate_filter_s: 0.0\n"
-    << "  # The pendulum's own orbit between the exchanges, the support leg held from the lift: the\n"
-    << "  # body swings over the stance ankle as the controller's pendulum does, so identify finds\n"
+    << "  # The pendulum's own orbit between the exchanges, the support leg held from the lift: "
+       "the\n"
+    << "  # body swings over the stance ankle as the controller's pendulum does, so identify "
+       "finds\n"
     << "  # an apex (with sine/sway the second robot's CoM never turns within a step).\n"
     << "  sway_profile: lip\n  single_support: hold\n";
   return y.str();

@@ -75,7 +75,7 @@ struct CycleRecord {
 class RobotCycle {
  public:
   /// Sizes everything; throws std::runtime_error / std::invalid_argument on a model or config that
-  /// does not fit (a leg the analytic IK cannot solve, bad balance parameters).
+  /// does not fit (bad balance parameters, gait feet the legs cannot reach).
   RobotCycle(const RobotModel& model, const BalanceConfig& balance,
              const ActuationConfig& actuation);
   /// With neutral_actuation_config(model): every joint stiff, no feed-forward.

@@ -1,8 +1,8 @@
 #pragma once
 /// The leg inverse kinematics the gait drives: a foot pose in its hip frame -> six leg joint
 /// angles in the model's leg order (hip yaw, hip roll, hip pitch, knee, ankle pitch, ankle roll).
-/// The robot model's analytic IK implements this; SimpleLegIk (simple_leg_ik.hpp) is a
-/// geometry-only stand-in for tests and benchmarks.
+/// ModelLegIk (model_leg_ik.hpp) implements this on the robot model (analytic or numerical);
+/// SimpleLegIk (simple_leg_ik.hpp) is a geometry-only stand-in for tests and benchmarks.
 #include <array>
 #include <cstdint>
 

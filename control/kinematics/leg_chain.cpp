@@ -63,7 +63,8 @@ void leg_fk(const LegChain& leg, const std::array<double, 6>& q, Transform& X_hi
   Eigen::Vector3d p = Eigen::Vector3d::Zero();
   for (std::size_t k = 0; k < 6; ++k) {
     p += R * leg.X_prev_joint[k].p;
-    R = R * leg.X_prev_joint[k].R * Eigen::AngleAxisd(q[k], leg.axis_in_joint[k]).toRotationMatrix();
+    R = R * leg.X_prev_joint[k].R *
+        Eigen::AngleAxisd(q[k], leg.axis_in_joint[k]).toRotationMatrix();
   }
   X_hip_sole.p = p + R * leg.X_ankle_sole.p;
   X_hip_sole.R = R * leg.X_ankle_sole.R;

@@ -27,7 +27,7 @@ struct LegChain {
   /// at q_k = 0, fixed joints folded in.
   std::array<Transform, 6> X_prev_joint{};
   std::array<Eigen::Vector3d, 6> axis_in_joint{};  ///< unit axis in joint k's child frame
-  Transform X_ankle_sole;  ///< sole frame in the last joint's child frame
+  Transform X_ankle_sole;                          ///< sole frame in the last joint's child frame
   std::array<double, 6> lower_rad{}, upper_rad{};
   /// Hip-to-sole distance with every leg angle at zero (the straight leg) [m].
   double straight_hip_to_sole_m = 0.0;

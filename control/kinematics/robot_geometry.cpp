@@ -25,7 +25,8 @@ void foot_extent(const RobotModel& m, const KinematicsData& kin, Foot f, RobotGe
     for (std::uint32_t s = 0; s < link.shape_count; ++s) {
       const CollisionShape& cs = link.shapes[s];
       Eigen::Vector3d half = 0.5 * cs.size;
-      if (cs.type == ShapeType::cylinder) half = Eigen::Vector3d(cs.size.x(), cs.size.x(), 0.5 * cs.size.y());
+      if (cs.type == ShapeType::cylinder)
+        half = Eigen::Vector3d(cs.size.x(), cs.size.x(), 0.5 * cs.size.y());
       if (cs.type == ShapeType::sphere) half = Eigen::Vector3d::Constant(cs.size.x());
       for (int c = 0; c < 8; ++c) {
         const Eigen::Vector3d corner((c & 1) ? half.x() : -half.x(), (c & 2) ? half.y() : -half.y(),
@@ -71,7 +72,7 @@ RobotGeometry measure_robot_geometry(const RobotModel& model) {
     folded[k] = model.standing_pose()[static_cast<std::size_t>(left.q_index[k])];
   }
   folded[3] = std::abs(left.upper_rad[3]) > std::abs(left.lower_rad[3]) ? left.upper_rad[3]
-                                                                         : left.lower_rad[3];
+                                                                        : left.lower_rad[3];
   Transform X;
   leg_fk(left, folded, X);
   g.folded_leg_m = X.p.norm();

@@ -18,12 +18,12 @@ struct RobotGeometry {
   double straight_leg_m = 0.0;  ///< hip-to-sole distance with the leg's angles at zero
   /// Hip-to-sole distance with the knee at its most bent limit (the IK cannot come closer) [m].
   double folded_leg_m = 0.0;
-  double sole_spacing_m = 0.0;  ///< lateral distance of the two soles, standing pose
-  double foot_length_m = 0.0;   ///< foot collision extent along the sole's x
-  double foot_width_m = 0.0;    ///< foot collision extent along the sole's y
-  double foot_centre_x_m = 0.0; ///< centre of the foot's extent ahead of the sole origin
+  double sole_spacing_m = 0.0;     ///< lateral distance of the two soles, standing pose
+  double foot_length_m = 0.0;      ///< foot collision extent along the sole's x
+  double foot_width_m = 0.0;       ///< foot collision extent along the sole's y
+  double foot_centre_x_m = 0.0;    ///< centre of the foot's extent ahead of the sole origin
   double com_x_over_sole_m = 0.0;  ///< CoM ahead of the soles' mean origin, standing pose
-  bool soles_level = false;     ///< both soles' z axes within 1 deg of the trunk's z, standing
+  bool soles_level = false;        ///< both soles' z axes within 1 deg of the trunk's z, standing
   /// The largest lateral foot-to-foot distance a step can reach at leg_height_m with straight
   /// legs splayed: hip_width + 2 sqrt(straight^2 - leg_height^2) [m].
   double max_lateral_step_m = 0.0;

@@ -42,8 +42,8 @@ Servo guess_servo(const urdf::Joint& j) {
   const double effort = j.limits ? j.limits->effort : 0.0;
   const double velocity = j.limits ? j.limits->velocity : 0.0;
   for (const int count : {1, 2}) {
-    for (const ServoModel m : {ServoModel::mx28_2, ServoModel::mx64_2, ServoModel::mx106_2,
-                               ServoModel::xm540_w270}) {
+    for (const ServoModel m :
+         {ServoModel::mx28_2, ServoModel::mx64_2, ServoModel::mx106_2, ServoModel::xm540_w270}) {
       const ServoRating r = servo_rating(m, 12.0);
       if (effort <= r.stall_torque_nm * count * (1.0 + 1e-6) &&
           velocity <= r.no_load_speed_rad_s * (1.0 + 1e-6)) {
@@ -63,7 +63,8 @@ int actuated_depth(const urdf::ModelInterface& u, const urdf::LinkConstSharedPtr
   return n;
 }
 
-Eigen::Isometry3d pose_at_zero(const urdf::ModelInterface& u, const urdf::LinkConstSharedPtr& link) {
+Eigen::Isometry3d pose_at_zero(const urdf::ModelInterface& u,
+                               const urdf::LinkConstSharedPtr& link) {
   Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
   for (auto l = link; l && l->parent_joint; l = u.getLink(l->parent_joint->parent_link_name)) {
     T = origin(l->parent_joint->parent_to_joint_origin_transform) * T;
@@ -71,7 +72,8 @@ Eigen::Isometry3d pose_at_zero(const urdf::ModelInterface& u, const urdf::LinkCo
   return T;
 }
 
-std::vector<std::string> leg_joints(const urdf::ModelInterface& u, const urdf::LinkConstSharedPtr& sole) {
+std::vector<std::string> leg_joints(const urdf::ModelInterface& u,
+                                    const urdf::LinkConstSharedPtr& sole) {
   std::vector<std::string> out;
   for (auto l = sole; l && l->parent_joint; l = u.getLink(l->parent_joint->parent_link_name)) {
     if (actuated(*l->parent_joint)) out.push_back(l->parent_joint->name);
@@ -81,7 +83,8 @@ std::vector<std::string> leg_joints(const urdf::ModelInterface& u, const urdf::L
 }
 
 // A folder above the URDF called `package`: the mesh search path entry is its parent.
-std::string package_root(const std::string& package, const fs::path& urdf_dir, const fs::path& cfg_dir) {
+std::string package_root(const std::string& package, const fs::path& urdf_dir,
+                         const fs::path& cfg_dir) {
   std::error_code ec;
   for (fs::path d = fs::absolute(urdf_dir, ec); !d.empty(); d = d.parent_path()) {
     if (d.filename() == package) {
@@ -99,7 +102,8 @@ ConfigSkeleton make_config_skeleton(const std::string& urdf_xml, const std::stri
                                     const std::vector<std::string>& standing_pose_lines) {
   const urdf::ModelInterfaceSharedPtr u = urdf::parseURDF(urdf_xml);
   if (!u) {
-    throw std::runtime_error(urdf_path + ": urdfdom could not parse it; fix the URDF first "
+    throw std::runtime_error(urdf_path +
+                             ": urdfdom could not parse it; fix the URDF first "
                              "(`capstep init` needs a valid robot description)");
   }
   const detail::UrdfScan scan = detail::scan_urdf(urdf_xml);
@@ -124,7 +128,8 @@ ConfigSkeleton make_config_skeleton(const std::string& urdf_xml, const std::stri
   }
   if (!sole[0] || !sole[1]) {
     throw std::runtime_error(
-        urdf_path + ": no sole frames found (a massless <link> on a fixed joint, below a foot link "
+        urdf_path +
+        ": no sole frames found (a massless <link> on a fixed joint, below a foot link "
         "with <collision>, six revolute joints from the root, one each side of the trunk's x-z "
         "plane); add them (origin on the sole, z normal to it, x forward) and run init again");
   }
@@ -167,8 +172,10 @@ ConfigSkeleton make_config_skeleton(const std::string& urdf_xml, const std::stri
     << "# (docs/your-robot.md). Keys: docs/model.md.\n"
     << "servo_rate_hz: 1000          # one bus per limb at 4.5 Mbps; 250 on a single bus\n"
     << "supply_voltage_v: 12.0\n\n"
-    << "# Model order: the legs (hip to ankle, left then right), then the other joints in URDF order.\n"
-    << "# Servo: the smallest model covering the URDF's effort and velocity limits (12 V ratings);\n"
+    << "# Model order: the legs (hip to ankle, left then right), then the other joints in URDF "
+       "order.\n"
+    << "# Servo: the smallest model covering the URDF's effort and velocity limits (12 V "
+       "ratings);\n"
     << "# IDs in this order, direction +1, zero offset 0: set them to the robot's wiring.\n"
     << "joints:\n";
   int id = 1;
@@ -176,7 +183,8 @@ ConfigSkeleton make_config_skeleton(const std::string& urdf_xml, const std::stri
     const auto j = u->getJoint(name);
     const Servo s = guess_servo(*j);
     const char* model = servo_model_name(s.model);
-    if (std::find(out.servo_models.begin(), out.servo_models.end(), model) == out.servo_models.end()) {
+    if (std::find(out.servo_models.begin(), out.servo_models.end(), model) ==
+        out.servo_models.end()) {
       out.servo_models.emplace_back(model);
     }
     y << "  - {name: " << name << ", model: " << model << ", servos: [";
@@ -191,17 +199,19 @@ ConfigSkeleton make_config_skeleton(const std::string& urdf_xml, const std::stri
     }
     y << "\n";
   }
-  y << "\n# Knees bent 40 deg, hip and ankle pitch -20 deg (signed by the axes), checked by capstep\n"
+  y << "\n# Knees bent 40 deg, hip and ankle pitch -20 deg (signed by the axes), checked by "
+       "capstep\n"
     << "# init: soles level and at one height, the CoM over the feet.\n"
     << "standing_pose_deg:" << (standing_pose_lines.empty() ? " {}" : "") << "\n";
   for (const auto& l : standing_pose_lines) y << "  " << l << "\n";
-  y << "\n# The IMU board: " << (imu == root->name ? "the root link (no IMU frame in the URDF)"
-                                                   : "the massless frame fixed to the root link")
+  y << "\n# The IMU board: "
+    << (imu == root->name ? "the root link (no IMU frame in the URDF)"
+                          : "the massless frame fixed to the root link")
     << ", assumed mounted along the trunk's axes.\n"
     << "imu:\n  link: " << imu << "\n  rpy_deg: [" << imu_rpy_deg.x() << ", " << imu_rpy_deg.y()
     << ", " << imu_rpy_deg.z() << "]\n"
-    << "compass:\n  link: " << imu << "\n  rpy_deg: [" << imu_rpy_deg.x() << ", "
-    << imu_rpy_deg.y() << ", " << imu_rpy_deg.z() << "]\n"
+    << "compass:\n  link: " << imu << "\n  rpy_deg: [" << imu_rpy_deg.x() << ", " << imu_rpy_deg.y()
+    << ", " << imu_rpy_deg.z() << "]\n"
     << "  declination_deg: 0.0         # the local magnetic declination, east positive\n"
     << "  hard_iron: [0.0, 0.0, 0.0]\n\n"
     << "# The lowest massless frame under each foot, six joints from the root (+y: left).\n"

@@ -2,7 +2,6 @@
 
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
-
 #include <tinyxml2.h>
 
 #include <algorithm>
@@ -29,7 +28,8 @@ std::vector<std::string> split_path_list(const char* env) {
   std::size_t start = 0;
   while (start <= s.size()) {
     const std::size_t end = s.find(':', start);
-    const std::string part = s.substr(start, end == std::string::npos ? std::string::npos : end - start);
+    const std::string part =
+        s.substr(start, end == std::string::npos ? std::string::npos : end - start);
     if (!part.empty()) out.push_back(part);
     if (end == std::string::npos) break;
     start = end + 1;
@@ -59,7 +59,8 @@ void extend_bounds(const aiNode* node, const aiScene* scene, const aiMatrix4x4& 
 
 bool is_collada(const std::string& path) {
   std::string ext = fs::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   return ext == ".dae";
 }
 

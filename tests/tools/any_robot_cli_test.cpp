@@ -27,11 +27,10 @@ TEST(AnyRobotCli, InitIdentifyThenRunStepsWithoutFalling) {
   const fs::path cfg = dir / "config";
   const CliResult init = run_capstep("init --urdf " + kKidsizeUrdf + " --out " + cfg.string());
   ASSERT_EQ(init.status, 0) << init.output;
-  const std::string files = " --urdf " + kKidsizeUrdf + " --robot-config " +
-                            (cfg / "robot.yaml").string() + " --config " +
-                            (cfg / "balance.yaml").string() + " --actuation-config " +
-                            (cfg / "actuation.yaml").string() + " --sim-config " +
-                            (cfg / "sim.yaml").string();
+  const std::string files =
+      " --urdf " + kKidsizeUrdf + " --robot-config " + (cfg / "robot.yaml").string() +
+      " --config " + (cfg / "balance.yaml").string() + " --actuation-config " +
+      (cfg / "actuation.yaml").string() + " --sim-config " + (cfg / "sim.yaml").string();
   const CliResult id = run_capstep("identify --duration 20" + files);
   ASSERT_EQ(id.status, 0) << id.output;
   EXPECT_NE(id.output.find("wrote alpha = "), std::string::npos) << id.output;

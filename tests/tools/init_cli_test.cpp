@@ -60,7 +60,8 @@ TEST(InitCli, WritesConfigsThatLoadAndSayWhereTheValuesCameFrom) {
   // Every geometric value says where it came from.
   EXPECT_NE(balance.find("# sqrt(g / h), h = "), std::string::npos) << balance;
   EXPECT_NE(balance.find("# half the hip width"), std::string::npos) << balance;
-  EXPECT_NE(balance.find("# the foot width (0.07 m, its collision geometry) + 1 cm"), std::string::npos)
+  EXPECT_NE(balance.find("# the foot width (0.07 m, its collision geometry) + 1 cm"),
+            std::string::npos)
       << balance;
   EXPECT_NE(balance.find("# m, hip frame to sole, standing pose"), std::string::npos) << balance;
   EXPECT_NEAR(value_of(balance, "min_step_size"), 0.08, 1e-9);
@@ -73,7 +74,8 @@ TEST(InitCli, RefusesToOverwriteWithoutForce) {
   EXPECT_EQ(again.status, 2) << again.output;
   EXPECT_NE(again.output.find("robot.yaml exists; pass --force to overwrite it"), std::string::npos)
       << again.output;
-  EXPECT_EQ(run_capstep("init --force --urdf " + kKidsizeUrdf + " --out " + out.string()).status, 0);
+  EXPECT_EQ(run_capstep("init --force --urdf " + kKidsizeUrdf + " --out " + out.string()).status,
+            0);
 }
 
 TEST(InitCli, AUrdfWithoutSoleFramesIsRefusedWithTheFix) {

@@ -17,7 +17,8 @@ namespace capstep::control {
 namespace {
 
 const RobotModel& kidsize() {
-  static const RobotModel m = RobotModel::load(capstep::test::kKidsizeUrdf, capstep::test::kKidsizeRobotYaml);
+  static const RobotModel m =
+      RobotModel::load(capstep::test::kKidsizeUrdf, capstep::test::kKidsizeRobotYaml);
   return m;
 }
 
@@ -115,8 +116,10 @@ TEST(LegIkNumeric, RandomReachablePosesFromTheStandingPose) {
   EXPECT_LT(worst_p, 1e-9);
   EXPECT_LT(worst_r, 1e-9);
   EXPECT_LE(worst_iterations, params.max_iterations);
-  std::printf("numerical leg IK, 4000 random poses from standing: worst %.3g m, %.3g rad, %d "
-              "iterations\n", worst_p, worst_r, worst_iterations);
+  std::printf(
+      "numerical leg IK, 4000 random poses from standing: worst %.3g m, %.3g rad, %d "
+      "iterations\n",
+      worst_p, worst_r, worst_iterations);
 }
 
 // Warm-started as in the loop: the gait moves a foot by at most ~1 mm and 0.01 rad per cycle.
@@ -131,8 +134,8 @@ TEST(LegIkNumeric, WarmStartedNearbyTargetsTakeFewIterations) {
     std::array<double, 6> q = a;
     Transform target = start;
     target.p += Eigen::Vector3d(0.001, -0.0007, 0.0005);
-    target.R = Eigen::AngleAxisd(0.01, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix() *
-               start.R;
+    target.R =
+        Eigen::AngleAxisd(0.01, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix() * start.R;
     const LegIkResult r = leg_ik_numeric(leg, params, target, q);
     if (r.clamped()) continue;  // the nudge left the limits (a bent-out pose at its edge)
     const Transform got = sole_in_hip(kidsize(), leg, q);

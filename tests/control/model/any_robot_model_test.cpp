@@ -41,9 +41,29 @@ std::string colon_line(int line) { return test::colon_line(line) + ":"; }
 
 // Writes the texts next to the shipped files (so relative and package:// paths resolve the same)
 // and loads them; returns the error ("" if it loaded).
-std::string load_error(const std::string& urdf, const std::string& yaml, RobotModel* out = nullptr) {
-  const fs::path u = fs::path(test::kKidsizeDir) / "urdf" / ("edited_" + std::to_string(getpid()) + ".urdf");
-  const fs::path y = fs::path(test::kKidsizeDir) / "config" / ("edited_" + std::to_string(getpid()) + ".yaml");
+// A copy of the second robot's package in the temporary folder (once per process), where the
+// tests write their edited files: relative and package:// paths resolve there as they do in the
+// source tree, and the source tree is left alone.
+const fs::path& package_copy() {
+  struct Copy {
+    fs::path root = fs::temp_directory_path() / ("capstep_kidsize_" + std::to_string(getpid()));
+    fs::path package = root / "kidsize_description";
+    Copy() {
+      fs::remove_all(root);
+      fs::create_directories(root);
+      fs::copy(test::kKidsizeDir, package, fs::copy_options::recursive);
+    }
+    ~Copy() { fs::remove_all(root); }
+  };
+  static const Copy copy;
+  return copy.package;
+}
+
+// Writes the texts into the package copy and loads them; returns the error ("" if it loaded).
+std::string load_error(const std::string& urdf, const std::string& yaml,
+                       RobotModel* out = nullptr) {
+  const fs::path u = package_copy() / "urdf" / "edited.urdf";
+  const fs::path y = package_copy() / "config" / "edited.yaml";
   std::ofstream(u) << urdf;
   std::ofstream(y) << yaml;
   std::string err;
@@ -53,8 +73,6 @@ std::string load_error(const std::string& urdf, const std::string& yaml, RobotMo
   } catch (const std::runtime_error& e) {
     err = e.what();
   }
-  fs::remove(u);
-  fs::remove(y);
   return err;
 }
 
@@ -99,7 +117,8 @@ std::string collada_plate_mm() {
 <COLLADA xmlns="http://www.collada.org/2005/11/COLLADASchema" version="1.4.1">
   <asset><unit name="millimeter" meter="0.001"/><up_axis>Z_UP</up_axis></asset>
   <library_geometries><geometry id="plate"><mesh>
-    <source id="p"><float_array id="pa" count="24">)" + pos.str() + R"(</float_array>
+    <source id="p"><float_array id="pa" count="24">)" +
+         pos.str() + R"(</float_array>
       <technique_common><accessor source="#pa" count="8" stride="3"><param name="X" type="float"/>
       <param name="Y" type="float"/><param name="Z" type="float"/></accessor></technique_common>
     </source>
@@ -115,10 +134,11 @@ std::string collada_plate_mm() {
 }
 
 TEST(AnyRobotModel, ColladaMeshesKeepTheirAxesAndTakeTheirUnit) {
-  const fs::path dae = fs::path(test::kKidsizeDir) / "meshes" / ("plate_" + std::to_string(getpid()) + ".dae");
+  const fs::path dae =
+      package_copy() / "meshes" / "plate.dae";
   std::ofstream(dae) << collada_plate_mm();
-  const std::string urdf =
-      in_collision(kUrdf, "l_foot_link", "../meshes/foot.stl", "../meshes/" + dae.filename().string());
+  const std::string urdf = in_collision(kUrdf, "l_foot_link", "../meshes/foot.stl",
+                                        "../meshes/" + dae.filename().string());
   RobotModel m;
   const std::string e = load_error(urdf, kYaml, &m);
   fs::remove(dae);
@@ -132,8 +152,9 @@ TEST(AnyRobotModel, ColladaMeshesKeepTheirAxesAndTakeTheirUnit) {
 }
 
 TEST(AnyRobotModel, MeshScaleIsApplied) {
-  const std::string urdf = in_collision(kUrdf, "l_foot_link", "filename=\"../meshes/foot.stl\" scale=\"1 1 1\"",
-                                        "filename=\"../meshes/foot.stl\" scale=\"2 1 0.5\"");
+  const std::string urdf =
+      in_collision(kUrdf, "l_foot_link", "filename=\"../meshes/foot.stl\" scale=\"1 1 1\"",
+                   "filename=\"../meshes/foot.stl\" scale=\"2 1 0.5\"");
   RobotModel m;
   ASSERT_EQ(load_error(urdf, kYaml, &m), "");
   const Link& l = m.link(m.link_index("l_foot_link"));
@@ -148,12 +169,14 @@ TEST(AnyRobotModel, PackagePathsResolveThroughRosPackagePath) {
   const std::string saved = old ? old : "";
   unsetenv("ROS_PACKAGE_PATH");
   const std::string e = load_error(kUrdf, yaml);
-  EXPECT_NE(e.find(colon_line(line_of(kUrdf, "<link name=\"r_foot_link\">"))), std::string::npos) << e;
+  EXPECT_NE(e.find(colon_line(line_of(kUrdf, "<link name=\"r_foot_link\">"))), std::string::npos)
+      << e;
   EXPECT_NE(e.find("collision mesh 'package://kidsize_description/meshes/foot.stl' not found"),
-            std::string::npos) << e;
+            std::string::npos)
+      << e;
   EXPECT_NE(e.find("mesh_search_path"), std::string::npos) << e;
   EXPECT_NE(e.find("ROS_PACKAGE_PATH"), std::string::npos) << e;
-  setenv("ROS_PACKAGE_PATH", (std::string("/nonexistent:") + CAPSTEP_SOURCE_DIR + "/tests/models").c_str(), 1);
+  setenv("ROS_PACKAGE_PATH", ("/nonexistent:" + package_copy().parent_path().string()).c_str(), 1);
   EXPECT_EQ(load_error(kUrdf, yaml), "");
   if (old) {
     setenv("ROS_PACKAGE_PATH", saved.c_str(), 1);
@@ -163,28 +186,37 @@ TEST(AnyRobotModel, PackagePathsResolveThroughRosPackagePath) {
 }
 
 TEST(AnyRobotModel, MissingMeshNamesTheLinkLineAndThePathsTried) {
-  const std::string urdf = in_collision(kUrdf, "l_foot_link", "../meshes/foot.stl", "../meshes/nofoot.stl");
+  const std::string urdf =
+      in_collision(kUrdf, "l_foot_link", "../meshes/foot.stl", "../meshes/nofoot.stl");
   const std::string e = load_error(urdf, kYaml);
-  EXPECT_NE(e.find(colon_line(line_of(urdf, "<link name=\"l_foot_link\">"))), std::string::npos) << e;
+  EXPECT_NE(e.find(colon_line(line_of(urdf, "<link name=\"l_foot_link\">"))), std::string::npos)
+      << e;
   EXPECT_NE(e.find("link 'l_foot_link' collision mesh '../meshes/nofoot.stl' not found"),
-            std::string::npos) << e;
+            std::string::npos)
+      << e;
   EXPECT_NE(e.find("meshes/nofoot.stl)"), std::string::npos) << e;  // the path looked at
 }
 
 TEST(AnyRobotModel, UnreadableMeshIsAnError) {
-  const fs::path bad = fs::path(test::kKidsizeDir) / "meshes" / ("bad_" + std::to_string(getpid()) + ".stl");
+  const fs::path bad =
+      package_copy() / "meshes" / "bad.stl";
   std::ofstream(bad) << "not a mesh";
-  const std::string urdf =
-      in_collision(kUrdf, "l_foot_link", "../meshes/foot.stl", "../meshes/" + bad.filename().string());
+  const std::string urdf = in_collision(kUrdf, "l_foot_link", "../meshes/foot.stl",
+                                        "../meshes/" + bad.filename().string());
   const std::string e = load_error(urdf, kYaml);
   fs::remove(bad);
-  EXPECT_NE(e.find(colon_line(line_of(urdf, "<link name=\"l_foot_link\">"))), std::string::npos) << e;
+  EXPECT_NE(e.find(colon_line(line_of(urdf, "<link name=\"l_foot_link\">"))), std::string::npos)
+      << e;
   EXPECT_NE(e.find("give an STL or DAE file assimp reads"), std::string::npos) << e;
 }
 
 TEST(AnyRobotModel, ContinuousJointWithoutConfigLimitsNamesTheConfigLine) {
-  const std::string from = "{name: neck_yaw_joint, model: MX-28-2.0, servos: [{id: 17, direction: 1, zero_offset_deg: 0.0}], limits_deg: [-120.0, 120.0]}";
-  const std::string yaml = replace_once(kYaml, from, "{name: neck_yaw_joint, model: MX-28-2.0, servos: [{id: 17, direction: 1, zero_offset_deg: 0.0}]}");
+  const std::string from =
+      "{name: neck_yaw_joint, model: MX-28-2.0, servos: [{id: 17, direction: 1, zero_offset_deg: "
+      "0.0}], limits_deg: [-120.0, 120.0]}";
+  const std::string yaml = replace_once(kYaml, from,
+                                        "{name: neck_yaw_joint, model: MX-28-2.0, servos: [{id: "
+                                        "17, direction: 1, zero_offset_deg: 0.0}]}");
   const std::string e = load_error(kUrdf, yaml);
   EXPECT_NE(e.find(colon_line(line_of(yaml, "{name: neck_yaw_joint"))), std::string::npos) << e;
   EXPECT_NE(e.find("joint 'neck_yaw_joint' is continuous"), std::string::npos) << e;
@@ -192,12 +224,16 @@ TEST(AnyRobotModel, ContinuousJointWithoutConfigLimitsNamesTheConfigLine) {
 }
 
 TEST(AnyRobotModel, ConfigLimitsMustLieWithinUrdfLimits) {
-  const std::string yaml = replace_once(
-      kYaml, "{name: l_knee_joint, model: MX-64-2.0, servos: [{id: 4, direction: 1, zero_offset_deg: 0.0}]}",
-      "{name: l_knee_joint, model: MX-64-2.0, servos: [{id: 4, direction: 1, zero_offset_deg: 0.0}], limits_deg: [-10.0, 90.0]}");
+  const std::string yaml =
+      replace_once(kYaml,
+                   "{name: l_knee_joint, model: MX-64-2.0, servos: [{id: 4, direction: 1, "
+                   "zero_offset_deg: 0.0}]}",
+                   "{name: l_knee_joint, model: MX-64-2.0, servos: [{id: 4, direction: 1, "
+                   "zero_offset_deg: 0.0}], limits_deg: [-10.0, 90.0]}");
   const std::string e = load_error(kUrdf, yaml);
   EXPECT_NE(e.find(colon_line(line_of(yaml, "{name: l_knee_joint"))), std::string::npos) << e;
-  EXPECT_NE(e.find("'l_knee_joint' limits_deg lie outside its URDF <limit>"), std::string::npos) << e;
+  EXPECT_NE(e.find("'l_knee_joint' limits_deg lie outside its URDF <limit>"), std::string::npos)
+      << e;
 }
 
 TEST(AnyRobotModel, AFootWithoutCollisionIsALoadError) {
@@ -208,15 +244,20 @@ TEST(AnyRobotModel, AFootWithoutCollisionIsALoadError) {
   const auto end = urdf.find("</collision>", start) + std::string("</collision>").size();
   urdf.erase(start, end - start);
   const std::string e = load_error(urdf, kYaml);
-  EXPECT_NE(e.find(colon_line(line_of(urdf, "<link name=\"l_foot_link\">"))), std::string::npos) << e;
-  EXPECT_NE(e.find("foot link 'l_foot_link' (of sole 'l_sole') has no <collision>"), std::string::npos) << e;
+  EXPECT_NE(e.find(colon_line(line_of(urdf, "<link name=\"l_foot_link\">"))), std::string::npos)
+      << e;
+  EXPECT_NE(e.find("foot link 'l_foot_link' (of sole 'l_sole') has no <collision>"),
+            std::string::npos)
+      << e;
 }
 
 TEST(AnyRobotModel, StandingPoseOutsideTheLimitsNamesItsLine) {
   const std::string yaml = replace_once(kYaml, "l_knee_joint: 40.0", "l_knee_joint: 170.0");
   const std::string e = load_error(kUrdf, yaml);
   EXPECT_NE(e.find(colon_line(line_of(yaml, "l_knee_joint: 170.0"))), std::string::npos) << e;
-  EXPECT_NE(e.find("standing_pose_deg.l_knee_joint lies outside the joint limits"), std::string::npos) << e;
+  EXPECT_NE(e.find("standing_pose_deg.l_knee_joint lies outside the joint limits"),
+            std::string::npos)
+      << e;
   EXPECT_NE(e.find("[0, 131.78"), std::string::npos) << e;
 }
 

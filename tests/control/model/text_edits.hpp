@@ -27,7 +27,8 @@ inline std::string replace_once(std::string s, const std::string& from, const st
 /// 1-based line of the first occurrence of `needle`.
 inline int line_of(const std::string& text, const std::string& needle) {
   const auto pos = text.find(needle);
-  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(pos), '\n'));
+  return 1 +
+         static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(pos), '\n'));
 }
 
 /// ":<line>" (built with a stream: GCC 12 warns falsely on string concatenation here).
