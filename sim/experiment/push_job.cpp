@@ -8,6 +8,7 @@
 
 #include "control/actuation/actuation_config.hpp"
 #include "control/balance/balance_config.hpp"
+#include "control/balance/balance_model_check.hpp"
 #include "control/cycle/robot_cycle.hpp"
 #include "sim/experiment/push_segmenter.hpp"
 #include "sim/lockstep_rig.hpp"
@@ -23,7 +24,7 @@ class PushJob {
       : spec_(spec),
         protocol_(protocol),
         model_(control::RobotModel::load(f.urdf, f.robot_config)),
-        balance_(load_balance(f.balance_config, spec.controller)),
+        balance_(load_balance(f.balance_config, spec.controller, model_)),
         rig_(model_, balance_,
              f.actuation_config.empty() ? control::neutral_actuation_config(model_)
                                         : control::load_actuation_config(f.actuation_config, model_),
@@ -41,8 +42,9 @@ class PushJob {
     return std::max(2.0 * step_period(), balance_.gait.max_step_time);
   }
 
-  static control::BalanceConfig load_balance(const std::string& path, const std::string& mode) {
-    control::BalanceConfig c = control::load_balance_config(path);
+  static control::BalanceConfig load_balance(const std::string& path, const std::string& mode,
+                                             const control::RobotModel& model) {
+    control::BalanceConfig c = control::load_balance_config(path, model);
     if (!control::parse_balance_mode(mode, c.mode))
       throw std::invalid_argument("unknown controller '" + mode + "'");
     return c;

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "control/balance/balance_model_check.hpp"
 #include "sim/lockstep_rig.hpp"
 #include "sim/sim_config.hpp"
 
@@ -48,7 +49,7 @@ std::vector<SensorFrame> record(const control::RobotModel& model,
 
 CycleReplayWorkload::CycleReplayWorkload(const CycleReplayOptions& options)
     : model_(control::RobotModel::load(options.files.urdf, options.files.robot_config)),
-      balance_(control::load_balance_config(options.files.balance_config)),
+      balance_(control::load_balance_config(options.files.balance_config, model_)),
       frames_(record(model_, balance_, options, falls_)),
       cycle_(model_, balance_) {
   cycle_.set_walking(true);
