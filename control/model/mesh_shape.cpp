@@ -37,6 +37,10 @@ std::vector<std::string> split_path_list(const char* env) {
   return out;
 }
 
+Eigen::Vector3d to_eigen(const aiVector3D& v) {
+  return {static_cast<double>(v.x), static_cast<double>(v.y), static_cast<double>(v.z)};
+}
+
 void extend_bounds(const aiNode* node, const aiScene* scene, const aiMatrix4x4& parent,
                    MeshBounds& b) {
   const aiMatrix4x4 T = parent * node->mTransformation;
@@ -44,7 +48,7 @@ void extend_bounds(const aiNode* node, const aiScene* scene, const aiMatrix4x4& 
     const aiMesh* mesh = scene->mMeshes[node->mMeshes[m]];
     for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
       const aiVector3D p = T * mesh->mVertices[v];
-      const Eigen::Vector3d q(p.x, p.y, p.z);
+      const Eigen::Vector3d q = to_eigen(p);
       if (b.vertices == 0) {
         b.min = b.max = q;
       } else {
@@ -124,7 +128,7 @@ MeshBounds mesh_bounds(const std::string& path, const Eigen::Vector3d& scale) {
     for (unsigned m = 0; m < root->mNumMeshes; ++m) {
       const aiMesh* mesh = scene->mMeshes[root->mMeshes[m]];
       for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
-        const Eigen::Vector3d q(mesh->mVertices[v].x, mesh->mVertices[v].y, mesh->mVertices[v].z);
+        const Eigen::Vector3d q = to_eigen(mesh->mVertices[v]);
         b.min = b.vertices == 0 ? q : Eigen::Vector3d(b.min.cwiseMin(q));
         b.max = b.vertices == 0 ? q : Eigen::Vector3d(b.max.cwiseMax(q));
         ++b.vertices;
