@@ -67,6 +67,36 @@ TEST(InitCli, WritesConfigsThatLoadAndSayWhereTheValuesCameFrom) {
   EXPECT_NEAR(value_of(balance, "min_step_size"), 0.08, 1e-9);
 }
 
+// On the shipped robot's URDF, init finds what was tuned by hand in config/robot.yaml and
+// config/balance.yaml.
+TEST(InitCli, OnTheShippedRobotItFindsTheShippedValues) {
+  const fs::path out = fresh_path("capstep_init_teensize");
+  const std::string urdf = std::string(CAPSTEP_SOURCE_DIR) + "/models/teensize.urdf";
+  const CliResult r = run_capstep("init --urdf " + urdf + " --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string robot = read_text(out / "robot.yaml");
+  // Two MX-106 in parallel where the URDF's effort is 16.8 N m (hip pitch, knee), one elsewhere.
+  EXPECT_NE(robot.find("{name: left_knee, model: MX-106-2.0, servos: [{id: 5, direction: 1, "
+                       "zero_offset_deg: 0.0}, {id: 6,"),
+            std::string::npos)
+      << robot;
+  EXPECT_NE(robot.find("{name: left_ankle_roll, model: MX-106-2.0, servos: [{id: 8, direction: 1, "
+                       "zero_offset_deg: 0.0}]}"),
+            std::string::npos)
+      << robot;
+  EXPECT_NE(robot.find("{name: neck_yaw, model: MX-64-2.0"), std::string::npos) << robot;
+  EXPECT_NE(robot.find("soles:\n  left: left_sole\n  right: right_sole"), std::string::npos);
+  EXPECT_NE(robot.find("left_knee: 40.0"), std::string::npos) << robot;
+  const std::string written = read_text(out / "balance.yaml");
+  const std::string shipped = read_text(std::string(CAPSTEP_SOURCE_DIR) + "/config/balance.yaml");
+  for (const char* key : {"omega", "alpha", "delta", "open_loop_step_time", "nominal_step_size",
+                          "min_step_size", "hip_width", "sway_amplitude", "min_step_time"}) {
+    EXPECT_NEAR(value_of(written, key), value_of(shipped, key), 1e-3) << key;
+  }
+  EXPECT_NEAR(value_of(written, "leg_height"), value_of(shipped, "leg_height"), 2e-3);
+  EXPECT_NEAR(value_of(written, "step_height"), value_of(shipped, "step_height"), 1e-3);
+}
+
 TEST(InitCli, RefusesToOverwriteWithoutForce) {
   const fs::path out = fresh_path("capstep_init_twice");
   ASSERT_EQ(run_capstep("init --urdf " + kKidsizeUrdf + " --out " + out.string()).status, 0);
