@@ -9,43 +9,23 @@
 #include <stdexcept>
 
 #include "control/model/robot_model.hpp"
+#include "tests/control/model/text_edits.hpp"
 
 namespace capstep::control {
 namespace {
 
-std::string slurp(const std::string& path) {
-  std::ifstream in(path);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::colon_line;
+using test::line_of;
+using test::replace_once;
+using test::slurp;
 
 const std::string kUrdfText = slurp(std::string(CAPSTEP_SOURCE_DIR) + "/models/teensize.urdf");
 const std::string kYamlText = slurp(std::string(CAPSTEP_SOURCE_DIR) + "/config/robot.yaml");
-
-std::string replace_once(std::string s, const std::string& from, const std::string& to) {
-  const auto pos = s.find(from);
-  EXPECT_NE(pos, std::string::npos) << "test setup: '" << from << "' not found";
-  if (pos != std::string::npos) s.replace(pos, from.size(), to);
-  return s;
-}
 
 std::string replace_all(std::string s, const std::string& from, const std::string& to) {
   for (auto p = s.find(from); p != std::string::npos; p = s.find(from, p + to.size()))
     s.replace(p, from.size(), to);
   return s;
-}
-
-int line_of(const std::string& text, const std::string& needle) {
-  const auto pos = text.find(needle);
-  return 1 + static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(pos), '\n'));
-}
-
-// ":<line>" (built with a stream: GCC 12 warns falsely on string concatenation here).
-std::string colon_line(int line) {
-  std::ostringstream s;
-  s << ':' << line;
-  return s.str();
 }
 
 struct TempFile {
@@ -190,10 +170,10 @@ TEST(RobotModelErrors, NonTreeTwoRoots) {
 
 TEST(RobotModelErrors, UnsupportedJointType) {
   const auto urdf = replace_once(kUrdfText, "<joint name=\"neck_yaw\" type=\"revolute\">",
-                                 "<joint name=\"neck_yaw\" type=\"continuous\">");
+                                 "<joint name=\"neck_yaw\" type=\"prismatic\">");
   const auto e = load_error(urdf, kYamlText);
   EXPECT_NE(e.find(colon_line(line_of(urdf, "<joint name=\"neck_yaw\""))), std::string::npos) << e;
-  EXPECT_NE(e.find("'neck_yaw' has unsupported type 'continuous'"), std::string::npos) << e;
+  EXPECT_NE(e.find("'neck_yaw' has unsupported type 'prismatic'"), std::string::npos) << e;
 }
 
 TEST(RobotModelErrors, ConfigJointAbsentFromUrdf) {
@@ -320,8 +300,16 @@ TEST(RobotModelErrors, MissingFile) {
 }
 
 TEST(RobotModelErrors, MalformedXml) {
-  const auto e = load_error(replace_once(kUrdfText, "</robot>", ""), kYamlText);
-  EXPECT_NE(e.find("urdfdom could not parse"), std::string::npos) << e;
+  // A mismatched end tag: the line of the element it does not close (tinyxml2's), not line 1.
+  const auto urdf = replace_once(kUrdfText, "</inertial>", "</inertia>");
+  const auto e = load_error(urdf, kYamlText);
+  EXPECT_NE(e.find(colon_line(line_of(urdf, "<inertial>")) + ": the XML is malformed"),
+            std::string::npos) << e;
+  // Well-formed XML urdfdom refuses: the <robot> element's line.
+  const auto no_name = replace_once(kUrdfText, "<robot name=\"capstep_teensize\">", "\n\n<robot>");
+  const auto e2 = load_error(no_name, kYamlText);
+  EXPECT_NE(e2.find(colon_line(line_of(no_name, "<robot>")) + ": urdfdom could not parse"),
+            std::string::npos) << e2;
 }
 
 }  // namespace
