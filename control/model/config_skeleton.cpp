@@ -243,7 +243,8 @@ ConfigSkeleton make_config_skeleton(const std::string& urdf_xml, const std::stri
     y << "]\n";
   }
   y << "\n# Attitude estimator and kinematics: the shipped robot's values (docs/model.md).\n"
-    << "estimator:\n  kp_acc: 1.0\n  ki_acc: 0.1\n  acc_gate_m_s2: 1.5\n  kp_mag: 0.5\n"
+    << "estimator:\n  kp_acc: 1.0\n  ki_acc: 0.1\n  kp_acc_stepping: 0.1\n  ki_acc_stepping: 0.0\n"
+    << "  acc_gate_m_s2: 1.5\n  kp_mag: 0.5\n"
     << "  ki_mag: 0.05\n  mag_gate: 0.5\n  bias_limit_rad_s: 0.1\n\n"
     << "kinematics:\n  support_hysteresis_m: 0.005\n  com_vel_filter_tau_s: 0.04\n";
   out.robot_yaml = y.str();

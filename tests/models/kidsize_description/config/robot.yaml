@@ -55,6 +55,8 @@ mesh_search_path: [../..]
 estimator:
   kp_acc: 1.0
   ki_acc: 0.1
+  kp_acc_stepping: 0.1
+  ki_acc_stepping: 0.0
   acc_gate_m_s2: 1.5
   kp_mag: 0.5
   ki_mag: 0.05
