@@ -16,6 +16,7 @@
 #include "control/motion/motion_player.hpp"
 #include "sim/model_adapter.hpp"
 #include "sim/motion_run.hpp"
+#include "sim/motion_trace.hpp"
 #include "sim/sim_config.hpp"
 #include "sim/simulation.hpp"
 #include "tools/command_registry.hpp"
@@ -32,6 +33,8 @@ struct MotionArgs {
   std::string from = "standing";
   long long seed = 1;
   double settle_s = 1.0;
+  double trace_s = 0.0;          ///< print the ground truth every trace_s (0: not)
+  bool trace_contacts = false;  ///< with the trace: the bodies on the ground
   capstep::tools::RobotFiles files;
 };
 
@@ -104,7 +107,12 @@ void run_play(const MotionArgs& a) {
     sim.advance(0.5);
   }
   const double period_s = 1.0 / model.config().servo_rate_hz;
-  const sim::MotionRunResult r = sim::play_motion_in_sim(sim, m, period_s, a.settle_s);
+  sim::MotionTrace trace;
+  trace.every_s = a.trace_s;
+  trace.bodies_on_ground = a.trace_contacts;
+  const sim::MotionRunResult r =
+      sim::play_motion_in_sim(sim, m, period_s, a.settle_s, {},
+                              a.trace_s > 0.0 ? sim::print_motion_trace : nullptr, &trace);
   std::printf("motion %s from %s (seed %lld): played %.3f s\n", m.name.c_str(), a.from.c_str(),
               a.seed, r.duration_s);
   std::printf(
@@ -144,6 +152,12 @@ const capstep::tools::CommandRegistration kMotion{[](CLI::App& app) {
   play->add_option("--settle", play_args->settle_s, "Seconds held after the last keyframe")
       ->check(CLI::Range(0.0, 60.0))
       ->capture_default_str();
+  play->add_option("--trace", play_args->trace_s,
+                   "Print the ground truth every this many seconds (0: not)")
+      ->check(CLI::Range(0.0, 60.0))
+      ->capture_default_str();
+  play->add_flag("--trace-contacts", play_args->trace_contacts,
+                 "With --trace: list the bodies touching the ground");
   play->add_option("--urdf", play_args->files.urdf, "Robot URDF")->capture_default_str();
   play->add_option("--robot-config", play_args->files.robot_config, "Robot config")
       ->capture_default_str();

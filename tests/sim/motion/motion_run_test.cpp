@@ -1,6 +1,7 @@
-// The shipped motions in ODE (lockstep, open loop): the get-ups from prone and from supine stand
-// the robot up from ten randomised falls each; the kicks and sit-down/stand-up end standing.
+// The shipped motions in ODE (lockstep, open loop): the lying placement a get-up starts from; the
+// kicks and sit-down/stand-up end standing.
 #include "sim/motion_run.hpp"
+#include "sim/motion_trace.hpp"
 
 #include <gtest/gtest.h>
 
@@ -26,30 +27,10 @@ control::Motion shipped_motion(const std::string& name) {
                               std::string(CAPSTEP_SOURCE_DIR) + "/motions/" + name + ".yaml");
 }
 
-/// CAPSTEP_MOTION_TRACE=1 prints the trunk's tilt, height and contacts every 0.1 s (for tuning).
-void trace(const Simulation& sim, std::size_t keyframe, void*) {
-  const auto step = static_cast<long>(std::llround(sim.time_s() * 1000.0));
-  if (step % 200 != 0) return;
-  const auto& X = sim.world().link_pose(0);
-  const double tilt = std::acos(std::clamp(X.linear()(2, 2), -1.0, 1.0));
-  const auto& c = sim.world().contacts();
-  std::string worst;
-  double wf = 0.0;
-  for (std::size_t j = 0; j < sim.joint_count(); ++j) {
-    const double f = std::abs(sim.servo_state(j).torque_nm) / sim.servo_params(j).torque_limit_nm;
-    if (f > wf) wf = f, worst = sim.world().robot().joints[j].name;
-  }
-  const Eigen::Vector3d head = X * Eigen::Vector3d(0, 0, 0.3);
-  std::printf(
-      "t %6.2f kf %zu tilt %5.1f fwd %+.2f left %+.2f up %+.2f hip z %.3f head z %.3f feet %d "
-      "other %d Fz "
-      "%.0f/%.0f N  %s %.2f\n",
-      sim.time_s(), keyframe, tilt * 180.0 / M_PI, X.linear()(0, 2), X.linear()(1, 2),
-      X.linear()(2, 2), X.translation().z(), head.z(), c.foot_points, c.other_points,
-      c.force_on_foot[0].z(), c.force_on_foot[1].z(), worst.c_str(), wf);
+/// CAPSTEP_MOTION_TRACE=1 prints the ground truth every 0.2 s (for tuning).
+MotionObserver observer() {
+  return std::getenv("CAPSTEP_MOTION_TRACE") != nullptr ? print_motion_trace : nullptr;
 }
-
-MotionObserver observer() { return std::getenv("CAPSTEP_MOTION_TRACE") ? trace : nullptr; }
 
 std::string describe(const MotionRunResult& r) {
   char b[256];
