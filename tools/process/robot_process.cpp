@@ -31,6 +31,7 @@
 #include "tools/process/decimating_series.hpp"
 #include "tools/process/run_report.hpp"
 #include "tools/process/shutdown_watch.hpp"
+#include "tools/process/status_text.hpp"
 
 namespace capstep::tools {
 namespace {
@@ -432,16 +433,13 @@ class Logger {
 void print_status(const StateSnapshot& s, const rt::LoopStats& st, double t0_s) {
   const auto& r = s.record;
   std::printf("t %7.1f s  %-14s  support %-5s  y %+6.3f m  ydot %+6.3f m/s  steps %5u  "
-              "pushes %3d  falls %2d  latency max %6.1f us  overruns %llu  log drops %llu\n",
-              r.t_s - t0_s,
-              s.state != RobotState::running             ? to_string(s.state)
-              : (r.flags & control::kCycleWalking)       ? "stepping"
-              : (r.flags & control::kCycleThermalHold)   ? "cooling"
-                                                         : "standing",
-              r.support_sign > 0 ? "right" : "left", double{r.y_m}, double{r.ydot_m_s}, r.steps, s.pushes,
-              s.falls, static_cast<double>(st.max_latency_ns) * 1e-3,
+              "pushes %3d  falls %2d  latency max %6.1f us  overruns %llu  log drops %llu  "
+              "faults: %s\n",
+              r.t_s - t0_s, activity_text(s.state, r.flags), r.support_sign > 0 ? "right" : "left",
+              double{r.y_m}, double{r.ydot_m_s}, r.steps, s.pushes, s.falls,
+              static_cast<double>(st.max_latency_ns) * 1e-3,
               static_cast<unsigned long long>(st.overrun_cycles),
-              static_cast<unsigned long long>(s.log_dropped));
+              static_cast<unsigned long long>(s.log_dropped), fault_text(r.flags).c_str());
   std::fflush(stdout);
 }
 
