@@ -11,7 +11,6 @@
 #include <filesystem>
 #include <limits>
 #include <optional>
-#include <random>
 #include <thread>
 #include <type_traits>
 
@@ -28,7 +27,9 @@
 #include "sim/experiment/push_segmenter.hpp"
 #include "sim/lockstep_rig.hpp"
 #include "sim/simulation.hpp"
+#include "tools/process/behavior_thread.hpp"
 #include "tools/process/decimating_series.hpp"
+#include "tools/process/loop_channels.hpp"
 #include "tools/process/run_report.hpp"
 #include "tools/process/shutdown_watch.hpp"
 #include "tools/process/status_text.hpp"
@@ -37,16 +38,6 @@ namespace capstep::tools {
 namespace {
 
 namespace fs = std::filesystem;
-
-/// Behaviour -> loop: what the robot should do.
-struct OperatorCommand {
-  bool walk = false;
-};
-
-/// Behaviour -> loop: one lateral push of the demo (simulation only).
-struct PushRequest {
-  double impulse_n_s = 0.0;
-};
 
 /// Loop -> logger: one cycle's record and, on the embedded simulation, the ground truth of the
 /// lateral CoM state in the frame of that cycle's support sole (sim::SupportSoleTruth), read in
@@ -57,15 +48,6 @@ struct LogRecord {
   double true_ydot_m_s = std::numeric_limits<double>::quiet_NaN();
 };
 static_assert(std::is_trivially_copyable_v<LogRecord>, "LogRecord travels through an SPSC ring");
-
-/// Loop -> status: the latest state.
-struct StateSnapshot {
-  control::CycleRecord record;
-  std::int32_t pushes = 0, falls = 0;
-  std::uint64_t log_dropped = 0;
-  RobotState state = RobotState::running;  ///< the lifecycle's (running without one)
-  std::uint32_t states_seen = 0;  ///< bit s: the loop was in state s (none is missed between reads)
-};
 
 /// The smallest value (ns) at or below which a fraction `p` of the histogram's samples lie, from
 /// its 1 us bins (an overflow reads as the range). Allocation-free: the loop calls it.
@@ -469,16 +451,24 @@ RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle
   rt::install_stop_signal_handlers();
 
   loop.start(*ctx);
-  // Behaviour: stand, then step; in demo mode random pushes. Status once a second. Logger drains.
-  std::mt19937_64 rng(o.seed);
-  std::uniform_real_distribution<double> gap(o.push_interval_min_s, o.push_interval_max_s);
-  std::uniform_real_distribution<double> impulse(-o.max_impulse_n_s, o.max_impulse_n_s);
+  // The behaviour thread (stand, then step; in demo mode random pushes) drives the loop through
+  // the commands mailbox and the push ring; this thread prints the status once a second, drains
+  // the logger and watches the shutdown.
+  control::DemoBehaviorConfig behavior;
+  behavior.stand_s = o.stand_s;
+  behavior.walk = o.walk;
+  behavior.pushes = o.pushes && sim != nullptr;
+  behavior.push_interval_min_s = o.push_interval_min_s;
+  behavior.push_interval_max_s = o.push_interval_max_s;
+  behavior.max_impulse_n_s = o.max_impulse_n_s;
+  behavior.seed = o.seed;
+  BehaviorThread behavior_thread(behavior, ctx->state, ctx->commands, ctx->push_requests);
+  behavior_thread.start();
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   };
-  double next_status = 1.0, next_push = o.stand_s + 3.0 + gap(rng);
-  bool walk_sent = false;
+  double next_status = 1.0;
   double status_t0 = -1.0;  // robot clock at process start, for the status line
   ShutdownWatch shutdown(o.lifecycle, o.shutdown_timeout_s);
   for (;;) {
@@ -493,15 +483,6 @@ RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     const double now = elapsed();
-    const double standing_s = o.lifecycle == nullptr ? now : shutdown.running_for_s(now);
-    if (o.walk && !walk_sent && standing_s >= o.stand_s) {
-      ctx->commands.write({true});
-      walk_sent = true;
-    }
-    if (o.pushes && sim != nullptr && now >= next_push) {
-      ctx->push_requests.try_push({impulse(rng)});
-      next_push = now + gap(rng);
-    }
     logger.drain();
     if (o.status_line && now >= next_status) {
       StateSnapshot s;
@@ -512,6 +493,7 @@ RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle
       next_status += 1.0;
     }
   }
+  behavior_thread.stop();
   loop.request_stop();
   loop.join();
   logger.drain();

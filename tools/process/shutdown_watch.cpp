@@ -16,7 +16,6 @@ void ShutdownWatch::observe(RobotState state, std::uint32_t states_seen, double 
     std::fflush(stdout);
     printed_ = states_seen;
   }
-  if (state == RobotState::running && running_since_s_ < 0.0) running_since_s_ = now_s;
   state_ = state;
 }
 

@@ -19,18 +19,12 @@ class ShutdownWatch {
   void observe(RobotState state, std::uint32_t states_seen, double now_s);
   /// Sends the requests `stop_wanted` and the signal count call for; true once the loop is done.
   bool done(bool stop_wanted, double now_s);
-  /// Seconds since the controller took over (negative before and after).
-  double running_for_s(double now_s) const noexcept {
-    return running_since_s_ < 0.0 || state_ != RobotState::running ? -1.0
-                                                                     : now_s - running_since_s_;
-  }
 
  private:
   Lifecycle* life_;
   double timeout_s_;
   bool asked_ = false, torque_off_asked_ = false;
   double asked_at_s_ = 0.0;
-  double running_since_s_ = -1.0;
   std::uint32_t printed_ = 0;                     // states already printed
   RobotState state_ = RobotState::enable_torque;  // the last state before the loop
 };

@@ -1,0 +1,42 @@
+#pragma once
+/// What travels between the robot process's loop thread and the threads below
+/// it (behaviour, status, shutdown watch) through the lock-free channels of rt/
+/// (tools/process/robot_process):
+///   behaviour -> loop: OperatorCommand (latest-value mailbox), PushRequest
+///   (SPSC ring) loop -> behaviour, status: StateSnapshot (latest-value
+///   mailbox, any number of readers)
+/// All trivially copyable: the loop copies them without allocating.
+#include <cstdint>
+#include <type_traits>
+
+#include "control/cycle/robot_cycle.hpp"
+#include "tools/process/startup_state.hpp"
+
+namespace capstep::tools {
+
+/// Behaviour -> loop: what the robot should do.
+struct OperatorCommand {
+  bool walk = false;
+};
+
+/// Behaviour -> loop: one lateral push of the demo (simulation only).
+struct PushRequest {
+  double impulse_n_s = 0.0;
+};
+
+/// Loop -> behaviour and status: the latest state.
+struct StateSnapshot {
+  control::CycleRecord record;
+  std::int32_t pushes = 0, falls = 0;
+  std::uint64_t log_dropped = 0;
+  RobotState state =
+      RobotState::running; ///< the lifecycle's (running without one)
+  std::uint32_t states_seen =
+      0; ///< bit s: the loop was in state s (none is missed between reads)
+};
+
+static_assert(std::is_trivially_copyable_v<OperatorCommand>);
+static_assert(std::is_trivially_copyable_v<PushRequest>);
+static_assert(std::is_trivially_copyable_v<StateSnapshot>);
+
+} // namespace capstep::tools
