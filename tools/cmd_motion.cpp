@@ -2,7 +2,9 @@
 // every keyframe (exit 0), or the first error naming the file, the line, the key and the fix
 // (exit 2). `capstep motion play NAME`: plays motions/NAME.yaml (or a file) on the simulated
 // robot in lockstep from the standing pose, or lying prone or supine for a get-up, and reports
-// how it ended: trunk tilt and height, contacts, the servos' peak torque, standing or not.
+// how it ended: trunk tilt and height, contacts, the servos' peak torque, standing or not; with
+// --hw hil or --hw real --hardware FILE through the drivers (the emulated devices, or the robot
+// after its start-up), reporting what the devices read.
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -19,6 +21,13 @@
 #include "sim/motion_trace.hpp"
 #include "sim/sim_config.hpp"
 #include "sim/simulation.hpp"
+#include "rt/periodic_loop.hpp"
+#include "rt/stop_signal.hpp"
+#include "control/actuation/actuation_config.hpp"
+#include "tools/process/hardware_config.hpp"
+#include "tools/process/hil_rig.hpp"
+#include "tools/process/motion_session.hpp"
+#include "tools/real_startup.hpp"
 #include "tools/command_registry.hpp"
 #include "tools/data_files.hpp"
 
@@ -35,6 +44,7 @@ struct MotionArgs {
   double settle_s = 1.0;
   double trace_s = 0.0;          ///< print the ground truth every trace_s (0: not)
   bool trace_contacts = false;  ///< with the trace: the bodies on the ground
+  std::string hardware;  ///< --hw real: the hardware file
   capstep::tools::RobotFiles files;
 };
 
@@ -84,14 +94,86 @@ void run_check(const MotionArgs& a) {
               player.elapsed_s());
 }
 
+/// What the devices reported while a motion played through the drivers (hil, real).
+void print_session(const capstep::control::RobotModel& model, const capstep::control::Motion& m,
+                   const capstep::tools::MotionSessionResult& r) {
+  auto joint = [&](int j) { return j >= 0 ? model.joint(std::size_t(j)).name.c_str() : "-"; };
+  std::printf("motion %s: played %.3f s%s, %llu cycles, %llu overruns\n", m.name.c_str(),
+              r.played_s, r.completed ? "" : " (stopped by a signal)",
+              static_cast<unsigned long long>(r.cycles),
+              static_cast<unsigned long long>(r.overruns));
+  std::printf("end: largest joint error %.1f deg (%s), peak current %.2f A (%s), %llu stale joint "
+              "readings\n",
+              r.final_error_rad * kDeg, joint(r.final_error_joint), r.peak_current_a,
+              joint(r.peak_current_joint), static_cast<unsigned long long>(r.stale_reads));
+  std::printf("loop allocations %llu after warm-up\n",
+              static_cast<unsigned long long>(r.allocations_after_warmup));
+}
+
+/// The loop of a motion played through the drivers: the servo rate, SCHED_FIFO 80 when allowed.
+capstep::rt::LoopOptions session_loop(const capstep::control::RobotModel& model) {
+  capstep::rt::LoopOptions loop;
+  loop.period_ns = static_cast<std::int64_t>(1e9 / model.config().servo_rate_hz + 0.5);
+  loop.realtime = capstep::rt::RealtimeOptions::full(80, -1);
+  loop.warmup_cycles = 100;
+  loop.stop_on_signal = true;
+  return loop;
+}
+
+/// --hw hil: the real drivers on the emulated devices (the robot standing in their ODE world);
+/// --hw real: the robot's start-up from the hardware file, then the motion; torque off after the
+/// settle time (support the robot).
+void run_play_on_devices(const MotionArgs& a) {
+  using namespace capstep;
+  if (a.from != "standing") {
+    std::fprintf(stderr,
+                 "capstep motion play: --from %s: only --hw sim places the robot lying; with --hw "
+                 "%s the motion starts from where the robot is (omit --from)\n",
+                 a.from.c_str(), a.hw.c_str());
+    throw tools::ExitCode{2};
+  }
+  if (a.hw == "real" && a.hardware.empty()) {
+    std::fprintf(stderr, "capstep motion play: --hw real needs --hardware FILE (start from %s)\n",
+                 tools::data_file("config/hardware.yaml").c_str());
+    throw tools::ExitCode{2};
+  }
+  const auto model = control::RobotModel::load(a.files.urdf, a.files.robot_config);
+  const control::Motion m = load_or_exit(model, motion_path(a.motion));
+  if (a.hw == "hil") {
+    sim::SimConfig cfg = sim::load_sim_config(a.files.sim_config);
+    cfg.seed = static_cast<std::uint64_t>(a.seed);
+    tools::HilRig rig(model, cfg, tools::HilOptions{});
+    std::printf("capstep motion play: %s through the real drivers on emulated devices (servos on "
+                "%s, IMU on a CAN socket stand-in)\n",
+                m.name.c_str(), rig.servo_port().c_str());
+    rt::install_stop_signal_handlers();
+    const tools::MotionSessionResult r =
+        tools::play_motion_on_hardware(rig.hardware(), m, session_loop(model), a.settle_s);
+    rig.hardware().deactivate();
+    print_session(model, m, r);
+    rig.print_counters();
+    return;
+  }
+  const control::ActuationConfig actuation =
+      control::load_actuation_config(a.files.actuation_config, model);
+  const tools::HardwareConfig hw = tools::load_hardware_config(a.hardware, model);
+  std::printf("capstep motion play: %s on the robot (%s)\n", m.name.c_str(), a.hardware.c_str());
+  std::fflush(stdout);
+  const std::unique_ptr<tools::RealRig> rig =
+      tools::start_real_robot(model, actuation, hw, "motion play");
+  const tools::MotionSessionResult r =
+      tools::play_motion_on_hardware(rig->hardware(), m, session_loop(model), a.settle_s);
+  rig->hardware().deactivate();
+  std::printf("torque off\n");
+  print_session(model, m, r);
+  rig->print_counters();
+}
+
 void run_play(const MotionArgs& a) {
   using namespace capstep;
   if (a.hw != "sim") {
-    std::fprintf(stderr,
-                 "capstep motion play: --hw %s: only --hw sim plays motions so far (the robot "
-                 "process does not take motion requests yet); use --hw sim\n",
-                 a.hw.c_str());
-    throw tools::ExitCode{2};
+    run_play_on_devices(a);
+    return;
   }
   const auto model = control::RobotModel::load(a.files.urdf, a.files.robot_config);
   const control::Motion m = load_or_exit(model, motion_path(a.motion));
@@ -140,9 +222,12 @@ const capstep::tools::CommandRegistration kMotion{[](CLI::App& app) {
   auto play_args = std::make_shared<MotionArgs>();
   auto* play = motion->add_subcommand("play", "Play a motion on the robot");
   play->add_option("name", play_args->motion, "Motion name in motions/ (or a file)")->required();
-  play->add_option("--hw", play_args->hw, "sim (hil and real: not yet)")
+  play->add_option("--hw", play_args->hw,
+                   "sim (lockstep ODE), hil (the drivers on emulated devices) or real")
       ->check(CLI::IsMember({"sim", "hil", "real"}))
       ->capture_default_str();
+  play->add_option("--hardware", play_args->hardware,
+                   "real: the hardware file (config/hardware.yaml, docs/robot.md)");
   play->add_option("--from", play_args->from, "Start: standing, prone or supine (sim)")
       ->check(CLI::IsMember({"standing", "prone", "supine"}))
       ->capture_default_str();
@@ -162,6 +247,9 @@ const capstep::tools::CommandRegistration kMotion{[](CLI::App& app) {
   play->add_option("--robot-config", play_args->files.robot_config, "Robot config")
       ->capture_default_str();
   play->add_option("--sim-config", play_args->files.sim_config, "Simulator config")
+      ->capture_default_str();
+  play->add_option("--actuation-config", play_args->files.actuation_config,
+                   "Compliant actuation config (real)")
       ->capture_default_str();
   play->callback([play_args] { run_play(*play_args); });
 }};

@@ -25,6 +25,7 @@
 #include "tools/process/lifecycle.hpp"
 #include "tools/process/real_rig.hpp"
 #include "tools/process/robot_process.hpp"
+#include "tools/real_startup.hpp"
 
 namespace {
 
@@ -47,10 +48,6 @@ struct RunArgs {
   std::string protect_motion = tools::data_file("motions/fall_protect.yaml");
 };
 
-/// Exit code of a refused start-up (a device, a servo, the supply): distinct from a usage error
-/// (2) and a crash (1), so a supervisor can tell "fix the robot" from "fix the command".
-constexpr int kStartupRefused = 3;
-
 void run_real(RunArgs& a, const control::RobotModel& model,
               const control::ActuationConfig& actuation, control::RobotCycle& cycle,
               double rate_hz) {
@@ -66,25 +63,7 @@ void run_real(RunArgs& a, const control::RobotModel& model,
               control::to_string(cycle.balance().config().mode), a.hardware.c_str(), rate_hz,
               o.duration_s);
   std::fflush(stdout);
-  // From here a signal no longer kills the process: before torque is on it ends the start-up
-  // at the next state, after it the loop's shutdown sits the robot down.
-  rt::install_stop_signal_handlers();
-  std::unique_ptr<tools::RealRig> rig;
-  try {
-    rig = std::make_unique<tools::RealRig>(
-        model, actuation, hw, [](tools::RobotState s, const std::string& detail) {
-          if (rt::stop_signal_received())
-            throw tools::StartupError(s, "a signal arrived during start-up; stopped before " +
-                                             std::string(tools::to_string(s)) +
-                                             ", torque was not enabled");
-          std::printf("state: %s: %s\n", tools::to_string(s), detail.c_str());
-          std::fflush(stdout);
-        });
-  } catch (const tools::StartupError& e) {
-    std::fprintf(stderr, "capstep run: start-up refused in %s: %s\n", tools::to_string(e.state),
-                 e.what());
-    throw tools::ExitCode{kStartupRefused};
-  }
+  std::unique_ptr<tools::RealRig> rig = tools::start_real_robot(model, actuation, hw, "run");
   const double wire_s = rig->wire_time_per_cycle_s();
   if (wire_s > 0.8 / rate_hz)
     std::fprintf(stderr,

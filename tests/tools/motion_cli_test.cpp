@@ -51,10 +51,16 @@ TEST(MotionCli, PlaySitDownThenReportsTheEnd) {
   EXPECT_NE(up.output.find("standing: yes"), std::string::npos) << up.output;
 }
 
-TEST(MotionCli, PlayRefusesHardwareItCannotPlayOnYet) {
-  const CliResult r = run_capstep("motion play sit_down --hw real");
-  EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_NE(r.output.find("only --hw sim plays motions so far"), std::string::npos) << r.output;
+TEST(MotionCli, PlayOnDevicesRefusesALyingStartAndRealWithoutAHardwareFile) {
+  const CliResult lying = run_capstep("motion play sit_down --hw hil --from prone");
+  EXPECT_EQ(lying.status, 2) << lying.output;
+  EXPECT_NE(lying.output.find("--from prone: only --hw sim places the robot lying"),
+            std::string::npos)
+      << lying.output;
+  const CliResult real = run_capstep("motion play sit_down --hw real");
+  EXPECT_EQ(real.status, 2) << real.output;
+  EXPECT_NE(real.output.find("--hw real needs --hardware FILE"), std::string::npos)
+      << real.output;
 }
 
 }  // namespace
