@@ -6,8 +6,10 @@ links (python3 standard library only): for designing get-ups and crouches (docs/
   python3 scripts/pose_statics.py --family     the most centred balanced pose per 10 deg of lean
 
 Prints the trunk's forward lean (-(hip + knee + ankle)), the CoM ahead of the ankle axis (the sole
-spans -0.09 .. +0.13 m: heel .. toe), and the heights of the hip and shoulder axes above the sole.
-Only pitch joints are honoured (rolls and yaws at zero): a planar model, not the simulation.
+spans -0.09 .. +0.13 m: heel .. toe), the heights of the hip and shoulder axes above the sole, and
+the gravity torque each knee, hip and ankle pitch joint must hold with the robot on its feet alone
+(N m per side; compare the URDF effort: 16.8 at hip pitch and knee, 8.4 at the ankle). Only pitch
+joints are honoured (rolls and yaws at zero): a planar model, not the simulation.
 """
 import math
 import os
@@ -70,16 +72,34 @@ def statics(hip, knee, ankle, shoulder_pitch=0.0):
         c = in_sole(add(p, apply(R, link.com)))
         com = [x + link.mass * y / mass for x, y in zip(com, c)]
     ankle_x = in_sole(pose["left_ankle_link"][1])[0]
+
+    def gravity_torque(below, about_link):
+        """Half the moment of the links not in `below` about about_link's axis (one side)."""
+        x0 = in_sole(pose[about_link][1])[0]
+        m = 0.0
+        for name, link in LINKS.items():
+            if any(name.endswith(b) for b in below):
+                continue
+            R, p = pose[name]
+            m += link.mass * 9.81 * (in_sole(add(p, apply(R, link.com)))[0] - x0)
+        return abs(m) / 2.0
+
+    foot = ("_foot", "_ankle_link")
     return {"lean_deg": -(hip + knee + ankle), "com_ahead_of_ankle_m": com[0] - ankle_x,
             "hip_z_m": in_sole(pose["left_hip_roll_link"][1])[2],
-            "shoulder_z_m": in_sole(pose["left_shoulder_link"][1])[2]}
+            "shoulder_z_m": in_sole(pose["left_shoulder_link"][1])[2],
+            "ankle_nm": gravity_torque(foot, "left_ankle_link"),
+            "knee_nm": gravity_torque(foot + ("_shank",), "left_shank"),
+            "hip_nm": gravity_torque(foot + ("_shank", "_thigh", "_hip_roll_link", "_hip_yaw_link"),
+                                     "left_thigh")}
 
 
 def show(r):
     inside = HEEL_M < r["com_ahead_of_ankle_m"] < TOE_M
     print(f"lean {r['lean_deg']:5.0f} deg  CoM {r['com_ahead_of_ankle_m']:+.3f} m ahead of the ankle "
           f"({'over' if inside else 'off'} the sole {HEEL_M:+.2f}..{TOE_M:+.2f})  hip z "
-          f"{r['hip_z_m']:.3f} m  shoulder z {r['shoulder_z_m']:.3f} m")
+          f"{r['hip_z_m']:.3f} m  shoulder z {r['shoulder_z_m']:.3f} m  torque per side: knee "
+          f"{r['knee_nm']:.1f}, hip {r['hip_nm']:.1f}, ankle {r['ankle_nm']:.1f} N m")
 
 
 if __name__ == "__main__":
