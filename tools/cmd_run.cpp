@@ -46,6 +46,7 @@ struct RunArgs {
   bool fall_protect = false;  // sim: protective pose once the fall monitor sees a fall
   std::string fall_config = tools::data_file("config/falls.yaml");
   std::string protect_motion = tools::data_file("motions/fall_protect.yaml");
+  std::string getup_prone, getup_supine;  // sim, with --fall-protect: the get-ups ("" = none)
 };
 
 void run_real(RunArgs& a, const control::RobotModel& model,
@@ -125,6 +126,22 @@ void run(RunArgs& a) {
       o.fall_config = &falls;
       o.protect_motion = &protect;
     }
+    control::Motion getup_prone, getup_supine;
+    if (!a.getup_prone.empty() || !a.getup_supine.empty()) {
+      if (!a.fall_protect) {
+        std::fprintf(stderr, "capstep run: --getup-prone/--getup-supine need --fall-protect (the "
+                             "get-up follows the protective pose)\n");
+        throw tools::ExitCode{2};
+      }
+      if (!a.getup_prone.empty()) {
+        getup_prone = control::load_motion(model, a.getup_prone);
+        o.getup_prone = &getup_prone;
+      }
+      if (!a.getup_supine.empty()) {
+        getup_supine = control::load_motion(model, a.getup_supine);
+        o.getup_supine = &getup_supine;
+      }
+    }
     std::printf("capstep run: %s controller on the embedded ODE simulation, %.0f Hz, %.0f s%s%s\n",
                 control::to_string(balance.mode), rate_hz, o.duration_s,
                 o.pushes ? ", random pushes" : "", a.fall_protect ? ", fall protection" : "");
@@ -166,11 +183,16 @@ const tools::CommandRegistration kRun{[](CLI::App& app) {
   cmd->add_flag("--no-pushes", a->no_pushes, "No demo pushes (simulation)");
   cmd->add_flag("--fall-protect", a->fall_protect,
                 "sim: take a protective pose with low gains once a fall is seen "
-                "(config/falls.yaml, motions/fall_protect.yaml); the robot is still reset after "
-                "the fall");
+                "(config/falls.yaml, motions/fall_protect.yaml); then the get-up if given, else "
+                "the reset");
   cmd->add_option("--fall-config", a->fall_config, "Fall monitor config")->capture_default_str();
   cmd->add_option("--protect-motion", a->protect_motion, "Protective pose motion")
       ->capture_default_str();
+  cmd->add_option("--getup-prone", a->getup_prone,
+                  "sim, with --fall-protect: the get-up played once the robot lies on its front "
+                  "(a motion file); upright after it, the robot walks on without a reset");
+  cmd->add_option("--getup-supine", a->getup_supine,
+                  "sim, with --fall-protect: the get-up played once the robot lies on its back");
   cmd->add_option("--rate", a->rate_hz, "Loop rate in Hz (default: the servo rate of the config)")
       ->check(tools::finite_in(10.0, 4000.0, "Hz"));
   cmd->add_option("--hardware", a->hardware,

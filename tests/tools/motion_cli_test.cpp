@@ -92,5 +92,31 @@ TEST(MotionCli, RunWithFallProtectionSeesTheFallsEarly) {
   EXPECT_NE(r.output.find("fall protection"), std::string::npos) << r.output;
 }
 
+// With get-ups given (here stand_up, as a stand-in: the demo's lateral pushes mostly leave the
+// robot on a side, where the recovery gives up), every fall ends either in a get-up or in the
+// reset, the summary counts both, and the loop still allocates nothing.
+TEST(MotionCli, RunWithGetUpsCountsGetUpsAndResets) {
+  const auto out = fresh_path("capstep_run_getup");
+  const std::string stand_up = std::string(CAPSTEP_SOURCE_DIR) + "/motions/stand_up.yaml";
+  const CliResult r =
+      run_capstep("run --duration 12 --fall-protect --max-impulse 30 --seed 2 --no-png "
+                  "--no-status --getup-prone " + stand_up + " --getup-supine " + stand_up +
+                  " --out " + out.string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string js = read_text(out / "summary.json");
+  const double falls = json_value(js, "falls");
+  ASSERT_GE(falls, 1) << js;
+  EXPECT_EQ(json_value(js, "getups") + json_value(js, "resets"), falls) << js;
+  EXPECT_GE(json_value(js, "getup_attempts"), json_value(js, "getups")) << js;
+  EXPECT_EQ(json_value(js, "loop_allocations_after_warmup"), 0) << js;
+  EXPECT_NE(r.output.find("get-ups             "), std::string::npos) << r.output;
+
+  const CliResult alone = run_capstep("run --duration 1 --getup-prone " + stand_up);
+  EXPECT_EQ(alone.status, 2) << alone.output;
+  EXPECT_NE(alone.output.find("--getup-prone/--getup-supine need --fall-protect"),
+            std::string::npos)
+      << alone.output;
+}
+
 }  // namespace
 }  // namespace capstep::test

@@ -14,7 +14,7 @@
 #include <thread>
 #include <type_traits>
 
-#include "control/behavior/fall_monitor.hpp"
+#include "control/behavior/fall_recovery.hpp"
 #include "control/motion/motion_player.hpp"
 #include "rt/allocation_counter.hpp"
 #include "rt/clock.hpp"
@@ -100,10 +100,12 @@ struct LoopContext {
   double max_servo_temperature_c = 0.0;
   std::uint64_t world_falls_seen = 0;
   // Fall protection (options.fall_config and protect_motion).
-  control::FallMonitorState fall_monitor;
-  control::MotionPlayer protect_player;
-  bool protecting = false;
-  double fall_seen_at_s = -1.0;
+  std::optional<control::FallRecovery> recovery;  // with options.fall_config + protect_motion
+  bool getups_enabled = false;  // a get-up for either side: the recovery decides about resets
+  double fall_seen_at_s = -1.0;  // the protective pose started (-1: none under way)
+  double getup_started_at_s = -1.0;
+  std::int32_t getup_attempts = 0, getups = 0, resets = 0;
+  double getup_time_sum_s = 0.0;
   std::int32_t falls_seen_early = 0;
   double fall_warning_sum_s = 0.0;
   double resume_walk_at_s = -1.0;
@@ -121,30 +123,41 @@ struct LoopContext {
               const sim::SupportSoleTruth* t, const RobotProcessOptions& o, std::int64_t period)
       : hw(h), cycle(c), sim(s), truth(t), options(o), period_ns(period), log(o.log_capacity),
         reserve_ns(period / 4),
-        world_falls_seen(o.world_falls ? o.world_falls->load(std::memory_order_relaxed) : 0) {}
+        world_falls_seen(o.world_falls ? o.world_falls->load(std::memory_order_relaxed) : 0) {
+    if (o.fall_config != nullptr && o.protect_motion != nullptr) {
+      control::FallRecoveryMotions m;
+      m.protect = o.protect_motion;
+      m.getup_prone = o.getup_prone;
+      m.getup_supine = o.getup_supine;
+      recovery.emplace(*o.fall_config, m);
+      getups_enabled = o.getup_prone != nullptr || o.getup_supine != nullptr;
+    }
+  }
 
-  /// The fall monitor on the cycle's attitude; once it says falling, the protective motion
-  /// (softened) replaces the controller's command until the fall reset.
-  void protect(double t, ActuatorCommand& out) noexcept {
+  /// The fall recovery on the cycle's attitude (control/behavior/fall_recovery.hpp): the
+  /// protective pose, then a get-up where there is one; its event for this cycle.
+  control::FallRecoveryEvent recover(double t, ActuatorCommand& out) noexcept {
     const auto& att = cycle.attitude();
     // After a reset the estimate restarts; until its first sample it still holds the fallen
     // attitude, which must not read as a new fall.
-    if (!att.initialised) return;
-    control::update_fall_monitor(*options.fall_config, fall_monitor, att.R_world_trunk,
-                                 att.omega_trunk_in_trunk, static_cast<double>(period_ns) * 1e-9);
-    if (!protecting && fall_monitor.phase == control::FallPhase::falling) {
-      control::MotionPlayer::Pose q{}, stiffness{};
-      for (std::size_t j = 0; j < out.joint_count && j < kMaxJoints; ++j)
-        q[j] = out.q_goal_rad[j], stiffness[j] = out.stiffness[j];
-      protect_player.start(*options.protect_motion, q, stiffness);
-      protecting = true;
-      fall_seen_at_s = t;
+    if (!recovery || !att.initialised) return control::FallRecoveryEvent::none;
+    const control::FallRecoveryEvent e =
+        recovery->update(att.R_world_trunk, att.omega_trunk_in_trunk,
+                         static_cast<double>(period_ns) * 1e-9, out);
+    if (e == control::FallRecoveryEvent::falling) fall_seen_at_s = t;
+    if (e == control::FallRecoveryEvent::getting_up) {
+      ++getup_attempts;
+      getup_started_at_s = t;
     }
-    if (!protecting) return;
-    protect_player.step(static_cast<double>(period_ns) * 1e-9, out);
-    for (std::size_t j = 0; j < out.joint_count && j < kMaxJoints; ++j)
-      out.stiffness[j] = std::min(out.stiffness[j], options.fall_config->protect_stiffness);
-    out.use_goal_current = false;
+    return e;
+  }
+
+  /// A fall the recovery saw coming: counted with the time from the protective pose to now.
+  void note_fall_seen_early(double t) noexcept {
+    if (fall_seen_at_s < 0.0) return;
+    ++falls_seen_early;
+    fall_warning_sum_s += t - fall_seen_at_s;
+    fall_seen_at_s = -1.0;
   }
 
   /// Every I/O wait ends early enough for the rest of the cycle: the read's budget is the time
@@ -177,7 +190,7 @@ struct LoopContext {
     bool pushed = false;
     PushRequest p;
     while (push_requests.try_pop(p)) {
-      if (sim != nullptr && cycle.walking()) {
+      if (sim != nullptr && cycle.walking() && !(recovery && recovery->active())) {
         sim->push_impulse(Eigen::Vector3d(0.0, p.impulse_n_s, 0.0));
         push_n_s += static_cast<float>(p.impulse_n_s);
         pushed = true;
@@ -195,7 +208,7 @@ struct LoopContext {
       lifecycle_state = now;
       states_seen |= 1U << static_cast<unsigned>(now);
     }
-    if (options.fall_config != nullptr && options.protect_motion != nullptr) protect(t, command);
+    const control::FallRecoveryEvent fall_event = recover(t, command);
     if (cycle.thermal_hold() && !was_thermal_hold) ++thermal_holds;
     was_thermal_hold = cycle.thermal_hold();
     max_servo_temperature_c = std::max(max_servo_temperature_c, cycle.max_servo_temperature_c());
@@ -211,20 +224,28 @@ struct LoopContext {
       entry.true_ydot_m_s = s.ydot_m_s;
     }
 
-    // With fall protection, a robot that sank into the protective pose without the simulation
-    // seeing a fall is down too.
-    const bool protected_down =
-        protecting && t - fall_seen_at_s > options.fall_config->protect_timeout_s;
-    if (sim != nullptr && (sim->fall() != sim::FallReason::none || protected_down)) {
-      // The paper's protocol: reset to standing, then walk again.
+    // A get-up that stood the robot up: the controller takes over where it stands, no reset.
+    if (fall_event == control::FallRecoveryEvent::got_up) {
       ++falls;
+      ++getups;
+      getup_time_sum_s += t - getup_started_at_s;
       record.flags |= control::kCycleFell;
-      if (protecting) {
-        ++falls_seen_early;
-        fall_warning_sum_s += t - fall_seen_at_s;
-      }
-      protecting = false;
-      control::reset_fall_monitor(fall_monitor);
+      note_fall_seen_early(t);
+      if (sim != nullptr) sim->clear_fall();
+      cycle.reset();
+      resume_walk_at_s = t + options.stand_s;
+    }
+    // The reset to standing (the paper's protocol): the simulation saw a fall and no get-up is
+    // under way, or the recovery gave up or its get-up failed.
+    const bool recovering = getups_enabled && recovery && recovery->active();
+    const bool down = fall_event == control::FallRecoveryEvent::gave_up ||
+                      fall_event == control::FallRecoveryEvent::getup_failed;
+    if (sim != nullptr && ((sim->fall() != sim::FallReason::none && !recovering) || down)) {
+      ++falls;
+      ++resets;
+      record.flags |= control::kCycleFell;
+      note_fall_seen_early(t);
+      if (recovery) recovery->reset();
       sim->reset_to_standing();
       cycle.reset();
       resume_walk_at_s = t + options.stand_s;
@@ -235,8 +256,8 @@ struct LoopContext {
         world_falls_seen = f;
         ++falls;
         record.flags |= control::kCycleFell;
-        protecting = false;
-        control::reset_fall_monitor(fall_monitor);
+        fall_seen_at_s = -1.0;
+        if (recovery) recovery->reset();
         cycle.reset();
         resume_walk_at_s = t + options.stand_s;
       }
@@ -532,6 +553,10 @@ RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle
   s.falls_seen_early = ctx->falls_seen_early;
   s.mean_fall_warning_s =
       ctx->falls_seen_early > 0 ? ctx->fall_warning_sum_s / ctx->falls_seen_early : 0.0;
+  s.getup_attempts = ctx->getup_attempts;
+  s.getups = ctx->getups;
+  s.resets = ctx->resets;
+  s.mean_getup_s = ctx->getups > 0 ? ctx->getup_time_sum_s / ctx->getups : 0.0;
   s.thermal_holds = ctx->thermal_holds;
   s.max_servo_temperature_c = ctx->max_servo_temperature_c;
   s.steps = static_cast<int>(logger.steps());
@@ -561,8 +586,13 @@ void print_summary(const RobotProcessSummary& s, const std::string& hw_name) {
   std::printf("  pushes              %d\n", s.pushes);
   std::printf("  falls               %d\n", s.falls);
   if (s.falls_seen_early > 0)
-    std::printf("  falls seen early    %d (protective pose %.3f s before the fall reset, mean)\n",
+    std::printf("  falls seen early    %d (protective pose %.3f s before the reset or get-up, "
+                "mean)\n",
                 s.falls_seen_early, s.mean_fall_warning_s);
+  if (s.getup_attempts > 0 || s.resets > 0)
+    std::printf("  get-ups             %d of %d attempts stood the robot up (mean %.2f s); %d "
+                "reset(s) to standing\n",
+                s.getups, s.getup_attempts, s.mean_getup_s, s.resets);
   std::printf("  servo temperature   max %.0f C, %d thermal stop(s) (config/robot.yaml `thermal`)\n",
               s.max_servo_temperature_c, s.thermal_holds);
   const char* source = s.efficiency_on_ground_truth ? "ground truth" : "estimate";

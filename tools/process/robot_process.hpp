@@ -13,6 +13,7 @@
 #include <string>
 
 #include "control/behavior/fall_config.hpp"
+#include "control/behavior/fall_recovery.hpp"
 #include "control/cycle/robot_cycle.hpp"
 #include "control/motion/motion.hpp"
 #include "drivers/hardware_interface.hpp"
@@ -55,6 +56,13 @@ struct RobotProcessOptions {
   /// fall_config->protect_stiffness, until the fall reset. Both null: off. Must outlive the run.
   const control::FallConfig* fall_config = nullptr;
   const control::Motion* protect_motion = nullptr;
+  /// With fall protection (simulation): the get-ups. Once the protected robot lies still prone
+  /// or supine, that side's get-up plays (control/behavior/fall_recovery.hpp); upright after it,
+  /// the controller takes over and walks again after stand_s, without a reset. A side without a
+  /// get-up, a get-up that did not stand the robot up, or lying on a side: the reset as before.
+  /// Null: no get-up from that side. Must outlive the run.
+  const control::Motion* getup_prone = nullptr;
+  const control::Motion* getup_supine = nullptr;
 };
 
 struct RobotProcessSummary {
@@ -78,6 +86,10 @@ struct RobotProcessSummary {
   /// mean time it saw them earlier (detection -> the simulation's fall flag).
   int falls_seen_early = 0;
   double mean_fall_warning_s = 0.0;
+  /// With get-ups: attempts, the ones that stood the robot up, their mean time (get-up start to
+  /// upright), and the resets (falls that ended in the reset to standing).
+  int getup_attempts = 0, getups = 0, resets = 0;
+  double mean_getup_s = 0.0;
   int thermal_holds = 0;                ///< walks stopped by the servo temperature guard
   double max_servo_temperature_c = 0.0; ///< hottest servo reading of the run
   double step_efficiency = 0.0, step_efficiency_ci_lo = 0.0, step_efficiency_ci_hi = 0.0;

@@ -104,6 +104,10 @@ void write_run_report(const fs::path& out, const RobotProcessSummary& s, const R
      << "  \"falls\": " << s.falls << ",\n"
      << "  \"falls_seen_early\": " << s.falls_seen_early << ",\n"
      << "  \"mean_fall_warning_s\": " << json_num(s.mean_fall_warning_s) << ",\n"
+     << "  \"getup_attempts\": " << s.getup_attempts << ",\n"
+     << "  \"getups\": " << s.getups << ",\n"
+     << "  \"mean_getup_s\": " << json_num(s.mean_getup_s) << ",\n"
+     << "  \"resets\": " << s.resets << ",\n"
      << "  \"thermal_holds\": " << s.thermal_holds << ",\n"
      << "  \"max_servo_temperature_c\": " << s.max_servo_temperature_c << ",\n"
      << "  \"step_efficiency\": " << json_num(s.efficiency_pushes ? s.step_efficiency : std::nan(""))
