@@ -7,12 +7,23 @@
 ///   mailbox, any number of readers)
 /// All trivially copyable: the loop copies them without allocating.
 #include <cstdint>
+#include <limits>
 #include <type_traits>
 
 #include "control/cycle/robot_cycle.hpp"
 #include "tools/process/startup_state.hpp"
 
 namespace capstep::tools {
+
+/// Loop -> logger: one cycle's record and, on the embedded simulation, the
+/// ground truth of the lateral CoM state in the frame of that cycle's support
+/// sole (sim::SupportSoleTruth), read in the loop thread, where the simulation
+/// is stepped. NaN without a simulation (hil, real).
+struct LogRecord {
+  control::CycleRecord cycle;
+  double true_y_m = std::numeric_limits<double>::quiet_NaN();
+  double true_ydot_m_s = std::numeric_limits<double>::quiet_NaN();
+};
 
 /// Behaviour -> loop: what the robot should do.
 struct OperatorCommand {
@@ -35,6 +46,8 @@ struct StateSnapshot {
       0; ///< bit s: the loop was in state s (none is missed between reads)
 };
 
+static_assert(std::is_trivially_copyable_v<LogRecord>,
+              "LogRecord travels through an SPSC ring");
 static_assert(std::is_trivially_copyable_v<OperatorCommand>);
 static_assert(std::is_trivially_copyable_v<PushRequest>);
 static_assert(std::is_trivially_copyable_v<StateSnapshot>);

@@ -30,6 +30,7 @@
 #include "tools/process/behavior_thread.hpp"
 #include "tools/process/decimating_series.hpp"
 #include "tools/process/loop_channels.hpp"
+#include "tools/process/run_logger.hpp"
 #include "tools/process/run_report.hpp"
 #include "tools/process/shutdown_watch.hpp"
 #include "tools/process/status_text.hpp"
@@ -39,15 +40,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// Loop -> logger: one cycle's record and, on the embedded simulation, the ground truth of the
-/// lateral CoM state in the frame of that cycle's support sole (sim::SupportSoleTruth), read in
-/// the loop thread, where the simulation is stepped. NaN without a simulation (hil, real).
-struct LogRecord {
-  control::CycleRecord cycle;
-  double true_y_m = std::numeric_limits<double>::quiet_NaN();
-  double true_ydot_m_s = std::numeric_limits<double>::quiet_NaN();
-};
-static_assert(std::is_trivially_copyable_v<LogRecord>, "LogRecord travels through an SPSC ring");
 
 /// The smallest value (ns) at or below which a fraction `p` of the histogram's samples lie, from
 /// its 1 us bins (an overflow reads as the range). Allocation-free: the loop calls it.
@@ -326,113 +318,6 @@ void preflight_writable(const fs::path& file, const std::string& what) {
   fs::remove(probe, ec);
 }
 
-/// The logger's memory bounds (flat over hours): plot rows of the lateral state, and the newest
-/// pushes that keep their trajectories and energy series (~17 kB each: 3 s at 200 Hz and 100 Hz).
-/// At 100 Hz, 10000 rows are 100 s at full resolution; a 1 h run plots at 0.4-0.7 s. 30 pushes
-/// are the last ~2 minutes of demo pushes. Together about 0.8 MB.
-constexpr std::size_t kPlotRows = 10000;
-constexpr std::size_t kPushesWithTrajectories = 30;
-
-/// Drains the log ring into run_log.csv and the push segmenter (lowest priority). The segmenter
-/// reads the ground truth when the run has it (the embedded simulation), as the push experiment
-/// does, else the controller's estimate.
-class Logger {
- public:
-  Logger(LoopContext& ctx, const fs::path& csv, const control::BalanceConfig& bc,
-         bool ground_truth)
-      : ctx_(ctx),
-        file_(std::fopen(csv.c_str(), "w")),
-        segmenter_({bc.controller.omega, bc.controller.alpha, 3.0, 0.01, 0.005}),
-        mode_(control::to_string(bc.mode)),
-        ground_truth_(ground_truth) {
-    if (!file_) throw std::runtime_error(csv.string() + ": cannot create the run log");
-    std::fprintf(file_,
-                 "cycle,t_s,y_m,ydot_m_s,com_z_m,roll_rad,pitch_rad,support_sign,phase,T_s,"
-                 "F_model_m,step_size_m,correction_m,apex_error_m,case,flags,steps,push_n_s,"
-                 "latency_us,compute_us,true_y_m,true_ydot_m_s\n");
-  }
-  ~Logger() {
-    if (file_) std::fclose(file_);
-  }
-  Logger(const Logger&) = delete;
-  Logger& operator=(const Logger&) = delete;
-
-  /// Writes everything queued; returns the number of records written.
-  std::size_t drain() {
-    std::size_t n = 0;
-    LogRecord r;
-    while (ctx_.log.try_pop(r)) {
-      write(r);
-      ++n;
-    }
-    records_ += n;
-    return n;
-  }
-  std::uint64_t records() const noexcept { return records_; }
-  /// Support exchanges in the logged records of the whole run (across falls and restarts).
-  std::uint64_t steps() const noexcept { return steps_; }
-  std::vector<sim::PushRecord>& pushes() { return finished_; }
-  /// The plots' lateral state (t, y, ydot) at 100 Hz, decimated past kPlotRows.
-  const DecimatingSeries<3>& lateral() const noexcept { return lateral_; }
-  std::vector<double> push_t, push_j, fall_t;
-
- private:
-  void write(const LogRecord& e) {
-    const control::CycleRecord& r = e.cycle;
-    std::fprintf(file_,
-                 "%llu,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,%d,%.4f,%.4f,%.5f,%.5f,%.5f,%.5f,%u,%u,%u,"
-                 "%.3f,%.2f,%.2f,%.9f,%.9f\n",
-                 static_cast<unsigned long long>(r.cycle), r.t_s, double{r.y_m}, double{r.ydot_m_s}, double{r.com_z_m},
-                 double{r.roll_rad}, double{r.pitch_rad}, r.support_sign, double{r.phase}, double{r.T_s}, double{r.F_model_m},
-                 double{r.step_size_m}, double{r.correction_m}, double{r.apex_error_m}, r.controller_case, r.flags,
-                 r.steps, double{r.push_n_s}, double{r.latency_us}, double{r.compute_us},
-                 e.true_y_m, e.true_ydot_m_s);
-    if (r.cycle % 10 == 0) lateral_.push({r.t_s, double{r.y_m}, double{r.ydot_m_s}});  // 100 Hz
-    if (r.flags & control::kCyclePushed) {
-      segmenter_.on_push(r.t_s, double{r.push_n_s}, double{r.phase}, mode_, 0, push_index_++);
-      push_t.push_back(r.t_s);
-      push_j.push_back(double{r.push_n_s});
-    }
-    if (r.flags & control::kCycleWalking) {
-      if (ground_truth_)
-        segmenter_.on_cycle({r.t_s, e.true_y_m, e.true_ydot_m_s, r.support_sign, prev_exchanged_});
-      else
-        segmenter_.on_cycle(
-            {r.t_s, double{r.y_m}, double{r.ydot_m_s}, r.support_sign, prev_exchanged_});
-    }
-    prev_exchanged_ = (r.flags & control::kCycleExchanged) != 0;
-    if (prev_exchanged_) ++steps_;
-    if (r.flags & control::kCycleFell) {
-      segmenter_.on_fall(r.t_s);
-      segmenter_.on_reset();
-      fall_t.push_back(r.t_s);
-    }
-    if (auto done = segmenter_.take_finished()) {
-      finished_.push_back(std::move(*done));
-      // Memory stays flat over hours: only the newest pushes keep their trajectory and energy
-      // series (the heat map and energy figures); every push keeps its step energies (the
-      // efficiency) and scalars.
-      if (finished_.size() > kPushesWithTrajectories) {
-        sim::PushRecord& old = finished_[finished_.size() - 1 - kPushesWithTrajectories];
-        std::vector<sim::PhaseSample>().swap(old.trajectory);
-        std::vector<double>().swap(old.excess_energy_series);
-      }
-    }
-  }
-
-  LoopContext& ctx_;
-  std::FILE* file_;
-  sim::PushSegmenter segmenter_;
-  std::string mode_;
-  bool ground_truth_;
-  int push_index_ = 0;
-  bool prev_exchanged_ = false;
-  std::uint64_t records_ = 0;
-  std::uint64_t steps_ = 0;
-  std::vector<sim::PushRecord> finished_;
-  DecimatingSeries<3> lateral_{kPlotRows};
-};
-
 void print_status(const StateSnapshot& s, const rt::LoopStats& st, double t0_s) {
   const auto& r = s.record;
   std::printf("t %7.1f s  %-14s  support %-5s  y %+6.3f m  ydot %+6.3f m/s  steps %5u  "
@@ -467,7 +352,7 @@ RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle
   if (sim != nullptr) truth.emplace(cycle.model(), *sim);
   auto ctx = std::make_unique<LoopContext>(hw, cycle, sim, truth ? &*truth : nullptr, o,
                                            loop_options.period_ns);
-  Logger logger(*ctx, out / "run_log.csv", cycle.balance().config(), truth.has_value());
+  RunLogger logger(ctx->log, out / "run_log.csv", cycle.balance().config(), truth.has_value());
   rt::PeriodicLoop loop(loop_options);
   rt::install_stop_signal_handlers();
 
