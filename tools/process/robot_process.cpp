@@ -11,11 +11,10 @@
 #include <filesystem>
 #include <limits>
 #include <optional>
-#include <random>
 #include <thread>
 #include <type_traits>
 
-#include "control/behavior/fall_monitor.hpp"
+#include "control/behavior/fall_recovery.hpp"
 #include "control/motion/motion_player.hpp"
 #include "rt/allocation_counter.hpp"
 #include "rt/clock.hpp"
@@ -28,43 +27,19 @@
 #include "sim/experiment/push_segmenter.hpp"
 #include "sim/lockstep_rig.hpp"
 #include "sim/simulation.hpp"
+#include "tools/process/behavior_thread.hpp"
 #include "tools/process/decimating_series.hpp"
+#include "tools/process/loop_channels.hpp"
+#include "tools/process/run_logger.hpp"
 #include "tools/process/run_report.hpp"
 #include "tools/process/shutdown_watch.hpp"
+#include "tools/process/status_text.hpp"
 
 namespace capstep::tools {
 namespace {
 
 namespace fs = std::filesystem;
 
-/// Behaviour -> loop: what the robot should do.
-struct OperatorCommand {
-  bool walk = false;
-};
-
-/// Behaviour -> loop: one lateral push of the demo (simulation only).
-struct PushRequest {
-  double impulse_n_s = 0.0;
-};
-
-/// Loop -> logger: one cycle's record and, on the embedded simulation, the ground truth of the
-/// lateral CoM state in the frame of that cycle's support sole (sim::SupportSoleTruth), read in
-/// the loop thread, where the simulation is stepped. NaN without a simulation (hil, real).
-struct LogRecord {
-  control::CycleRecord cycle;
-  double true_y_m = std::numeric_limits<double>::quiet_NaN();
-  double true_ydot_m_s = std::numeric_limits<double>::quiet_NaN();
-};
-static_assert(std::is_trivially_copyable_v<LogRecord>, "LogRecord travels through an SPSC ring");
-
-/// Loop -> status: the latest state.
-struct StateSnapshot {
-  control::CycleRecord record;
-  std::int32_t pushes = 0, falls = 0;
-  std::uint64_t log_dropped = 0;
-  RobotState state = RobotState::running;  ///< the lifecycle's (running without one)
-  std::uint32_t states_seen = 0;  ///< bit s: the loop was in state s (none is missed between reads)
-};
 
 /// The smallest value (ns) at or below which a fraction `p` of the histogram's samples lie, from
 /// its 1 us bins (an overflow reads as the range). Allocation-free: the loop calls it.
@@ -117,10 +92,12 @@ struct LoopContext {
   double max_servo_temperature_c = 0.0;
   std::uint64_t world_falls_seen = 0;
   // Fall protection (options.fall_config and protect_motion).
-  control::FallMonitorState fall_monitor;
-  control::MotionPlayer protect_player;
-  bool protecting = false;
-  double fall_seen_at_s = -1.0;
+  std::optional<control::FallRecovery> recovery;  // with options.fall_config + protect_motion
+  bool getups_enabled = false;  // a get-up for either side: the recovery decides about resets
+  double fall_seen_at_s = -1.0;  // the protective pose started (-1: none under way)
+  double getup_started_at_s = -1.0;
+  std::int32_t getup_attempts = 0, getups = 0, resets = 0;
+  double getup_time_sum_s = 0.0;
   std::int32_t falls_seen_early = 0;
   double fall_warning_sum_s = 0.0;
   double resume_walk_at_s = -1.0;
@@ -138,30 +115,41 @@ struct LoopContext {
               const sim::SupportSoleTruth* t, const RobotProcessOptions& o, std::int64_t period)
       : hw(h), cycle(c), sim(s), truth(t), options(o), period_ns(period), log(o.log_capacity),
         reserve_ns(period / 4),
-        world_falls_seen(o.world_falls ? o.world_falls->load(std::memory_order_relaxed) : 0) {}
+        world_falls_seen(o.world_falls ? o.world_falls->load(std::memory_order_relaxed) : 0) {
+    if (o.fall_config != nullptr && o.protect_motion != nullptr) {
+      control::FallRecoveryMotions m;
+      m.protect = o.protect_motion;
+      m.getup_prone = o.getup_prone;
+      m.getup_supine = o.getup_supine;
+      recovery.emplace(*o.fall_config, m);
+      getups_enabled = o.getup_prone != nullptr || o.getup_supine != nullptr;
+    }
+  }
 
-  /// The fall monitor on the cycle's attitude; once it says falling, the protective motion
-  /// (softened) replaces the controller's command until the fall reset.
-  void protect(double t, ActuatorCommand& out) noexcept {
+  /// The fall recovery on the cycle's attitude (control/behavior/fall_recovery.hpp): the
+  /// protective pose, then a get-up where there is one; its event for this cycle.
+  control::FallRecoveryEvent recover(double t, ActuatorCommand& out) noexcept {
     const auto& att = cycle.attitude();
     // After a reset the estimate restarts; until its first sample it still holds the fallen
     // attitude, which must not read as a new fall.
-    if (!att.initialised) return;
-    control::update_fall_monitor(*options.fall_config, fall_monitor, att.R_world_trunk,
-                                 att.omega_trunk_in_trunk, static_cast<double>(period_ns) * 1e-9);
-    if (!protecting && fall_monitor.phase == control::FallPhase::falling) {
-      control::MotionPlayer::Pose q{}, stiffness{};
-      for (std::size_t j = 0; j < out.joint_count && j < kMaxJoints; ++j)
-        q[j] = out.q_goal_rad[j], stiffness[j] = out.stiffness[j];
-      protect_player.start(*options.protect_motion, q, stiffness);
-      protecting = true;
-      fall_seen_at_s = t;
+    if (!recovery || !att.initialised) return control::FallRecoveryEvent::none;
+    const control::FallRecoveryEvent e =
+        recovery->update(att.R_world_trunk, att.omega_trunk_in_trunk,
+                         static_cast<double>(period_ns) * 1e-9, out);
+    if (e == control::FallRecoveryEvent::falling) fall_seen_at_s = t;
+    if (e == control::FallRecoveryEvent::getting_up) {
+      ++getup_attempts;
+      getup_started_at_s = t;
     }
-    if (!protecting) return;
-    protect_player.step(static_cast<double>(period_ns) * 1e-9, out);
-    for (std::size_t j = 0; j < out.joint_count && j < kMaxJoints; ++j)
-      out.stiffness[j] = std::min(out.stiffness[j], options.fall_config->protect_stiffness);
-    out.use_goal_current = false;
+    return e;
+  }
+
+  /// A fall the recovery saw coming: counted with the time from the protective pose to now.
+  void note_fall_seen_early(double t) noexcept {
+    if (fall_seen_at_s < 0.0) return;
+    ++falls_seen_early;
+    fall_warning_sum_s += t - fall_seen_at_s;
+    fall_seen_at_s = -1.0;
   }
 
   /// Every I/O wait ends early enough for the rest of the cycle: the read's budget is the time
@@ -194,7 +182,7 @@ struct LoopContext {
     bool pushed = false;
     PushRequest p;
     while (push_requests.try_pop(p)) {
-      if (sim != nullptr && cycle.walking()) {
+      if (sim != nullptr && cycle.walking() && !(recovery && recovery->active())) {
         sim->push_impulse(Eigen::Vector3d(0.0, p.impulse_n_s, 0.0));
         push_n_s += static_cast<float>(p.impulse_n_s);
         pushed = true;
@@ -212,7 +200,7 @@ struct LoopContext {
       lifecycle_state = now;
       states_seen |= 1U << static_cast<unsigned>(now);
     }
-    if (options.fall_config != nullptr && options.protect_motion != nullptr) protect(t, command);
+    const control::FallRecoveryEvent fall_event = recover(t, command);
     if (cycle.thermal_hold() && !was_thermal_hold) ++thermal_holds;
     was_thermal_hold = cycle.thermal_hold();
     max_servo_temperature_c = std::max(max_servo_temperature_c, cycle.max_servo_temperature_c());
@@ -228,20 +216,28 @@ struct LoopContext {
       entry.true_ydot_m_s = s.ydot_m_s;
     }
 
-    // With fall protection, a robot that sank into the protective pose without the simulation
-    // seeing a fall is down too.
-    const bool protected_down =
-        protecting && t - fall_seen_at_s > options.fall_config->protect_timeout_s;
-    if (sim != nullptr && (sim->fall() != sim::FallReason::none || protected_down)) {
-      // The paper's protocol: reset to standing, then walk again.
+    // A get-up that stood the robot up: the controller takes over where it stands, no reset.
+    if (fall_event == control::FallRecoveryEvent::got_up) {
       ++falls;
+      ++getups;
+      getup_time_sum_s += t - getup_started_at_s;
       record.flags |= control::kCycleFell;
-      if (protecting) {
-        ++falls_seen_early;
-        fall_warning_sum_s += t - fall_seen_at_s;
-      }
-      protecting = false;
-      control::reset_fall_monitor(fall_monitor);
+      note_fall_seen_early(t);
+      if (sim != nullptr) sim->clear_fall();
+      cycle.reset();
+      resume_walk_at_s = t + options.stand_s;
+    }
+    // The reset to standing (the paper's protocol): the simulation saw a fall and no get-up is
+    // under way, or the recovery gave up or its get-up failed.
+    const bool recovering = getups_enabled && recovery && recovery->active();
+    const bool down = fall_event == control::FallRecoveryEvent::gave_up ||
+                      fall_event == control::FallRecoveryEvent::getup_failed;
+    if (sim != nullptr && ((sim->fall() != sim::FallReason::none && !recovering) || down)) {
+      ++falls;
+      ++resets;
+      record.flags |= control::kCycleFell;
+      note_fall_seen_early(t);
+      if (recovery) recovery->reset();
       sim->reset_to_standing();
       cycle.reset();
       resume_walk_at_s = t + options.stand_s;
@@ -252,8 +248,8 @@ struct LoopContext {
         world_falls_seen = f;
         ++falls;
         record.flags |= control::kCycleFell;
-        protecting = false;
-        control::reset_fall_monitor(fall_monitor);
+        fall_seen_at_s = -1.0;
+        if (recovery) recovery->reset();
         cycle.reset();
         resume_walk_at_s = t + options.stand_s;
       }
@@ -322,126 +318,16 @@ void preflight_writable(const fs::path& file, const std::string& what) {
   fs::remove(probe, ec);
 }
 
-/// The logger's memory bounds (flat over hours): plot rows of the lateral state, and the newest
-/// pushes that keep their trajectories and energy series (~17 kB each: 3 s at 200 Hz and 100 Hz).
-/// At 100 Hz, 10000 rows are 100 s at full resolution; a 1 h run plots at 0.4-0.7 s. 30 pushes
-/// are the last ~2 minutes of demo pushes. Together about 0.8 MB.
-constexpr std::size_t kPlotRows = 10000;
-constexpr std::size_t kPushesWithTrajectories = 30;
-
-/// Drains the log ring into run_log.csv and the push segmenter (lowest priority). The segmenter
-/// reads the ground truth when the run has it (the embedded simulation), as the push experiment
-/// does, else the controller's estimate.
-class Logger {
- public:
-  Logger(LoopContext& ctx, const fs::path& csv, const control::BalanceConfig& bc,
-         bool ground_truth)
-      : ctx_(ctx),
-        file_(std::fopen(csv.c_str(), "w")),
-        segmenter_({bc.controller.omega, bc.controller.alpha, 3.0, 0.01, 0.005}),
-        mode_(control::to_string(bc.mode)),
-        ground_truth_(ground_truth) {
-    if (!file_) throw std::runtime_error(csv.string() + ": cannot create the run log");
-    std::fprintf(file_,
-                 "cycle,t_s,y_m,ydot_m_s,com_z_m,roll_rad,pitch_rad,support_sign,phase,T_s,"
-                 "F_model_m,step_size_m,correction_m,apex_error_m,case,flags,steps,push_n_s,"
-                 "latency_us,compute_us,true_y_m,true_ydot_m_s\n");
-  }
-  ~Logger() {
-    if (file_) std::fclose(file_);
-  }
-  Logger(const Logger&) = delete;
-  Logger& operator=(const Logger&) = delete;
-
-  /// Writes everything queued; returns the number of records written.
-  std::size_t drain() {
-    std::size_t n = 0;
-    LogRecord r;
-    while (ctx_.log.try_pop(r)) {
-      write(r);
-      ++n;
-    }
-    records_ += n;
-    return n;
-  }
-  std::uint64_t records() const noexcept { return records_; }
-  /// Support exchanges in the logged records of the whole run (across falls and restarts).
-  std::uint64_t steps() const noexcept { return steps_; }
-  std::vector<sim::PushRecord>& pushes() { return finished_; }
-  /// The plots' lateral state (t, y, ydot) at 100 Hz, decimated past kPlotRows.
-  const DecimatingSeries<3>& lateral() const noexcept { return lateral_; }
-  std::vector<double> push_t, push_j, fall_t;
-
- private:
-  void write(const LogRecord& e) {
-    const control::CycleRecord& r = e.cycle;
-    std::fprintf(file_,
-                 "%llu,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,%d,%.4f,%.4f,%.5f,%.5f,%.5f,%.5f,%u,%u,%u,"
-                 "%.3f,%.2f,%.2f,%.9f,%.9f\n",
-                 static_cast<unsigned long long>(r.cycle), r.t_s, double{r.y_m}, double{r.ydot_m_s}, double{r.com_z_m},
-                 double{r.roll_rad}, double{r.pitch_rad}, r.support_sign, double{r.phase}, double{r.T_s}, double{r.F_model_m},
-                 double{r.step_size_m}, double{r.correction_m}, double{r.apex_error_m}, r.controller_case, r.flags,
-                 r.steps, double{r.push_n_s}, double{r.latency_us}, double{r.compute_us},
-                 e.true_y_m, e.true_ydot_m_s);
-    if (r.cycle % 10 == 0) lateral_.push({r.t_s, double{r.y_m}, double{r.ydot_m_s}});  // 100 Hz
-    if (r.flags & control::kCyclePushed) {
-      segmenter_.on_push(r.t_s, double{r.push_n_s}, double{r.phase}, mode_, 0, push_index_++);
-      push_t.push_back(r.t_s);
-      push_j.push_back(double{r.push_n_s});
-    }
-    if (r.flags & control::kCycleWalking) {
-      if (ground_truth_)
-        segmenter_.on_cycle({r.t_s, e.true_y_m, e.true_ydot_m_s, r.support_sign, prev_exchanged_});
-      else
-        segmenter_.on_cycle(
-            {r.t_s, double{r.y_m}, double{r.ydot_m_s}, r.support_sign, prev_exchanged_});
-    }
-    prev_exchanged_ = (r.flags & control::kCycleExchanged) != 0;
-    if (prev_exchanged_) ++steps_;
-    if (r.flags & control::kCycleFell) {
-      segmenter_.on_fall(r.t_s);
-      segmenter_.on_reset();
-      fall_t.push_back(r.t_s);
-    }
-    if (auto done = segmenter_.take_finished()) {
-      finished_.push_back(std::move(*done));
-      // Memory stays flat over hours: only the newest pushes keep their trajectory and energy
-      // series (the heat map and energy figures); every push keeps its step energies (the
-      // efficiency) and scalars.
-      if (finished_.size() > kPushesWithTrajectories) {
-        sim::PushRecord& old = finished_[finished_.size() - 1 - kPushesWithTrajectories];
-        std::vector<sim::PhaseSample>().swap(old.trajectory);
-        std::vector<double>().swap(old.excess_energy_series);
-      }
-    }
-  }
-
-  LoopContext& ctx_;
-  std::FILE* file_;
-  sim::PushSegmenter segmenter_;
-  std::string mode_;
-  bool ground_truth_;
-  int push_index_ = 0;
-  bool prev_exchanged_ = false;
-  std::uint64_t records_ = 0;
-  std::uint64_t steps_ = 0;
-  std::vector<sim::PushRecord> finished_;
-  DecimatingSeries<3> lateral_{kPlotRows};
-};
-
 void print_status(const StateSnapshot& s, const rt::LoopStats& st, double t0_s) {
   const auto& r = s.record;
   std::printf("t %7.1f s  %-14s  support %-5s  y %+6.3f m  ydot %+6.3f m/s  steps %5u  "
-              "pushes %3d  falls %2d  latency max %6.1f us  overruns %llu  log drops %llu\n",
-              r.t_s - t0_s,
-              s.state != RobotState::running             ? to_string(s.state)
-              : (r.flags & control::kCycleWalking)       ? "stepping"
-              : (r.flags & control::kCycleThermalHold)   ? "cooling"
-                                                         : "standing",
-              r.support_sign > 0 ? "right" : "left", double{r.y_m}, double{r.ydot_m_s}, r.steps, s.pushes,
-              s.falls, static_cast<double>(st.max_latency_ns) * 1e-3,
+              "pushes %3d  falls %2d  latency max %6.1f us  overruns %llu  log drops %llu  "
+              "faults: %s\n",
+              r.t_s - t0_s, activity_text(s.state, r.flags), r.support_sign > 0 ? "right" : "left",
+              double{r.y_m}, double{r.ydot_m_s}, r.steps, s.pushes, s.falls,
+              static_cast<double>(st.max_latency_ns) * 1e-3,
               static_cast<unsigned long long>(st.overrun_cycles),
-              static_cast<unsigned long long>(s.log_dropped));
+              static_cast<unsigned long long>(s.log_dropped), fault_text(r.flags).c_str());
   std::fflush(stdout);
 }
 
@@ -466,21 +352,29 @@ RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle
   if (sim != nullptr) truth.emplace(cycle.model(), *sim);
   auto ctx = std::make_unique<LoopContext>(hw, cycle, sim, truth ? &*truth : nullptr, o,
                                            loop_options.period_ns);
-  Logger logger(*ctx, out / "run_log.csv", cycle.balance().config(), truth.has_value());
+  RunLogger logger(ctx->log, out / "run_log.csv", cycle.balance().config(), truth.has_value());
   rt::PeriodicLoop loop(loop_options);
   rt::install_stop_signal_handlers();
 
   loop.start(*ctx);
-  // Behaviour: stand, then step; in demo mode random pushes. Status once a second. Logger drains.
-  std::mt19937_64 rng(o.seed);
-  std::uniform_real_distribution<double> gap(o.push_interval_min_s, o.push_interval_max_s);
-  std::uniform_real_distribution<double> impulse(-o.max_impulse_n_s, o.max_impulse_n_s);
+  // The behaviour thread (stand, then step; in demo mode random pushes) drives the loop through
+  // the commands mailbox and the push ring; this thread prints the status once a second, drains
+  // the logger and watches the shutdown.
+  control::DemoBehaviorConfig behavior;
+  behavior.stand_s = o.stand_s;
+  behavior.walk = o.walk;
+  behavior.pushes = o.pushes && sim != nullptr;
+  behavior.push_interval_min_s = o.push_interval_min_s;
+  behavior.push_interval_max_s = o.push_interval_max_s;
+  behavior.max_impulse_n_s = o.max_impulse_n_s;
+  behavior.seed = o.seed;
+  BehaviorThread behavior_thread(behavior, ctx->state, ctx->commands, ctx->push_requests);
+  behavior_thread.start();
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   };
-  double next_status = 1.0, next_push = o.stand_s + 3.0 + gap(rng);
-  bool walk_sent = false;
+  double next_status = 1.0;
   double status_t0 = -1.0;  // robot clock at process start, for the status line
   ShutdownWatch shutdown(o.lifecycle, o.shutdown_timeout_s);
   for (;;) {
@@ -495,15 +389,6 @@ RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     const double now = elapsed();
-    const double standing_s = o.lifecycle == nullptr ? now : shutdown.running_for_s(now);
-    if (o.walk && !walk_sent && standing_s >= o.stand_s) {
-      ctx->commands.write({true});
-      walk_sent = true;
-    }
-    if (o.pushes && sim != nullptr && now >= next_push) {
-      ctx->push_requests.try_push({impulse(rng)});
-      next_push = now + gap(rng);
-    }
     logger.drain();
     if (o.status_line && now >= next_status) {
       StateSnapshot s;
@@ -514,6 +399,7 @@ RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle
       next_status += 1.0;
     }
   }
+  behavior_thread.stop();
   loop.request_stop();
   loop.join();
   logger.drain();
@@ -552,6 +438,10 @@ RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle
   s.falls_seen_early = ctx->falls_seen_early;
   s.mean_fall_warning_s =
       ctx->falls_seen_early > 0 ? ctx->fall_warning_sum_s / ctx->falls_seen_early : 0.0;
+  s.getup_attempts = ctx->getup_attempts;
+  s.getups = ctx->getups;
+  s.resets = ctx->resets;
+  s.mean_getup_s = ctx->getups > 0 ? ctx->getup_time_sum_s / ctx->getups : 0.0;
   s.thermal_holds = ctx->thermal_holds;
   s.max_servo_temperature_c = ctx->max_servo_temperature_c;
   s.steps = static_cast<int>(logger.steps());
@@ -581,8 +471,13 @@ void print_summary(const RobotProcessSummary& s, const std::string& hw_name) {
   std::printf("  pushes              %d\n", s.pushes);
   std::printf("  falls               %d\n", s.falls);
   if (s.falls_seen_early > 0)
-    std::printf("  falls seen early    %d (protective pose %.3f s before the fall reset, mean)\n",
+    std::printf("  falls seen early    %d (protective pose %.3f s before the reset or get-up, "
+                "mean)\n",
                 s.falls_seen_early, s.mean_fall_warning_s);
+  if (s.getup_attempts > 0 || s.resets > 0)
+    std::printf("  get-ups             %d of %d attempts stood the robot up (mean %.2f s); %d "
+                "reset(s) to standing\n",
+                s.getups, s.getup_attempts, s.mean_getup_s, s.resets);
   std::printf("  servo temperature   max %.0f C, %d thermal stop(s) (config/robot.yaml `thermal`)\n",
               s.max_servo_temperature_c, s.thermal_holds);
   const char* source = s.efficiency_on_ground_truth ? "ground truth" : "estimate";
