@@ -352,16 +352,25 @@ void cmd_soak(const SoakOptions& o, std::uint32_t baud) {
   std::fprintf(stderr, "capstep: HIL soak: %d servos, %.0f Hz, %.0f s, %.2f %% status lost, %.3f %% bytes corrupted%s\n",
                o.servos, o.rate_hz, o.seconds, 100 * o.drop, 100 * o.corrupt,
                o.remove_id > 0 ? (", servo " + std::to_string(o.remove_id) + " removed").c_str() : "");
+  // The removed servo's counters before the soak (it answered while the bus was configured).
+  std::uint64_t removed_answers_before = 0, removed_misses_before = 0;
+  for (std::size_t k = 0; k < bus.states().size(); ++k) {
+    if (static_cast<int>(cfg[k].id) != o.remove_id) continue;
+    const auto& c = bus.states()[k].counters;
+    removed_answers_before += c.reads_ok;
+    removed_misses_before += c.timeouts + c.crc_errors;
+  }
   loop.run(body);
   imu_emu.stop();
   emu.set_faults({});
   const auto st = loop.stats();
   const auto ec = emu.counters();
-  std::uint64_t timeouts = 0, crc = 0, reads_ok = 0, removed_misses = 0;
+  std::uint64_t timeouts = 0, crc = 0, reads_ok = 0, removed_misses = 0, removed_answers = 0;
   for (std::size_t k = 0; k < bus.states().size(); ++k) {
     const auto& c = bus.states()[k].counters;
     if (static_cast<int>(cfg[k].id) == o.remove_id) {
       removed_misses += c.timeouts + c.crc_errors;
+      removed_answers += c.reads_ok;
       continue;
     }
     timeouts += c.timeouts;
@@ -381,7 +390,10 @@ void cmd_soak(const SoakOptions& o, std::uint32_t baud) {
               static_cast<unsigned long long>(timeouts), static_cast<unsigned long long>(crc),
               static_cast<unsigned long long>(timeouts + crc), static_cast<unsigned long long>(reads_ok));
   if (o.remove_id > 0)
-    std::printf("removed servo %-3d      %llu misses\n", o.remove_id, static_cast<unsigned long long>(removed_misses));
+    std::printf("removed servo %-3d      %llu misses in %llu cycles, %llu answers\n", o.remove_id,
+                static_cast<unsigned long long>(removed_misses - removed_misses_before),
+                static_cast<unsigned long long>(st.cycles),
+                static_cast<unsigned long long>(removed_answers - removed_answers_before));
   std::printf("IMU                    %llu samples, %llu stale cycles, %llu incomplete\n",
               static_cast<unsigned long long>(imu.decoder().counters().samples),
               static_cast<unsigned long long>(imu_stale),

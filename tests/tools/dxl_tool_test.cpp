@@ -118,6 +118,18 @@ TEST(DxlTool, HilSoakSmoke) {
   const Result r = run("dxl hil-soak --seconds 1 --rate 100 --servos 4 --remove 2");
   EXPECT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("counted"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("removed servo 2        100 misses"), std::string::npos) << r.out;
+  // The removed servo misses every cycle's read (a cycle that overran under load may retry it
+  // once more) and never answers.
+  unsigned long long misses = 0, cycles = 0, answers = 1;
+  const auto at = r.out.find("removed servo 2");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  ASSERT_EQ(std::sscanf(r.out.c_str() + at, "removed servo 2 %llu misses in %llu cycles, %llu answers",
+                        &misses, &cycles, &answers),
+            3)
+      << r.out;
+  EXPECT_EQ(cycles, 100u) << r.out;
+  EXPECT_GE(misses, cycles) << r.out;
+  EXPECT_LE(misses, 2 * cycles) << r.out;
+  EXPECT_EQ(answers, 0u) << r.out;
   EXPECT_NE(r.out.find("allocations after warm-up 0"), std::string::npos) << r.out;
 }
