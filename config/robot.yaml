@@ -117,7 +117,7 @@ thermal:
 # attitude must never drive the capture step). A servo's hardware error (overload, overheating,
 # voltage) stops the walk until it is cleared on request (`capstep dxl reboot`, then the
 # process's clear). The supply, read from the servos, warns below supply_warn_v and stops the
-# walk below supply_stop_v for supply_debounce_s; a servo above temperature_warn_c warns before
+# walk below supply_stop_v, each held for supply_debounce_s; a servo above temperature_warn_c warns before
 # the thermal guard above stops the walk.
 # Supply levels of a 3S LiPo (12.6 V full): warn at 3.6 V a cell, stop at its 3.3 V cut-off held
 # for 2 s. The walking robot's current sags the bus by ~1 V through the wiring (the simulator's

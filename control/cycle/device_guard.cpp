@@ -60,7 +60,10 @@ void DeviceGuard::update(const SensorFrame& frame, double period_s) noexcept {
     const auto mid = volts.begin() + static_cast<std::ptrdiff_t>(n_volts / 2);
     std::nth_element(volts.begin(), mid, volts.begin() + static_cast<std::ptrdiff_t>(n_volts));
     supply_v_ = *mid;
-    supply_warning_ = supply_v_ < p_.supply_warn_v;
+    // A warning too must outlast a walking robot's current peaks, which sag the bus below the
+    // warning level for a moment at every start (the status line would flicker otherwise).
+    supply_warn_for_s_ = supply_v_ < p_.supply_warn_v ? supply_warn_for_s_ + dt : 0.0;
+    supply_warning_ = supply_warn_for_s_ >= p_.supply_debounce_s;
     if (supply_v_ < p_.supply_stop_v) {
       supply_low_for_s_ += dt;
       if (supply_low_for_s_ >= p_.supply_debounce_s) supply_low_ = true;

@@ -56,6 +56,7 @@ class DeviceGuard {
   DeviceFault fault_ = DeviceFault::none;
   int fault_joint_ = -1;
   bool supply_warning_ = false, temperature_warning_ = false;
+  double supply_warn_for_s_ = 0.0;  // [s] below supply_warn_v without a break
   bool supply_low_ = false;
   double supply_low_for_s_ = 0.0;
   double supply_v_ = 0.0;

@@ -127,6 +127,8 @@ TEST(DeviceGuard, SupplyWarnsThenStopsAfterTheDebounceAndRecoversAboveTheWarning
   for (std::size_t j = 0; j < 20; ++j) f.voltage_v[j] = 11.0;
   f.voltage_v[0] = 3.0;  // one bad reading does not move the median
   g.update(f, kPeriod);
+  EXPECT_FALSE(g.supply_warning()) << "a moment below the warning level is a current peak";
+  for (int i = 0; i < 500; ++i) g.update(f, kPeriod);  // held for the debounce
   EXPECT_TRUE(g.supply_warning());
   EXPECT_FALSE(g.stop_walking());
   for (std::size_t j = 1; j < 20; ++j) f.voltage_v[j] = 10.2;
