@@ -29,6 +29,8 @@ struct EmulateArgs {
   std::uint32_t baud = 4'000'000;
   std::size_t buses = 1;
   double seconds = 0.0;
+  bool wire_time = false;
+  int priority = 0;
 };
 
 std::string read_all(const std::string& path) {
@@ -46,6 +48,9 @@ void run(const EmulateArgs& a) {
   o.baud = a.baud;
   o.buses = a.buses;
   o.imu_socket = a.imu_socket;
+  o.model_wire_time = a.wire_time;
+  o.emulator_priority = a.priority;
+  o.physics_priority = a.priority > 1 ? a.priority - 1 : 0;
   sim::EmulatedRobot robot(model, sim_config, o);
   {
     std::ofstream out(a.hardware_out);
@@ -91,6 +96,11 @@ const tools::CommandRegistration kEmulate{[](CLI::App& app) {
   cmd->add_option("--buses", a->buses, "Servo buses (one pty each; the joints split in order)")
       ->check(CLI::Range(1, 20))
       ->capture_default_str();
+  cmd->add_flag("--wire-time", a->wire_time,
+               "The servos answer at the baud rate's byte time, as on a wire (a pty is instant)");
+  cmd->add_option("--priority", a->priority,
+                  "SCHED_FIFO priority of the emulators (the world one below); 0: normal")
+      ->check(CLI::Range(0, 99));
   cmd->add_option("--seconds", a->seconds, "Serve this long (0: until Ctrl-C)")
       ->capture_default_str();
   tools::add_robot_file_options(cmd, a->files);

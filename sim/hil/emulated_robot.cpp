@@ -31,6 +31,7 @@ DxlBusEmulatorOptions bus_options(const EmulatedRobotOptions& o) {
   DxlBusEmulatorOptions b;
   b.baud = o.baud;
   b.rt_priority = o.emulator_priority;
+  b.model_wire_time = o.model_wire_time;
   b.transport = DxlTransport::pty;
   return b;
 }

@@ -30,6 +30,9 @@ struct EmulatedRobotOptions {
   std::string imu_socket;          ///< where the IMU is served (a stale socket file is replaced)
   double imu_rate_hz = 1000.0;
   int emulator_priority = 0;  ///< SCHED_FIFO of the emulators' threads (0: normal)
+  /// The servos answer at the baud rate's byte time (plus their return delay), as a wire would;
+  /// a pty otherwise delivers a reply at once.
+  bool model_wire_time = false;
   int physics_priority = 0;
   /// Tests: change the servos before they are served (a wrong model, a missing ID).
   std::function<void(std::vector<EmulatedServoConfig>&)> edit_servos;
