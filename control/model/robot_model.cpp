@@ -2,6 +2,7 @@
 // names the file, the line where known, the element, what is wrong and the fix.
 #include "control/model/robot_model.hpp"
 
+#include <console_bridge/console.h>
 #include <tinyxml2.h>
 #include <urdf_parser/urdf_parser.h>
 
@@ -12,9 +13,11 @@
 #include <fstream>
 #include <filesystem>
 #include <map>
+#include <mutex>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 #include "control/model/mesh_shape.hpp"
 #include "control/model/urdf_scan.hpp"
@@ -22,6 +25,49 @@
 namespace capstep::control {
 
 namespace {
+
+/// urdfdom reports what it could not parse only through console_bridge: this collects the
+/// messages of one parse so the loader can put them, and the line of the element they name, into
+/// its error. Load time only; the handler is swapped under a lock.
+class UrdfdomMessages : public console_bridge::OutputHandler {
+ public:
+  UrdfdomMessages() : lock_(mutex()) { console_bridge::useOutputHandler(this); }
+  ~UrdfdomMessages() override { console_bridge::restorePreviousOutputHandler(); }
+  UrdfdomMessages(const UrdfdomMessages&) = delete;
+  UrdfdomMessages& operator=(const UrdfdomMessages&) = delete;
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) messages_.push_back(text);
+  }
+  const std::vector<std::string>& messages() const noexcept { return messages_; }
+
+ private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  std::lock_guard<std::mutex> lock_;
+  std::vector<std::string> messages_;
+};
+
+/// The line of the first link or joint a urdfdom message names in brackets ("... for joint
+/// [left_knee]: ..."), 0 if none.
+int line_named_in(const std::vector<std::string>& messages, const detail::UrdfScan& scan) {
+  for (const std::string& m : messages) {
+    for (std::size_t open = m.find('['); open != std::string::npos; open = m.find('[', open + 1)) {
+      const std::size_t close = m.find(']', open);
+      if (close == std::string::npos) break;
+      const std::string name = m.substr(open + 1, close - open - 1);
+      const bool joint_first = m.rfind("joint", open) != std::string::npos &&
+                               (m.rfind("link", open) == std::string::npos ||
+                                m.rfind("joint", open) > m.rfind("link", open));
+      const int j = scan.line_of_joint(name), l = scan.line_of_link(name);
+      if (joint_first ? j > 0 : l > 0) return joint_first ? j : l;
+      if (j > 0 || l > 0) return j > 0 ? j : l;
+    }
+  }
+  return 0;
+}
+
 
 std::string read_file(const std::string& path, const char* what) {
   std::ifstream in(path, std::ios::binary);
@@ -71,20 +117,33 @@ class RobotModelBuilder {
     scan_ = detail::scan_urdf(xml_);
     detail::check_urdf_tree(scan_, file_);
     check_joint_types();
-    const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(xml_);
+    urdf::ModelInterfaceSharedPtr urdf;
+    std::vector<std::string> urdfdom_messages;
+    {
+      UrdfdomMessages capture;
+      urdf = urdf::parseURDF(xml_);
+      urdfdom_messages = capture.messages();
+    }
     if (!urdf) {
-      // urdfdom says what and where only on its console: find the line with tinyxml2 (the XML
-      // error), else name the <robot> element.
+      // urdfdom says what only on its console (captured above): the line is tinyxml2's for an
+      // XML error, else that of the link or joint its message names, else the <robot> element's.
       tinyxml2::XMLDocument doc;
       if (doc.Parse(xml_.c_str(), xml_.size()) != tinyxml2::XML_SUCCESS) {
         fail(doc.ErrorLineNum(), std::string("the XML is malformed: ") + doc.ErrorStr(),
              "fix the XML syntax of the element starting at this line (an unclosed or "
              "mismatched end tag)");
       }
-      const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
-      fail(robot != nullptr ? robot->GetLineNum() : 1,
-           "urdfdom could not parse the robot description (its messages are printed above)",
-           "fix the URDF element it reports");
+      std::string said;
+      for (const std::string& m : urdfdom_messages) said += (said.empty() ? "" : "; ") + m;
+      int line = line_named_in(urdfdom_messages, scan_);
+      if (line <= 0) {
+        const tinyxml2::XMLElement* robot = doc.FirstChildElement("robot");
+        line = robot != nullptr ? robot->GetLineNum() : 1;
+      }
+      fail(line,
+           "urdfdom could not parse the robot description" +
+               (said.empty() ? std::string() : ": " + said),
+           "fix the element at this line");
     }
     m_.name_ = urdf->getName();
     order_joints(*urdf);

@@ -312,5 +312,21 @@ TEST(RobotModelErrors, MalformedXml) {
             std::string::npos) << e2;
 }
 
+TEST(RobotModelErrors, WhatUrdfdomRefusesNamesTheElementsLineAndUrdfdomsMessage) {
+  // urdfdom reports a bad value only on its console, naming the joint in brackets: the error
+  // carries that message and the line of the joint it names.
+  const auto at = kUrdfText.find("<joint name=\"left_knee\"");
+  ASSERT_NE(at, std::string::npos);
+  std::string urdf = kUrdfText;
+  const auto axis = urdf.find("<axis xyz=\"", at);
+  urdf.replace(axis, std::string("<axis xyz=\"").size(), "<axis xyz=\"zero ");
+  const auto e = load_error(urdf, kYamlText);
+  EXPECT_NE(e.find(colon_line(line_of(urdf, "<joint name=\"left_knee\"")) +
+                   ": urdfdom could not parse the robot description: Malformed axis element for "
+                   "joint [left_knee]"),
+            std::string::npos)
+      << e;
+}
+
 }  // namespace
 }  // namespace capstep::control
