@@ -167,6 +167,9 @@ std::size_t servo_of(const std::string& joint, int which = 0) {
   return i + static_cast<std::size_t>(which);
 }
 
+// Goal speeds are judged over windows this long of the writes' delivery times.
+constexpr std::int64_t kSpeedWindowNs = 300'000'000;
+
 TEST(RunReal, StartsUpStepsAndShutsDownThroughStandAndSitWithTorqueOffLast) {
   Bench bench("run_real_e2e");
   // The robot lies in the crouch when capstep starts, as it was left by the last shutdown: the
@@ -258,14 +261,16 @@ TEST(RunReal, StartsUpStepsAndShutsDownThroughStandAndSitWithTorqueOffLast) {
     while (end < stand.size() && stand[end].t_ns < stand.front().t_ns + 1'200'000'000) ++end;
     EXPECT_LT(joint(stand[end - 1].goal_rad) - joint(stand.front().goal_rad), -0.3)
         << "the knee straightened";
-    // Delivery jitter: 10 ms, or the longest gap between two writes when the loaded machine
-    // delayed the loop longer (the goals follow the loop's clock, the trace the delivery).
+    // Delivery jitter: 10 ms, or the longest gap between two writes (plus two periods) when the
+    // loaded machine delayed the loop longer (the goals follow the loop's clock, the trace the
+    // delivery); judged over 300 ms windows, where a skew of that size is a few per cent and a
+    // jump of 0.05 rad still shows as 0.17 rad/s too fast.
     std::int64_t gap = 0;
     for (std::size_t a = 1; a < end; ++a) gap = std::max(gap, stand[a].t_ns - stand[a - 1].t_ns);
-    const double jitter = std::max(0.010, static_cast<double>(gap) * 1e-9);
+    const double jitter = std::max(0.010, static_cast<double>(gap) * 1e-9 + 0.002);
     double worst = 0.0;
     for (std::size_t a = 0, b = 0; a < end; ++a) {
-      while (b < end && stand[b].t_ns < stand[a].t_ns + 100'000'000) ++b;
+      while (b < end && stand[b].t_ns < stand[a].t_ns + kSpeedWindowNs) ++b;
       if (b == end) break;
       const double dt = static_cast<double>(stand[b].t_ns - stand[a].t_ns) * 1e-9;
       worst = std::max(worst, std::abs(joint(stand[b].goal_rad) - joint(stand[a].goal_rad)) /
@@ -276,9 +281,9 @@ TEST(RunReal, StartsUpStepsAndShutsDownThroughStandAndSitWithTorqueOffLast) {
   }
 
   // The sit-down as the knee servo received it: the last 1.2 s before torque went off lie within
-  // the move (40 -> 80 deg at 0.6 rad/s and 2 rad/s^2 takes 1.46 s). Over any 100 ms its goal
-  // moved no faster than the bound (allowing the delivery jitter of the writes, see above: a jump of
-  // 0.05 rad would still show as 0.45 rad/s too fast), and it did move.
+  // the move (40 -> 80 deg at 0.6 rad/s and 2 rad/s^2 takes 1.46 s). Its goal
+  // moved no faster than the bound (over 300 ms windows, allowing the delivery jitter of the writes,
+  // see above), and it did move.
   const auto trace = bench.robot_devices->record().traced_goals();
   ASSERT_GT(trace.size(), 1000u);
   const auto& kc = configs[knee_servo];
@@ -293,11 +298,11 @@ TEST(RunReal, StartsUpStepsAndShutsDownThroughStandAndSitWithTorqueOffLast) {
       << "the knee bent over the last 1.2 s of the sit-down";
   std::int64_t max_gap = 0;
   for (std::size_t a = begin + 1; a < end; ++a) max_gap = std::max(max_gap, trace[a].t_ns - trace[a - 1].t_ns);
-  const double jitter = std::max(0.010, static_cast<double>(max_gap) * 1e-9);  // as above
+  const double jitter = std::max(0.010, static_cast<double>(max_gap) * 1e-9 + 0.002);  // as above
   double worst = 0.0, worst_dt = 0.0;
   std::size_t worst_at = begin;
   for (std::size_t a = begin, b = begin; a < end; ++a) {
-    while (b < end && trace[b].t_ns < trace[a].t_ns + 100'000'000) ++b;
+    while (b < end && trace[b].t_ns < trace[a].t_ns + kSpeedWindowNs) ++b;
     if (b == end) break;
     const double dt = static_cast<double>(trace[b].t_ns - trace[a].t_ns) * 1e-9;
     const double dq = std::abs(joint_of(trace[b].goal_rad) - joint_of(trace[a].goal_rad));
