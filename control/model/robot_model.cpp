@@ -49,7 +49,7 @@ class UrdfdomMessages : public console_bridge::OutputHandler {
   std::vector<std::string> messages_;
 };
 
-/// The line of the first link or joint a urdfdom message names in brackets ("... for joint
+/// The line of the first joint or link a urdfdom message names in brackets ("... for joint
 /// [left_knee]: ..."), 0 if none.
 int line_named_in(const std::vector<std::string>& messages, const detail::UrdfScan& scan) {
   for (const std::string& m : messages) {
@@ -57,12 +57,8 @@ int line_named_in(const std::vector<std::string>& messages, const detail::UrdfSc
       const std::size_t close = m.find(']', open);
       if (close == std::string::npos) break;
       const std::string name = m.substr(open + 1, close - open - 1);
-      const bool joint_first = m.rfind("joint", open) != std::string::npos &&
-                               (m.rfind("link", open) == std::string::npos ||
-                                m.rfind("joint", open) > m.rfind("link", open));
-      const int j = scan.line_of_joint(name), l = scan.line_of_link(name);
-      if (joint_first ? j > 0 : l > 0) return joint_first ? j : l;
-      if (j > 0 || l > 0) return j > 0 ? j : l;
+      if (const int j = scan.line_of_joint(name); j > 0) return j;
+      if (const int l = scan.line_of_link(name); l > 0) return l;
     }
   }
   return 0;
