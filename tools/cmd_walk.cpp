@@ -16,7 +16,7 @@
 #include "control/balance/balance_model_check.hpp"
 #include "control/cycle/robot_cycle.hpp"
 #include "control/model/robot_model.hpp"
-#include "sim/lockstep_rig.hpp"
+#include "sim/walk_run.hpp"
 #include "sim/sim_config.hpp"
 #include "tools/cli_checks.hpp"
 #include "tools/command_registry.hpp"
@@ -35,71 +35,8 @@ struct WalkArgs {
   double stand_s = 0.5;
   std::string csv;    // one row per controller and seed
   std::string trace;  // per-cycle CSV of a single run
+  std::vector<double> velocity{0.0, 0.0, 0.0};  // v_x [m/s], v_y [m/s], omega_z [rad/s]
 };
-
-struct WalkResult {
-  bool fell = false;
-  double fell_after_s = 0.0;  // of stepping
-  double hottest_c = 0.0;
-  std::size_t hottest_joint = 0;
-  double max_current_a = 0.0;  // largest |current| of any joint (all its servos)
-  std::size_t max_current_joint = 0;
-  int thermal_stops = 0;
-  std::uint64_t steps = 0;
-};
-
-WalkResult walk(const control::RobotModel& model, const control::BalanceConfig& balance,
-                const control::ActuationConfig& actuation, const sim::SimConfig& sim_cfg,
-                std::uint64_t seed, const WalkArgs& a) {
-  sim::LockstepRig rig(model, balance, actuation, sim_cfg, seed);
-  WalkResult r;
-  const long stand = rig.periods(a.stand_s), total = rig.periods(a.duration_s);
-  for (long i = 0; i < stand; ++i) rig.step();
-  rig.cycle().set_walking(true);
-  std::FILE* trace = nullptr;
-  if (!a.trace.empty()) {
-    trace = std::fopen(a.trace.c_str(), "w");
-    if (!trace) throw std::runtime_error(a.trace + ": cannot create the trace file");
-    std::fprintf(trace,
-                 "t,support_sign,phase,y,ydot,T,step_size,F_model,correction,apex_error,case,"
-                 "true_y,true_ydot\n");
-  }
-  bool held = false;
-  for (long i = 0; i < total; ++i) {
-    const control::CycleRecord& rec = rig.sense();
-    if (trace) {
-      const sim::LateralState truth = rig.true_lateral_state();
-      std::fprintf(trace, "%.4f,%d,%.4f,%.5f,%.5f,%.4f,%.4f,%.4f,%.5f,%.5f,%d,%.5f,%.5f\n",
-                   rec.t_s, rec.support_sign, double{rec.phase}, double{rec.y_m},
-                   double{rec.ydot_m_s}, double{rec.T_s}, double{rec.step_size_m},
-                   double{rec.F_model_m}, double{rec.correction_m}, double{rec.apex_error_m},
-                   static_cast<int>(rec.controller_case), truth.y_m, truth.ydot_m_s);
-    }
-    rig.actuate();
-    r.steps = std::max<std::uint64_t>(r.steps, rec.steps);
-    const bool hold = (rec.flags & control::kCycleThermalHold) != 0;
-    if (hold && !held) ++r.thermal_stops;
-    held = hold;
-    const SensorFrame& f = rig.frame();
-    for (std::size_t j = 0; j < model.dof(); ++j) {
-      if (f.temperature_c[j] > r.hottest_c) {
-        r.hottest_c = f.temperature_c[j];
-        r.hottest_joint = j;
-      }
-      if (std::abs(f.current_a[j]) > r.max_current_a) {
-        r.max_current_a = std::abs(f.current_a[j]);
-        r.max_current_joint = j;
-      }
-    }
-    if (rig.fell()) {
-      r.fell = true;
-      r.fell_after_s = static_cast<double>(i + 1) * rig.period_s();
-      break;
-    }
-  }
-  if (trace) std::fclose(trace);
-  return r;
-}
 
 void run_walk(const WalkArgs& a) {
   const control::RobotModel model = control::RobotModel::load(a.files.urdf, a.files.robot_config);
@@ -120,6 +57,13 @@ void run_walk(const WalkArgs& a) {
               "hottest servo", "largest current", "thermal stops");
   int falls = 0;
   double hottest = 0.0;
+  const bool walking = a.velocity[0] != 0.0 || a.velocity[1] != 0.0 || a.velocity[2] != 0.0;
+  std::vector<sim::WalkOutcome> walked;
+  if (walking) {
+    const control::WalkVelocity v = control::clamp_to_limits(base.walk, {a.velocity[0], a.velocity[1], a.velocity[2]});
+    std::printf("walking at v_x %.3f m/s, v_y %.3f m/s, omega_z %.3f rad/s (after the walk limits); "
+                "velocity measured from 5 s of stepping on\n", v.v_x, v.v_y, v.omega_z);
+  }
   for (const std::string& c : a.controllers) {
     control::BalanceConfig balance = base;
     if (!control::parse_balance_mode(c, balance.mode))
@@ -128,7 +72,24 @@ void run_walk(const WalkArgs& a) {
     for (const long long seed : a.seeds) {
       sim::SimConfig sim_cfg = sim_base;
       sim_cfg.seed = static_cast<std::uint64_t>(seed);
-      const WalkResult r = walk(model, balance, actuation, sim_cfg, sim_cfg.seed, a);
+      std::FILE* trace = nullptr;
+      if (!a.trace.empty()) {
+        trace = std::fopen(a.trace.c_str(), "w");
+        if (!trace) throw std::runtime_error(a.trace + ": cannot create the trace file");
+        std::fprintf(trace,
+                     "t,support_sign,phase,y,ydot,T,step_size,F_model,correction,apex_error,"
+                     "case,true_y,true_ydot,trunk_x,trunk_y,trunk_yaw,odom_x,odom_y,odom_yaw\n");
+      }
+      sim::WalkSpec spec;
+      spec.stand_s = a.stand_s;
+      spec.duration_s = a.duration_s;
+      spec.velocity = {a.velocity[0], a.velocity[1], a.velocity[2]};
+      spec.trace = trace;
+      const sim::WalkOutcome r = sim::walk_in_sim(model, balance, actuation, sim_cfg, sim_cfg.seed, spec);
+      if (trace) std::fclose(trace);
+      if (walking && r.measured_s > 0.0) {
+        walked.push_back(r);
+      }
       falls += r.fell ? 1 : 0;
       hottest = std::max(hottest, r.hottest_c);
       char fell[32];
@@ -150,6 +111,11 @@ void run_walk(const WalkArgs& a) {
   }
   std::printf("%d falls in %zu runs; hottest servo %.1f C\n", falls,
               a.controllers.size() * a.seeds.size(), hottest);
+  for (const sim::WalkOutcome& w : walked) {
+    std::printf("walked over %.1f s: v_x %.4f m/s, v_y %.4f m/s, omega_z %.4f rad/s (truth); "
+                "leg odometry %.4f, %.4f, %.4f\n", w.measured_s, w.walked.v_x, w.walked.v_y,
+                w.walked.omega_z, w.odometry.v_x, w.odometry.v_y, w.odometry.omega_z);
+  }
   if (falls > 0) throw tools::ExitCode{3};
 }
 
@@ -166,6 +132,12 @@ const tools::CommandRegistration kWalk{[](CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--duration", a->duration_s, "Simulated seconds of stepping per run")
       ->check(tools::finite_in(1.0, 36000.0, "s"))
+      ->capture_default_str();
+  cmd->add_option("--velocity", a->velocity,
+                  "Walk at v_x [m/s], v_y [m/s], omega_z [rad/s], comma-separated (0,0,0: on the spot)")
+      ->delimiter(',')
+      ->expected(3)
+      ->check(tools::finite_in(-5.0, 5.0, "m/s or rad/s"))
       ->capture_default_str();
   cmd->add_option("--csv", a->csv, "Write one row per run to this CSV file");
   cmd->add_option("--trace", a->trace, "Write a per-cycle CSV of the run (one controller, one seed)");

@@ -200,7 +200,17 @@ BalanceConfig parse_balance_config(const std::string& yaml_text, const std::stri
   gait.finish();
   check(name, root["gait"], "gait", validate(g));
 
-  top.finish({"controller", "learner", "gait"});
+  Section walk(name, root, "walk");
+  WalkLimits& w = c.walk;
+  w.max_forward_speed = walk.number("max_forward_speed");
+  w.max_sideways_speed = walk.number("max_sideways_speed");
+  w.max_turn_rate = walk.number("max_turn_rate");
+  w.max_acceleration = walk.number("max_acceleration");
+  w.max_angular_acceleration = walk.number("max_angular_acceleration");
+  walk.finish();
+  check(name, root["walk"], "walk", validate(w));
+
+  top.finish({"controller", "learner", "gait", "walk"});
   return c;
 }
 

@@ -7,6 +7,7 @@
 #include "control/balance/capture_step_controller.hpp"
 #include "control/balance/step_learner.hpp"
 #include "control/gait/stepping_gait.hpp"
+#include "control/gait/walk_velocity.hpp"
 
 namespace capstep::control {
 
@@ -17,6 +18,7 @@ struct BalanceConfig {
   StepLearnerParams learner;
   std::string learner_table = "learned_steps.txt";
   SteppingGaitParams gait;
+  WalkLimits walk;
 };
 
 /// Parses and validates a balance config. Every key is required and unknown keys are rejected;

@@ -87,7 +87,10 @@ std::string make_balance_skeleton(const RobotGeometry& g, const std::string& urd
     << "  # body swings over the stance ankle as the controller's pendulum does, so identify "
        "finds\n"
     << "  # an apex (with sine/sway the second robot's CoM never turns within a step).\n"
-    << "  sway_profile: lip\n  single_support: hold\n";
+    << "  sway_profile: lip\n  single_support: hold\n"
+    << "\n# Walking: commanded velocities are clamped to these and reached at these accelerations.\n"
+    << "walk:\n  max_forward_speed: 0.1\n  max_sideways_speed: 0.03\n  max_turn_rate: 0.3\n"
+    << "  max_acceleration: 0.1\n  max_angular_acceleration: 0.5\n";
   return y.str();
 }
 

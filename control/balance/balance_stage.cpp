@@ -74,6 +74,7 @@ void BalanceStage::reset(double time, int support_sign) noexcept {
   energy_count_ = 0;
   out_ = BalanceOutput{};
   out_.support_sign = gait_.support_sign();
+  walk_now_ = {};
 }
 
 const BalanceOutput& BalanceStage::update(const BalanceInput& in, double* q_target,
@@ -113,15 +114,28 @@ const BalanceOutput& BalanceStage::update(const BalanceInput& in, double* q_targ
   // differ in their lateral control only.
   // A small pull back to the spot where stepping started keeps a biased CoM estimate from walking
   // the robot away.
-  const double xi = in.com_x_in_support + in.com_xdot_in_support / config_.controller.omega;
-  const double x_from_spot = gait_.sagittal_odometry() + in.com_x_in_support;
+  // Walking: the ramped velocity times this step's predicted duration gives the stride, the
+  // turn and, on the leading leg, the extra width (stepping on the spot at v = 0). The start-up
+  // steps stay on the spot.
+  const bool launching =
+      steps_since_reset_ < static_cast<std::uint64_t>(config_.startup_open_loop_steps);
+  walk_now_ = ramp_toward(config_.walk, walk_now_, launching ? WalkVelocity{} : walk_target_, dt);
+  const double step_time = gait_.time_in_step() + out_.command.T;
+  const double stride = walk_now_.v_x * step_time, turn = walk_now_.omega_z * step_time;
+  if (walk_now_.v_y * l > 0.0) out_.command.step_size += 2.0 * walk_now_.v_y * step_time;
+  // The capture point's reference moves with the walk (x + xdot / omega is v_x / omega ahead of
+  // the CoM), and so does the spot the pull-back aims at (the planned strides).
+  const double xi = in.com_x_in_support +
+                    (in.com_xdot_in_support - walk_now_.v_x) / config_.controller.omega;
+  const double x_from_spot =
+      gait_.sagittal_odometry() - gait_.planned_stride_sum() + in.com_x_in_support;
   const double x_step = std::isfinite(xi) ? config_.gait.sagittal_gain * xi -
                                                 config_.gait.sagittal_position_gain * x_from_spot
                                           : 0.0;
-  const bool launching =
-      steps_since_reset_ < static_cast<std::uint64_t>(config_.startup_open_loop_steps);
-  out_.exchanged = gait_.update(dt, {out_.command.T, out_.command.step_size, x_step, !launching},
-                                in.swing_sole_height);
+  GaitCommand gc{out_.command.T, out_.command.step_size, x_step, !launching};
+  gc.stride = stride;
+  gc.turn = turn;
+  out_.exchanged = gait_.update(dt, gc, in.swing_sole_height);
   if (out_.exchanged) {
     ++steps_since_reset_;
     if (learning) learner_.support_exchanged();

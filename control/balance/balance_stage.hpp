@@ -65,6 +65,13 @@ class BalanceStage {
                               std::size_t q_size) noexcept;
 
   void set_mode(BalanceMode mode) noexcept { config_.mode = mode; }
+  /// The walking velocity to reach (clamped to config().walk; reached at its accelerations). A
+  /// zero velocity is stepping on the spot. Safe in the loop.
+  void set_walk_velocity(const WalkVelocity& v) noexcept {
+    walk_target_ = clamp_to_limits(config_.walk, v);
+  }
+  /// The velocity the gait walks with now (the ramped command).
+  const WalkVelocity& walk_velocity() const noexcept { return walk_now_; }
   BalanceMode mode() const noexcept { return config_.mode; }
   int support_sign() const noexcept { return gait_.support_sign(); }
   const BalanceOutput& output() const noexcept { return out_; }
@@ -80,6 +87,7 @@ class BalanceStage {
   StepLearner learner_;
   SteppingGait gait_;
   BalanceOutput out_;
+  WalkVelocity walk_target_{}, walk_now_{};
   double last_time_ = 0.0;
   bool have_time_ = false;
   std::uint64_t steps_since_reset_ = 0;

@@ -60,6 +60,11 @@ void SteppingGait::reset(int support_sign) noexcept {
   offset0_ = l * params_.hip_width;
   step_size_ = offset0_;
   x_support0_ = x_offset0_ = x_step_ = x_odometry_ = 0.0;
+  stride_ = stride_sum_ = turn_ = 0.0;
+  yaw_support_ = yaw_swing_ = yaw_support0_ = yaw_swing0_ = 0.0;
+  // The support sole stands half a hip width to its side of the robot's pose.
+  support_in_odom_ = {0.0, -l * 0.5 * params_.hip_width, 0.0};
+  odometry_ = {};
   phi_ = phi0_ = 0.0;
   rate_ = -1.0;
   support_held_ = false;
@@ -76,6 +81,22 @@ void SteppingGait::exchange() noexcept {
   y_support0_ = new_support;
   offset0_ = old_support - new_support;
   x_odometry_ += x_swing_ - x_support_;  // the new support foot, relative to the old one
+  stride_sum_ += stride_;
+  {
+    // The new support sole relative to the old one, in the old sole's frame (the gait's targets
+    // are in the trunk frame, where the old sole is yawed by yaw_support_).
+    const double dx = x_swing_ - x_support_, dy = y_swing_ - y_support_;
+    const double c = std::cos(yaw_support_), sn = std::sin(yaw_support_);
+    const double rx = c * dx + sn * dy, ry = -sn * dx + c * dy;
+    const Pose2d old_sole = support_in_odom_;
+    const double co = std::cos(old_sole.yaw), so = std::sin(old_sole.yaw);
+    support_in_odom_ = {old_sole.x + co * rx - so * ry, old_sole.y + so * rx + co * ry,
+                        old_sole.yaw + (yaw_swing_ - yaw_support_)};
+    odometry_ = {0.5 * (old_sole.x + support_in_odom_.x), 0.5 * (old_sole.y + support_in_odom_.y),
+                 0.5 * (old_sole.yaw + support_in_odom_.yaw)};
+  }
+  yaw_support0_ = yaw_swing_;
+  yaw_swing0_ = yaw_support_;
   x_support0_ = x_swing_;
   x_offset0_ = x_support_ - x_swing_;
   phi0_ = phi_;  // an early touchdown leaves some lean: it blends out, no jump
@@ -86,8 +107,11 @@ bool SteppingGait::update(double dt, const GaitCommand& cmd, double swing_sole_h
   if (!(dt > 0.0) || !std::isfinite(dt)) dt = 0.0;
   if (std::isfinite(cmd.step_size)) step_size_ = cmd.step_size;
   hold_allowed_ = cmd.hold_single_support;
+  if (std::isfinite(cmd.stride)) stride_ = cmd.stride;
+  if (std::isfinite(cmd.turn)) turn_ = cmd.turn;
   if (std::isfinite(cmd.sagittal_step)) {
-    x_step_ = std::clamp(cmd.sagittal_step, -params_.sagittal_max_step, params_.sagittal_max_step);
+    x_step_ = stride_ + std::clamp(cmd.sagittal_step, -params_.sagittal_max_step,
+                                   params_.sagittal_max_step);
   }
   const double t = std::isfinite(cmd.T) ? std::max(cmd.T, 0.0) : 1.0;
   const double max_rate = 1.0 / params_.min_step_time;
@@ -140,11 +164,21 @@ void SteppingGait::write_feet() noexcept {
     }
     y_support_ = y_support_held_;
   }
-  y_swing_ = y_support_ + offset0_ + (step_size_ - offset0_) * b;
-  x_support_ = x_support0_ * (1.0 - b);
-  x_swing_ = x_support_ + x_offset0_ + (x_step_ - x_offset0_) * b;
+  // The swing foot moves over the ground only once it is lifted: while both feet are down
+  // (s < lift_start_phase) it keeps its place relative to the support foot, else it would slide.
   const double a = params_.lift_start_phase;
   const double u = s > a ? (s - a) / (1.0 - a) : 0.0;
+  const double bu = 0.5 * (1.0 - std::cos(M_PI * u));
+  y_swing_ = y_support_ + offset0_ + (step_size_ - offset0_) * bu;
+  // The stride moves the trunk over the support foot at a constant rate (from stride / 2 behind
+  // the foot to stride / 2 ahead of it: no stop at each step); the rest of where the foot
+  // landed returns under the hip as on the spot.
+  x_support_ = (x_support0_ - 0.5 * stride_) * (1.0 - b) + 0.5 * stride_ - stride_ * s;
+  yaw_support_ = yaw_support0_ + (-0.5 * turn_ - yaw_support0_) * b;
+  // In double support the swing foot turns with the support foot (both on the ground).
+  yaw_swing_ = yaw_swing0_ + (yaw_support_ - yaw_support0_) +
+               (0.5 * turn_ - yaw_swing0_ - (yaw_support_ - yaw_support0_)) * bu;
+  x_swing_ = x_support_ + x_offset0_ + (x_step_ - x_offset0_) * bu;
   z_swing_ = -params_.leg_height + params_.step_height * std::sin(M_PI * u);
 
   const double half = 0.5 * params_.hip_width;  // hip frames at y = +half (left), -half (right)
@@ -164,6 +198,8 @@ void SteppingGait::write_feet() noexcept {
   };
   place(support, x_support_, y_support_, -params_.leg_height, support_hip_y);
   place(swing, x_swing_, y_swing_, z_swing_, -support_hip_y);
+  support.yaw = yaw_support_;
+  swing.yaw = yaw_swing_;
 }
 
 }  // namespace capstep::control

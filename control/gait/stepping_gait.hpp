@@ -104,6 +104,18 @@ struct GaitCommand {
   /// SingleSupport::hold applies (false: this step sways as SingleSupport::sway). The start-up
   /// steps launch the oscillation with every joint stiff, so there the sway must carry the CoM.
   bool hold_single_support = true;
+  /// Walking (0 on the spot): the sagittal stride [m] the swing foot lands ahead of the support
+  /// foot on top of sagittal_step (the support foot goes from where it landed to stride / 2
+  /// behind the hip over the step), and the turn [rad, +z left] of this step (the swing foot
+  /// lands turn / 2 yawed against the trunk, the support foot turns to -turn / 2 under it).
+  double stride = 0.0;
+  double turn = 0.0;
+};
+
+/// A planar pose of the walking robot in the odometry frame (where it stood at reset(): x
+/// forward, y left, yaw about +z) [m], [rad].
+struct Pose2d {
+  double x = 0.0, y = 0.0, yaw = 0.0;
 };
 
 class SteppingGait {
@@ -133,6 +145,12 @@ class SteppingGait {
   /// [m] sagittal position of the support foot relative to where it stood at reset(), summed over
   /// the commanded touchdowns (leg odometry, +x forward).
   double sagittal_odometry() const noexcept { return x_odometry_; }
+  /// Leg odometry: the robot's pose (midway between the soles, their mean yaw) in the frame it
+  /// stood in at reset(), from the commanded touchdowns; updated at each support exchange.
+  const Pose2d& odometry() const noexcept { return odometry_; }
+  /// [m] the strides planned since reset() (the spot the sagittal pull-back aims at moves with
+  /// them).
+  double planned_stride_sum() const noexcept { return stride_sum_; }
   const SteppingGaitParams& params() const noexcept { return params_; }
 
  private:
@@ -157,6 +175,12 @@ class SteppingGait {
   double rate_ = -1.0;             // filtered phase rate [1/s]; < 0: not yet set
   double x_support_ = 0.0, x_swing_ = 0.0;
   double x_odometry_ = 0.0;
+  double stride_ = 0.0, stride_sum_ = 0.0;  // latest commanded stride, strides since reset [m]
+  double turn_ = 0.0;                       // latest commanded turn [rad]
+  double yaw_support_ = 0.0, yaw_swing_ = 0.0;    // sole yaw in the trunk frame [rad]
+  double yaw_support0_ = 0.0, yaw_swing0_ = 0.0;  // the same at the step's start
+  Pose2d support_in_odom_{};  // the support sole's pose in the odometry frame
+  Pose2d odometry_{};
   std::array<FootTarget, 2> feet_{};
 };
 

@@ -103,3 +103,14 @@ gait:
   # sway profile all step) or hold (keep the posture it had at the lift: the body above the stance
   # ankle swings as one rigid pendulum; the sway acts only in double support).
   single_support: sway
+
+# Walking (control/gait/walk_velocity.hpp): the velocity a behaviour commands (v_x forward, v_y to
+# the left, omega_z turning left) is clamped to these speeds and reached at these accelerations.
+# Each step the swing foot lands v_x T ahead (T the step's duration), turns omega_z T, and on the
+# leading leg (the side v_y points to) steps 2 |v_y| T wider; v = 0 is stepping on the spot.
+walk:
+  max_forward_speed: 0.15        # m/s (a stride of 0.065 m at the 0.43 s step)
+  max_sideways_speed: 0.05       # m/s
+  max_turn_rate: 0.4             # rad/s (0.17 rad a step)
+  max_acceleration: 0.1          # m/s^2
+  max_angular_acceleration: 0.5  # rad/s^2

@@ -97,6 +97,71 @@ TEST(SteppingGait, SwingFootLandsTheSagittalStepAheadOfTheSupportFoot) {
   EXPECT_NEAR(g.foot(GaitLeg::right).p_hip_sole[0], 0.0, 1e-3);
 }
 
+// Walking: each touchdown lands the stride (plus the sagittal step) ahead, the support foot
+// passes under the hip at a constant rate, and the leg odometry adds up the commanded strides.
+TEST(SteppingGait, WalkingStridesLandAheadAndTheOdometryAddsThemUp) {
+  SteppingGait g(params());
+  const double dt = 0.001, stride = 0.04;
+  int steps = 0;
+  double x_support_prev = 0.0;
+  double max_rate_change = 0.0, rate_prev = std::numeric_limits<double>::quiet_NaN();
+  for (int i = 0; i < 5000 && steps < 8; ++i) {
+    GaitCommand c{0.3 - g.time_in_step(), 0.12 * g.support_sign(), 0.0};
+    c.stride = stride;
+    const GaitLeg support = g.support_leg();
+    const double xs = g.foot(support).p_hip_sole[0];
+    const double xw = g.foot(swing_leg(g)).p_hip_sole[0];
+    const bool exchanged = g.update(dt, c, kNaN);
+    if (exchanged) {
+      if (steps >= 1) {
+        EXPECT_NEAR(xw - xs, stride, 2e-3) << "step " << steps;
+      }
+      ++steps;
+      rate_prev = std::numeric_limits<double>::quiet_NaN();
+    } else if (steps >= 2 && g.phase() > 0.1 && g.phase() < 0.9) {
+      // The trunk moves over the support foot at stride / step time, no stop within the step.
+      const double rate = (g.foot(support).p_hip_sole[0] - x_support_prev) / dt;
+      if (std::isfinite(rate_prev)) {
+        max_rate_change = std::max(max_rate_change, std::abs(rate - rate_prev));
+      }
+      rate_prev = rate;
+      EXPECT_LT(rate, 0.0) << "the support foot moves backward under the trunk";
+    }
+    x_support_prev = g.foot(g.support_leg()).p_hip_sole[0];
+  }
+  ASSERT_EQ(steps, 8);
+  // The first step starts under the hips: 7 strides landed after it, but the first only half
+  // counts for the midpoint; the odometry is the midpoint of the soles.
+  EXPECT_NEAR(g.odometry().x, 7.5 * stride, 0.5 * stride);
+  // Laterally the midpoint sits (step size - hip width) / 2 off where the robot stood: the feet
+  // step 0.12 m apart from hips 0.11 m apart.
+  EXPECT_NEAR(g.odometry().y, 0.5 * (0.12 - g.params().hip_width), 1e-9);
+  EXPECT_NEAR(g.odometry().yaw, 0.0, 1e-12);
+  EXPECT_NEAR(g.planned_stride_sum(), 8 * stride, 1e-9);
+}
+
+TEST(SteppingGait, TurningYawsTheFeetAgainstTheTrunkAndTheOdometryTurns) {
+  SteppingGait g(params());
+  const double dt = 0.001, turn = 0.1;
+  int steps = 0;
+  for (int i = 0; i < 5000 && steps < 6; ++i) {
+    GaitCommand c{0.3 - g.time_in_step(), 0.12 * g.support_sign(), 0.0};
+    c.turn = turn;
+    const double yaw_swing = g.foot(swing_leg(g)).yaw, yaw_support = g.foot(g.support_leg()).yaw;
+    if (g.update(dt, c, kNaN)) {
+      if (steps >= 1) {
+        // At touchdown the feet are a turn apart: the swing at +turn/2, the support at -turn/2.
+        EXPECT_NEAR(yaw_swing, 0.5 * turn, 2e-3);
+        EXPECT_NEAR(yaw_support, -0.5 * turn, 2e-3);
+      }
+      ++steps;
+    }
+  }
+  ASSERT_EQ(steps, 6);
+  // The first step turns the swing foot by turn / 2 from straight; each later one by turn.
+  EXPECT_NEAR(g.odometry().yaw, 5.5 * turn - 0.5 * 0.5 * turn, 0.5 * turn);
+}
+
 TEST(SteppingGait, RejectsBadSagittalParameters) {
   SteppingGaitParams p = params();
   p.sagittal_gain = -0.1;
