@@ -69,10 +69,14 @@ std::string gnuplot_script(const PlotSpec& spec, const std::string& png_path) {
 }
 
 bool render_png(const PlotSpec& spec, const std::string& png_path) {
+  return render_script(gnuplot_script(spec, png_path), png_path);
+}
+
+bool render_script(const std::string& script, const std::string& png_path) {
   const std::string script_path = png_path + ".gp";
   {
     std::ofstream out(script_path);
-    out << gnuplot_script(spec, png_path);
+    out << script;
     if (!out) {
       std::fprintf(stderr, "capstep: warning: cannot write %s; no plot drawn\n",
                    script_path.c_str());

@@ -42,5 +42,7 @@ struct PlotSpec {
 std::string gnuplot_script(const PlotSpec& spec, const std::string& png_path);
 /// Writes `<png_path>.gp` and runs gnuplot; false (with one warning on stderr) if it could not.
 bool render_png(const PlotSpec& spec, const std::string& png_path);
+/// Same for a hand-written script (one that PlotSpec cannot express, e.g. a field drawing).
+bool render_script(const std::string& script, const std::string& png_path);
 
 }  // namespace capstep::tools
