@@ -53,7 +53,7 @@ std::string field_particles_script(const control::FieldModel& field, const std::
     << "set xlabel 'x (m), towards the opponent goal'\nset ylabel 'y (m)'\n"
     << "set object 1 rectangle from " << -xm << "," << -ym << " to " << xm << "," << ym
     << " behind fillcolor rgb '#2e7d32' fillstyle solid noborder\n"
-    << "set arrow 1 from " << truth.x_m << "," << truth.y_m << " rel "
+    << "set arrow 1 from " << truth.x_m << "," << truth.y_m << " rto "
     << 0.6 * std::cos(truth.theta_rad) << "," << 0.6 * std::sin(truth.theta_rad)
     << " lw 4 lc rgb '#1565c0' front\n"
     << "plot '" << field_csv << "' skip 1 using 1:2:($3-$1):($4-$2) with vectors nohead lw 3 "

@@ -63,14 +63,11 @@ Detection expected_detection(const FieldPose& pose, const Landmark& lm) noexcept
 
 namespace {
 // The perpendicular's foot from (px, py) onto the line; false when it falls off the segment.
-bool line_foot(double px, double py, const LineSegment& line, double& fx, double& fy) noexcept {
-  const double ux = line.b_in_field.x_m - line.a_in_field.x_m;
-  const double uy = line.b_in_field.y_m - line.a_in_field.y_m;
-  const double len = std::sqrt(ux * ux + uy * uy);
-  const double t = ((px - line.a_in_field.x_m) * ux + (py - line.a_in_field.y_m) * uy) / len;
-  if (t < -kLineEndMargin || t > len + kLineEndMargin) return false;
-  fx = line.a_in_field.x_m + t * ux / len;
-  fy = line.a_in_field.y_m + t * uy / len;
+bool line_foot(double px, double py, const PreparedLine& line, double& fx, double& fy) noexcept {
+  const double t = (px - line.ax_m) * line.ux + (py - line.ay_m) * line.uy;
+  if (t < -kLineEndMargin || t > line.length_m + kLineEndMargin) return false;
+  fx = line.ax_m + t * line.ux;
+  fy = line.ay_m + t * line.uy;
   return true;
 }
 }  // namespace
@@ -78,7 +75,7 @@ bool line_foot(double px, double py, const LineSegment& line, double& fx, double
 bool expected_line_detection(const FieldPose& pose, const LineSegment& line,
                              Detection& out) noexcept {
   double fx = 0.0, fy = 0.0;
-  if (!line_foot(pose.x_m, pose.y_m, line, fx, fy)) return false;
+  if (!line_foot(pose.x_m, pose.y_m, PreparedLine(line), fx, fy)) return false;
   const Landmark foot{LandmarkType::line, {fx, fy}, 0.0, 0};
   out = expected_detection(pose, foot);
   out.orientation_in_robot_rad = 0.0;
@@ -96,7 +93,7 @@ double landmark_log_likelihood(const PreparedDetection& d, const PoseTrig& p,
 }
 
 double line_log_likelihood(const PreparedDetection& d, const PoseTrig& p,
-                           const LineSegment& line) noexcept {
+                           const PreparedLine& line) noexcept {
   double fx = 0.0, fy = 0.0;
   if (!line_foot(p.x_m, p.y_m, line, fx, fy)) return -std::numeric_limits<double>::infinity();
   const double dx = fx - p.x_m, dy = fy - p.y_m;

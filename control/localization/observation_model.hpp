@@ -60,6 +60,20 @@ struct PreparedLandmark {
         symmetry(lm.symmetry) {}
 };
 
+/// A line with its unit direction and length computed once at start-up.
+struct PreparedLine {
+  double ax_m, ay_m, ux, uy, length_m;
+  explicit PreparedLine(const LineSegment& s) noexcept
+      : ax_m(s.a_in_field.x_m),
+        ay_m(s.a_in_field.y_m),
+        ux(s.b_in_field.x_m - s.a_in_field.x_m),
+        uy(s.b_in_field.y_m - s.a_in_field.y_m),
+        length_m(std::hypot(ux, uy)) {
+    ux /= length_m;
+    uy /= length_m;
+  }
+};
+
 /// Prepares `d` with the noise of its type.
 PreparedDetection prepare_detection(const Detection& d, const ObservationNoise& noise) noexcept;
 
@@ -75,7 +89,7 @@ double landmark_log_likelihood(const PreparedDetection& d, const PoseTrig& pose,
                                const PreparedLandmark& lm) noexcept;
 /// Same against a line; -infinity when the line is no candidate.
 double line_log_likelihood(const PreparedDetection& d, const PoseTrig& pose,
-                           const LineSegment& line) noexcept;
+                           const PreparedLine& line) noexcept;
 
 /// The mixture p = outlier + (1 - outlier) exp(log_l).
 inline double mixture(double outlier, double log_l) noexcept {

@@ -49,7 +49,7 @@ double detection_log_factor(const LocalizationModel& model, LocalizationData& da
   double log_l[kMaxCandidates];
   std::size_t n = 0;
   if (d.type == LandmarkType::line) {
-    for (const LineSegment& line : model.field.lines()) {
+    for (const PreparedLine& line : data.lines) {
       if (n == kMaxCandidates) break;
       log_l[n++] = line_log_likelihood(d, pose, line);
     }
@@ -65,7 +65,9 @@ double detection_log_factor(const LocalizationModel& model, LocalizationData& da
   if (model.config.association == Association::sampled && n > 1 && std::isfinite(best)) {
     // Draw candidate i with probability l_i / sum l (relative to the best, so no underflow).
     double total = 0.0;
-    for (std::size_t i = 0; i < n; ++i) total += (log_l[i] = std::exp(log_l[i] - best));
+    // Candidates e^-30 below the best are never drawn in practice; skipping their exp is cheap.
+    for (std::size_t i = 0; i < n; ++i)
+      total += (log_l[i] = log_l[i] < best - 30.0 ? 0.0 : std::exp(log_l[i] - best));
     double u = data.rng.uniform() * total;
     std::size_t i = 0;
     while (i + 1 < n && u >= log_l[i]) u -= log_l[i++];
@@ -155,6 +157,7 @@ LocalizationData::LocalizationData(const LocalizationModel& model, std::uint64_t
       landmarks.emplace_back(lm);
   }
   type_begin[kLandmarkTypes] = landmarks.size();
+  for (const LineSegment& line : model.field.lines()) lines.emplace_back(line);
   mode_scratch.resize(model.field, model.config.modes, model.config.outside_margin_m + 1.0,
                       particles.size());
   init_uniform(model, *this);

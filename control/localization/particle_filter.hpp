@@ -64,6 +64,7 @@ struct LocalizationData {
   std::vector<Particle> resampled;          ///< scratch of the resampling step
   std::vector<PreparedLandmark> landmarks;  ///< by type, as FieldModel::landmarks()
   std::array<std::size_t, kLandmarkTypes + 1> type_begin{};
+  std::vector<PreparedLine> lines;
   ModeScratch mode_scratch;
   std::array<PoseMode, kMaxModes> modes{};
   FilterRng rng;

@@ -10,22 +10,27 @@ namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
-double wrap(double a) noexcept { return std::remainder(a, kTwoPi); }
-
 std::size_t clamp_index(double v, std::size_t n) noexcept {
   if (!(v > 0.0)) return 0;
   const auto i = static_cast<std::size_t>(v);
   return i >= n ? n - 1 : i;
 }
 
+// Headings are kept in [-pi, pi], so one correction wraps a difference.
+double wrap_difference(double d) noexcept {
+  if (d > std::numbers::pi) return d - kTwoPi;
+  if (d < -std::numbers::pi) return d + kTwoPi;
+  return d;
+}
+
 struct Window {
   double wsum = 0.0, x = 0.0, y = 0.0, c = 0.0, s = 0.0;
-  void add(const FieldPose& p, double w) noexcept {
+  void add(const FieldPose& p, double w, double cos_theta, double sin_theta) noexcept {
     wsum += w;
     x += w * p.x_m;
     y += w * p.y_m;
-    c += w * std::cos(p.theta_rad);
-    s += w * std::sin(p.theta_rad);
+    c += w * cos_theta;
+    s += w * sin_theta;
   }
   FieldPose mean(const FieldPose& fallback) const noexcept {
     if (wsum <= 0.0) return fallback;
@@ -36,7 +41,7 @@ struct Window {
 bool inside(const FieldPose& p, const FieldPose& centre, const ModeParams& m) noexcept {
   const double dx = p.x_m - centre.x_m, dy = p.y_m - centre.y_m;
   return dx * dx + dy * dy < m.radius_m * m.radius_m &&
-         std::abs(wrap(p.theta_rad - centre.theta_rad)) < m.angle_rad;
+         std::abs(wrap_difference(p.theta_rad - centre.theta_rad)) < m.angle_rad;
 }
 
 }  // namespace
@@ -50,12 +55,19 @@ void ModeScratch::resize(const FieldModel& field, const ModeParams& p, double ma
   nt = static_cast<std::size_t>(std::ceil(kTwoPi / p.angle_rad));
   histogram_.assign(nx * ny * nt, 0.0);
   taken_.assign(n, 0);
+  weight_.assign(n, 0.0);
+  cos_.assign(n, 0.0);
+  sin_.assign(n, 0.0);
+  cell_.assign(n, 0);
 }
 
 std::size_t find_modes(const ModeParams& p, std::span<const Particle> particles,
                        ModeScratch& scratch, std::span<PoseMode> modes) noexcept {
   const std::span<double> hist = scratch.histogram();
   const std::span<unsigned char> taken = scratch.taken();
+  const std::span<double> weight = scratch.weight(), cos_t = scratch.cos_theta(),
+                          sin_t = scratch.sin_theta();
+  const std::span<std::size_t> cell = scratch.cell();
   std::fill(taken.begin(), taken.end(), 0);
   const double cell_t = kTwoPi / static_cast<double>(scratch.nt);
   auto cell_of = [&](const FieldPose& q) {
@@ -64,6 +76,12 @@ std::size_t find_modes(const ModeParams& p, std::span<const Particle> particles,
     const std::size_t it = clamp_index((q.theta_rad + std::numbers::pi) / cell_t, scratch.nt);
     return (ix * scratch.ny + iy) * scratch.nt + it;
   };
+  for (std::size_t i = 0; i < particles.size(); ++i) {
+    weight[i] = std::exp(particles[i].log_w);
+    cos_t[i] = std::cos(particles[i].pose.theta_rad);
+    sin_t[i] = std::sin(particles[i].pose.theta_rad);
+    cell[i] = cell_of(particles[i].pose);
+  }
   const std::size_t limit =
       std::min<std::size_t>(static_cast<std::size_t>(p.max_modes), modes.size());
   std::size_t count = 0;
@@ -73,23 +91,21 @@ std::size_t find_modes(const ModeParams& p, std::span<const Particle> particles,
     double remaining = 0.0;
     for (std::size_t i = 0; i < particles.size(); ++i) {
       if (taken[i]) continue;
-      const double w = std::exp(particles[i].log_w);
-      hist[cell_of(particles[i].pose)] += w;
-      remaining += w;
+      hist[cell[i]] += weight[i];
+      remaining += weight[i];
     }
     if (remaining < p.min_weight || remaining <= 0.0) break;
     const std::size_t best =
         static_cast<std::size_t>(std::max_element(hist.begin(), hist.end()) - hist.begin());
     Window start;
     for (std::size_t i = 0; i < particles.size(); ++i)
-      if (!taken[i] && cell_of(particles[i].pose) == best)
-        start.add(particles[i].pose, std::exp(particles[i].log_w));
+      if (!taken[i] && cell[i] == best) start.add(particles[i].pose, weight[i], cos_t[i], sin_t[i]);
     FieldPose centre = start.mean(particles[0].pose);
     for (int iteration = 0; iteration < 3; ++iteration) {
       Window w;
       for (std::size_t i = 0; i < particles.size(); ++i)
         if (!taken[i] && inside(particles[i].pose, centre, p))
-          w.add(particles[i].pose, std::exp(particles[i].log_w));
+          w.add(particles[i].pose, weight[i], cos_t[i], sin_t[i]);
       centre = w.mean(centre);
     }
     // The mode: weight, covariance about its centre, and its particles set aside.
@@ -98,9 +114,9 @@ std::size_t find_modes(const ModeParams& p, std::span<const Particle> particles,
     for (std::size_t i = 0; i < particles.size(); ++i) {
       if (taken[i] || !inside(particles[i].pose, centre, p)) continue;
       taken[i] = 1;
-      const double w = std::exp(particles[i].log_w);
+      const double w = weight[i];
       const double e[3] = {particles[i].pose.x_m - centre.x_m, particles[i].pose.y_m - centre.y_m,
-                           wrap(particles[i].pose.theta_rad - centre.theta_rad)};
+                           wrap_difference(particles[i].pose.theta_rad - centre.theta_rad)};
       mode.weight += w;
       for (int r = 0; r < 3; ++r)
         for (int c = 0; c < 3; ++c) mode.covariance[r * 3 + c] += w * e[r] * e[c];

@@ -43,10 +43,17 @@ struct ModeScratch {
   void resize(const FieldModel& field, const ModeParams& p, double margin_m, std::size_t n);
   std::span<double> histogram() noexcept { return histogram_; }
   std::span<unsigned char> taken() noexcept { return taken_; }
+  /// Per particle: weight, cos and sin of the heading, cell (computed once per find_modes).
+  std::span<double> weight() noexcept { return weight_; }
+  std::span<double> cos_theta() noexcept { return cos_; }
+  std::span<double> sin_theta() noexcept { return sin_; }
+  std::span<std::size_t> cell() noexcept { return cell_; }
 
  private:
   std::vector<double> histogram_;
   std::vector<unsigned char> taken_;
+  std::vector<double> weight_, cos_, sin_;
+  std::vector<std::size_t> cell_;
 };
 
 /// Finds the modes of `particles` (weights exp(log_w), summing to 1) into `modes`, heaviest

@@ -90,11 +90,13 @@ TEST(ObservationModel, LineIsSeenAtThePerpendicularFoot) {
   ASSERT_TRUE(expected_line_detection(pose, line, d));
   EXPECT_NEAR(d.distance_m, 2.0, 1e-12);
   EXPECT_NEAR(d.bearing_rad, kPi / 2, 1e-12);
-  EXPECT_NEAR(line_log_likelihood(prepare_detection(d, noise()), PoseTrig(pose), line), 0.0, 1e-12);
+  EXPECT_NEAR(
+      line_log_likelihood(prepare_detection(d, noise()), PoseTrig(pose), PreparedLine(line)), 0.0,
+      1e-12);
   // Beyond the segment's end (plus the margin) the line is no candidate.
   EXPECT_FALSE(expected_line_detection({5.0, 1.0, 0.0}, line, d));
-  EXPECT_TRUE(std::isinf(
-      line_log_likelihood(prepare_detection(d, noise()), PoseTrig({5.0, 1.0, 0.0}), line)));
+  EXPECT_TRUE(std::isinf(line_log_likelihood(prepare_detection(d, noise()),
+                                             PoseTrig({5.0, 1.0, 0.0}), PreparedLine(line))));
 }
 
 TEST(ObservationModel, CompassExpectsTheHeadingPlusTheFieldsHeading) {
