@@ -245,9 +245,12 @@ void run_localize(const LocalizeArgs& a) {
       a.trials, a.kidnapped, a.kidnap_at_s, a.duration_s, lc.particles);
   std::fflush(stdout);
   const auto start = std::chrono::steady_clock::now();
+  double printed_s = -1.0;
   auto progress = [&](std::size_t done, std::size_t total) {
     const double s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (done < total && s - printed_s < 1.0) return;  // once a second is enough to watch
+    printed_s = s;
     const double eta =
         done > 0 ? s * static_cast<double>(total - done) / static_cast<double>(done) : 0.0;
     std::fprintf(stderr, "\r  %zu/%zu trials, %.0f s elapsed, ETA %.0f s   ", done, total, s, eta);

@@ -44,3 +44,14 @@ TEST(LocalizeCli, AKidnapAfterTheEndIsRefused) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(FieldHeadingCli, TheStandingRobotsHeadingIsPrintedAsTheConfigValue) {
+  const auto r = capstep::test::run_capstep("field-heading --duration 1");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(r.output.find("set compass.field_heading_deg: "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("over 1000 readings"), std::string::npos) << r.output;
+}
+
+}  // namespace
