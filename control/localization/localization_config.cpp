@@ -1,8 +1,6 @@
 #include "control/localization/localization_config.hpp"
 
-#include <fstream>
 #include <numbers>
-#include <sstream>
 #include <stdexcept>
 
 #include "control/model/yaml_checks.hpp"
@@ -144,11 +142,7 @@ LocalizationConfig localization_config_from_string(const std::string& text,
 }
 
 LocalizationConfig load_localization_config(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot read; start from " + kExample);
-  std::stringstream s;
-  s << in.rdbuf();
-  return localization_config_from_string(s.str(), path);
+  return localization_config_from_string(read_config_file(path, kExample), path);
 }
 
 }  // namespace capstep::control

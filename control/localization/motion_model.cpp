@@ -19,7 +19,7 @@ std::array<double, 3> motion_noise_std(const MotionNoise& noise,
 FieldPose compose(const FieldPose& pose, const OdometryIncrement& u) noexcept {
   const double c = std::cos(pose.theta_rad), s = std::sin(pose.theta_rad);
   return {pose.x_m + c * u.dx_m - s * u.dy_m, pose.y_m + s * u.dx_m + c * u.dy_m,
-          std::remainder(pose.theta_rad + u.dtheta_rad, 2.0 * std::numbers::pi)};
+          wrap_angle(pose.theta_rad + u.dtheta_rad)};
 }
 
 OdometryIncrement chain(const OdometryIncrement& first, const OdometryIncrement& second) noexcept {

@@ -56,9 +56,8 @@ PreparedDetection prepare_detection(const Detection& d, const ObservationNoise& 
 
 Detection expected_detection(const FieldPose& pose, const Landmark& lm) noexcept {
   const double dx = lm.position_in_field.x_m - pose.x_m, dy = lm.position_in_field.y_m - pose.y_m;
-  return {lm.type, std::hypot(dx, dy),
-          std::remainder(std::atan2(dy, dx) - pose.theta_rad, 2 * std::numbers::pi),
-          std::remainder(lm.orientation_in_field_rad - pose.theta_rad, 2 * std::numbers::pi)};
+  return {lm.type, std::hypot(dx, dy), wrap_angle(std::atan2(dy, dx) - pose.theta_rad),
+          wrap_angle(lm.orientation_in_field_rad - pose.theta_rad)};
 }
 
 namespace {

@@ -30,9 +30,8 @@ FieldPose random_pose(const LocalizationModel& model, LocalizationData& data,
   FieldPose p{data.rng.uniform(-hl, hl), data.rng.uniform(-hw, hw), 0.0};
   if (compass != nullptr) {
     const CompassModel& c = model.config.compass;
-    p.theta_rad = std::remainder(compass->heading_rad - c.field_heading_rad + c.declination_rad +
-                                     c.sigma_rad * data.rng.normal(),
-                                 kTwoPi);
+    p.theta_rad = wrap_angle(compass->heading_rad - c.field_heading_rad + c.declination_rad +
+                             c.sigma_rad * data.rng.normal());
   } else {
     p.theta_rad = data.rng.uniform(-std::numbers::pi, std::numbers::pi);
   }
@@ -100,8 +99,7 @@ FieldPose pose_from_detection(const LocalizationModel& model, LocalizationData& 
   const double sd = noise.sigma_distance_m + noise.sigma_distance_per_m * d.distance_m;
   const double r = d.distance_m + sd * data.rng.normal();
   const double bearing = theta + d.bearing_rad + noise.sigma_bearing_rad * data.rng.normal();
-  return {lm.x_m - r * std::cos(bearing), lm.y_m - r * std::sin(bearing),
-          std::remainder(theta, kTwoPi)};
+  return {lm.x_m - r * std::cos(bearing), lm.y_m - r * std::sin(bearing), wrap_angle(theta)};
 }
 
 // An injected particle: from a random point-landmark detection when the frame has one, else
@@ -174,7 +172,7 @@ void init_around(const LocalizationModel& model, LocalizationData& data, const F
   (void)model;
   for (Particle& p : data.particles)
     p.pose = {pose.x_m + sigma_xy_m * data.rng.normal(), pose.y_m + sigma_xy_m * data.rng.normal(),
-              std::remainder(pose.theta_rad + sigma_theta_rad * data.rng.normal(), kTwoPi)};
+              wrap_angle(pose.theta_rad + sigma_theta_rad * data.rng.normal())};
   set_uniform_weights(data);
   data.w_slow = data.w_fast = 0.0;
 }

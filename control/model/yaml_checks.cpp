@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -19,6 +20,14 @@ void YamlContext::fail(const YAML::Node& n, const std::string& path, const std::
 
 std::string yaml_join(const std::string& path, const std::string& key) {
   return path.empty() ? key : path + "." + key;
+}
+
+std::string read_config_file(const std::string& path, const std::string& example) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot read; start from " + example);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
 
 YAML::Node load_yaml_text(const YamlContext& c, const std::string& text) {

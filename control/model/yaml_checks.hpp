@@ -21,6 +21,9 @@ struct YamlContext {
 /// "a.b" from "a" and "b"; "b" at the top level.
 std::string yaml_join(const std::string& path, const std::string& key);
 
+/// The text of the file at `path`; throws "<path>: cannot read; start from <example>".
+std::string read_config_file(const std::string& path, const std::string& example);
+
 /// Parses `text`; a syntax error names the line, an empty text says to start from the example.
 YAML::Node load_yaml_text(const YamlContext& c, const std::string& text);
 

@@ -1,7 +1,5 @@
 #include "control/world/field_loader.hpp"
 
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include "control/model/yaml_checks.hpp"
@@ -53,11 +51,7 @@ FieldModel field_model_from_string(const std::string& text, const std::string& f
 }
 
 FieldModel load_field_model(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot read; start from " + kExample);
-  std::stringstream s;
-  s << in.rdbuf();
-  return field_model_from_string(s.str(), path);
+  return field_model_from_string(read_config_file(path, kExample), path);
 }
 
 }  // namespace capstep::control

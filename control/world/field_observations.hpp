@@ -4,7 +4,9 @@
 /// (sim/field/) fills them today; camera detection and the walking gait's leg odometry will fill
 /// the same types.
 #include <array>
+#include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <type_traits>
 
 #include "control/world/field_model.hpp"
@@ -18,6 +20,21 @@ struct FieldPose {
   double y_m = 0.0;
   double theta_rad = 0.0;
 };
+
+/// `a` wrapped into [-pi, pi].
+inline double wrap_angle(double a) noexcept { return std::remainder(a, 2.0 * std::numbers::pi); }
+
+/// True when `a` lies within `tolerance_m` and `tolerance_rad` of `b`.
+inline bool pose_within(const FieldPose& a, const FieldPose& b, double tolerance_m,
+                        double tolerance_rad) noexcept {
+  return std::hypot(a.x_m - b.x_m, a.y_m - b.y_m) < tolerance_m &&
+         std::abs(wrap_angle(a.theta_rad - b.theta_rad)) < tolerance_rad;
+}
+
+/// The pose the point-symmetric field cannot tell from `p`: (-x, -y, theta + pi).
+inline FieldPose mirrored(const FieldPose& p) noexcept {
+  return {-p.x_m, -p.y_m, wrap_angle(p.theta_rad + std::numbers::pi)};
+}
 
 /// One detection, seen from the robot: distance and bearing of the landmark in the robot's
 /// horizontal frame (x forward, y left; bearing counterclockwise from x). For a line, the point is

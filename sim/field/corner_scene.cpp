@@ -52,10 +52,7 @@ CornerSceneStats run_corner_scenes(const control::FieldModel& field,
     s.mirror_heavier_without += true_half < 0.5 ? 1 : 0;
     const CornerSceneResult with =
         run_corner_scene(field, localization, perception, true, run_seed, frames);
-    const control::FieldPose& e = with.estimate.pose;
-    const bool at_truth =
-        std::hypot(e.x_m - truth.x_m, e.y_m - truth.y_m) < 0.3 &&
-        std::abs(std::remainder(e.theta_rad - truth.theta_rad, 2.0 * std::numbers::pi)) < 0.1745;
+    const bool at_truth = control::pose_within(with.estimate.pose, truth, 0.3, 0.1745);
     s.one_true_mode_with += with.estimate.modes == 1 && at_truth ? 1 : 0;
   }
   return s;

@@ -49,7 +49,7 @@ void KinematicWalker::step(double dt, control::OdometryIncrement& odometry) noex
   const double hw = field_.half_width_m() - params_.field_margin_m;
   if (std::abs(pose_.x_m) > hl || std::abs(pose_.y_m) > hw) {
     const double to_centre = std::atan2(-pose_.y_m, -pose_.x_m);
-    const double error = std::remainder(to_centre - pose_.theta_rad, 2.0 * std::numbers::pi);
+    const double error = control::wrap_angle(to_centre - pose_.theta_rad);
     command_[0] = std::abs(error) < 0.5 ? params_.speed_x_m_s[1] : 0.0;
     command_[1] = 0.0;
     command_[2] = std::clamp(2.0 * error, params_.turn_rate_rad_s[0], params_.turn_rate_rad_s[1]);

@@ -8,13 +8,6 @@
 #include "sim/field/simulated_perception.hpp"
 
 namespace capstep::sim {
-namespace {
-
-double heading_error(double a, double b) noexcept {
-  return std::abs(std::remainder(a - b, 2.0 * std::numbers::pi));
-}
-
-}  // namespace
 
 TrialResult run_localization_trial(const control::FieldModel& field,
                                    const control::LocalizationConfig& localization,
@@ -53,15 +46,14 @@ TrialResult run_localization_trial(const control::FieldModel& field,
     TrialSample s;
     s.t_s = t;
     s.position_error_m = std::hypot(est.x_m - truth.x_m, est.y_m - truth.y_m);
-    s.heading_error_rad = heading_error(est.theta_rad, truth.theta_rad);
+    s.heading_error_rad = std::abs(control::wrap_angle(est.theta_rad - truth.theta_rad));
     s.modes = data.estimate.modes;
     const bool valid = data.estimate.modes > 0;
-    s.correct = valid && s.position_error_m < spec.position_tolerance_m &&
-                s.heading_error_rad < spec.heading_tolerance_rad;
-    s.mirrored = valid &&
-                 std::hypot(est.x_m + truth.x_m, est.y_m + truth.y_m) < spec.position_tolerance_m &&
-                 heading_error(est.theta_rad, truth.theta_rad + std::numbers::pi) <
-                     spec.heading_tolerance_rad;
+    s.correct = valid && control::pose_within(est, truth, spec.position_tolerance_m,
+                                              spec.heading_tolerance_rad);
+    s.mirrored =
+        valid && control::pose_within(est, control::mirrored(truth), spec.position_tolerance_m,
+                                      spec.heading_tolerance_rad);
     if (!s.correct || (spec.kidnap && f < kidnap_frame)) last_wrong = f;
     r.samples.push_back(s);
   }

@@ -1,8 +1,6 @@
 #include "sim/field/perception_config.hpp"
 
-#include <fstream>
 #include <numbers>
-#include <sstream>
 #include <stdexcept>
 
 #include "control/model/yaml_checks.hpp"
@@ -100,11 +98,7 @@ PerceptionConfig perception_config_from_string(const std::string& text, const st
 }
 
 PerceptionConfig load_perception_config(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot read; start from " + kExample);
-  std::stringstream s;
-  s << in.rdbuf();
-  return perception_config_from_string(s.str(), path);
+  return perception_config_from_string(control::read_config_file(path, kExample), path);
 }
 
 }  // namespace capstep::sim

@@ -14,7 +14,7 @@ using control::LandmarkType;
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
-double wrap(double a) noexcept { return std::remainder(a, kTwoPi); }
+double wrap(double a) noexcept { return control::wrap_angle(a); }
 
 bool in_view(const CameraParams& cam, const Detection& d, double yaw) noexcept {
   return d.distance_m >= cam.min_distance_m && d.distance_m <= cam.max_distance_m &&
