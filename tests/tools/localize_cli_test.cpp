@@ -18,7 +18,7 @@ TEST(LocalizeCli, FewShortTrialsWriteTheFiguresTheTableAndTheSummary) {
   const fs::path out = fresh_path("capstep_localize");
   const auto r = run_capstep(
       "localize --trials 2 --kidnapped 1 --duration 6 --kidnap-at 3 "
-      "--jobs 2 --out " +
+      "--scene-runs 4 --jobs 2 --out " +
       out.string());
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("figure 2, without compass:"), std::string::npos) << r.output;
