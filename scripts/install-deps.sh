@@ -6,13 +6,18 @@ PKGS="build-essential cmake pkg-config git clang libclang-rt-14-dev
 libeigen3-dev libode-dev liburdfdom-dev libyaml-cpp-dev libcli11-dev
 libgtest-dev libgmock-dev googletest libbenchmark-dev
 liborocos-kdl-dev libkdl-parser-dev rt-tests gnuplot-nox libassimp-dev libtinyxml2-dev
-qemu-system-x86 cpio"
+qemu-system-x86 cpio libzstd-dev nlohmann-json3-dev"
 missing=""
 for p in $PKGS; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
     missing="$missing $p"
   fi
 done
+# Node.js and npm run the independent MCAP reader test (@mcap/core); a Node.js from elsewhere
+# (e.g. a newer one that brings its own npm) is kept.
+if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
+  missing="$missing nodejs npm"
+fi
 if [ -z "$missing" ]; then
   echo "install-deps: all packages present"
   exit 0

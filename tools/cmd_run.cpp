@@ -148,7 +148,7 @@ void run(RunArgs& a) {
                 o.pushes ? ", random pushes" : "", a.fall_protect ? ", fall protection" : "");
     const auto summary = tools::run_robot_process(hw, cycle, simulation.get(), o);
     tools::print_summary(summary, "sim");
-    std::printf("  outputs             %s (run_log.csv, summary.json, plots)\n", o.out_dir.c_str());
+    std::printf("  outputs             %s (run_log.csv, run.mcap, summary.json, plots)\n", o.out_dir.c_str());
     return;
   }
   if (a.hw == "hil") {
@@ -227,6 +227,9 @@ const tools::CommandRegistration kRun{[](CLI::App& app) {
   cmd->add_option("--seed", a->process.seed, "Seed of the simulation and the push schedule")
       ->capture_default_str();
   cmd->add_option("--out,-o", a->process.out_dir, "Output folder")->capture_default_str();
+  cmd->add_option("--mcap", a->process.mcap_path,
+                  "The MCAP log (default: <out>/run.mcap; docs/telemetry.md)");
+  cmd->add_flag("!--no-mcap", a->process.mcap, "No MCAP log");
   cmd->add_flag("!--no-png", a->process.png, "Skip the PNG plots");
   cmd->add_flag("!--no-status", a->process.status_line, "No status line every second");
   cmd->add_flag("--no-learner-file", a->no_learn_persist,

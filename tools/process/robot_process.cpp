@@ -34,6 +34,8 @@
 #include "tools/process/run_report.hpp"
 #include "tools/process/shutdown_watch.hpp"
 #include "tools/process/status_text.hpp"
+#include "tools/telemetry/run_mcap.hpp"
+#include "tools/telemetry/telemetry_sample.hpp"
 
 namespace capstep::tools {
 namespace {
@@ -76,6 +78,10 @@ struct LoopContext {
   rt::Mailbox<OperatorCommand> commands;
   rt::SpscRing<PushRequest> push_requests{64};
   rt::SpscRing<LogRecord> log;
+  // Joints, servos, attitude and CoM at the telemetry rate: 1024 samples are ~10 s of logger lag.
+  rt::SpscRing<telemetry::TelemetrySample> samples{1024};
+  std::uint64_t sample_every = 1;
+  telemetry::TelemetrySample sample;  // filled in place: 1 kB is too much to build on the stack
   rt::Mailbox<StateSnapshot> state;
   rt::LatencyHistogram compute{10000, 256};  // 1 us bins up to 10 ms
   // Read end -> cycle end (compute + write) and read overshoot past its deadline: their p99.9
@@ -114,6 +120,9 @@ struct LoopContext {
   LoopContext(HardwareInterface& h, control::RobotCycle& c, sim::Simulation* s,
               const sim::SupportSoleTruth* t, const RobotProcessOptions& o, std::int64_t period)
       : hw(h), cycle(c), sim(s), truth(t), options(o), period_ns(period), log(o.log_capacity),
+        sample_every(std::max<std::uint64_t>(
+            1, static_cast<std::uint64_t>(std::llround(1e9 / telemetry::kTelemetrySampleHz /
+                                                       static_cast<double>(period))))),
         reserve_ns(period / 4),
         world_falls_seen(o.world_falls ? o.world_falls->load(std::memory_order_relaxed) : 0) {
     if (o.fall_config != nullptr && o.protect_motion != nullptr) {
@@ -265,6 +274,10 @@ struct LoopContext {
     compute.record(end_ns - start_ns, info.cycle);
     entry.cycle = record;
     log.try_push(entry);
+    if (info.cycle % sample_every == 0) {
+      telemetry::fill_telemetry_sample(frame, command, cycle, info.cycle, sample);
+      samples.try_push(sample);
+    }
     StateSnapshot snap;
     snap.record = record;
     snap.pushes = pushes;
@@ -318,6 +331,26 @@ void preflight_writable(const fs::path& file, const std::string& what) {
   fs::remove(probe, ec);
 }
 
+/// Opens the run's MCAP log, its folder checked first (an unwritable path fails now, not after
+/// the run), with the run's settings as metadata.
+std::unique_ptr<telemetry::RunMcap> open_run_mcap(const RobotProcessOptions& o, const fs::path& out,
+                                                  const control::RobotCycle& cycle,
+                                                  std::int64_t period_ns) {
+  const fs::path path = o.mcap_path.empty() ? out / "run.mcap" : fs::path(o.mcap_path);
+  preflight_writable(path, "the MCAP log");
+  std::vector<std::string> names;
+  for (std::size_t j = 0; j < cycle.model().dof(); ++j) names.push_back(cycle.model().joint(j).name);
+  const telemetry::StringMap info = {
+      {"robot", std::string(cycle.model().name())},
+      {"controller", control::to_string(cycle.balance().config().mode)},
+      {"loop_rate_hz", std::to_string(1e9 / static_cast<double>(period_ns))},
+      {"telemetry_rate_hz", std::to_string(telemetry::kTelemetrySampleHz)},
+      {"seed", std::to_string(o.seed)},
+      {"pushes", o.pushes ? "true" : "false"},
+  };
+  return std::make_unique<telemetry::RunMcap>(path, std::move(names), info);
+}
+
 void print_status(const StateSnapshot& s, const rt::LoopStats& st, double t0_s) {
   const auto& r = s.record;
   std::printf("t %7.1f s  %-14s  support %-5s  y %+6.3f m  ydot %+6.3f m/s  steps %5u  "
@@ -352,7 +385,10 @@ RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle
   if (sim != nullptr) truth.emplace(cycle.model(), *sim);
   auto ctx = std::make_unique<LoopContext>(hw, cycle, sim, truth ? &*truth : nullptr, o,
                                            loop_options.period_ns);
-  RunLogger logger(ctx->log, out / "run_log.csv", cycle.balance().config(), truth.has_value());
+  std::unique_ptr<telemetry::RunMcap> mcap;
+  if (o.mcap) mcap = open_run_mcap(o, out, cycle, loop_options.period_ns);
+  RunLogger logger(ctx->log, out / "run_log.csv", cycle.balance().config(), truth.has_value(),
+                   &ctx->samples, mcap.get());
   rt::PeriodicLoop loop(loop_options);
   rt::install_stop_signal_handlers();
 
@@ -404,6 +440,10 @@ RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle
   loop.join();
   logger.drain();
   hw.deactivate();
+  if (mcap) {
+    mcap->write_event("run_end", std::to_string(loop.stats().cycles) + " cycles");
+    mcap->close();
+  }
 
   RobotProcessSummary s;
   const rt::LoopStats st = loop.stats();
@@ -433,6 +473,12 @@ RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle
   s.read_overshoot_p99_9_us = static_cast<double>(percentile_ns(ctx->read_overshoot, 0.999)) * 1e-3;
   s.log_records = logger.records();
   s.log_dropped = ctx->log.dropped();
+  s.samples_dropped = ctx->samples.dropped();
+  if (mcap) {
+    s.mcap_path = mcap->path().string();
+    s.mcap_messages = mcap->message_count();
+    s.mcap_bytes = mcap->bytes_written();
+  }
   s.pushes = ctx->pushes;
   s.falls = ctx->falls;
   s.falls_seen_early = ctx->falls_seen_early;
@@ -516,6 +562,13 @@ void print_summary(const RobotProcessSummary& s, const std::string& hw_name) {
   std::printf("  log records         %llu written, %llu dropped\n",
               static_cast<unsigned long long>(s.log_records),
               static_cast<unsigned long long>(s.log_dropped));
+  if (!s.mcap_path.empty())
+    std::printf("  MCAP log            %s: %llu messages, %.1f MB (%.0f kB/s of run); %llu "
+                "telemetry samples dropped\n",
+                s.mcap_path.c_str(), static_cast<unsigned long long>(s.mcap_messages),
+                static_cast<double>(s.mcap_bytes) * 1e-6,
+                s.duration_s > 0.0 ? static_cast<double>(s.mcap_bytes) * 1e-3 / s.duration_s : 0.0,
+                static_cast<unsigned long long>(s.samples_dropped));
   std::printf("  real-time rights    %s\n", s.realtime_ok ? "SCHED_FIFO + mlockall" : "missing "
                                                           "(ran without; see the warning above)");
 }

@@ -4,7 +4,8 @@
 /// that reach it only through lock-free channels:
 ///   behaviour  -> commands mailbox (walk/stop) and push ring (demo disturbances) -> loop
 ///   loop       -> log ring (one CycleRecord per cycle, with the simulation's ground truth of the
-///                 lateral CoM state when there is one) -> logger thread -> run_log.csv
+///                 lateral CoM state when there is one) -> logger thread -> run_log.csv, run.mcap
+///   loop       -> sample ring (joints, servos, attitude, CoM at 100 Hz) -> logger -> run.mcap
 ///   loop       -> state mailbox (latest snapshot)        -> status thread (one line a second)
 /// The loop never blocks on them: a full ring drops (and counts) a record, a mailbox write is
 /// wait-free.
@@ -40,6 +41,10 @@ struct RobotProcessOptions {
   bool status_line = true;
   bool png = true;
   std::size_t log_capacity = 1u << 14;  ///< records buffered between loop and logger
+  /// The MCAP log (docs/telemetry.md): "" = <out_dir>/run.mcap; its folder must exist (checked
+  /// before the loop starts). Off with `mcap` false.
+  std::string mcap_path;
+  bool mcap = true;
   /// Falls of a world that resets the robot itself (hil: the world behind the emulated
   /// devices): each one resets the controller and stands before walking again, as after a
   /// simulated fall. Null: none.
@@ -81,6 +86,9 @@ struct RobotProcessSummary {
   double latency_p50_us = 0.0, latency_p99_us = 0.0, latency_max_us = 0.0;
   double compute_p50_us = 0.0, compute_p99_us = 0.0, compute_p99_9_us = 0.0, compute_max_us = 0.0;
   std::uint64_t log_records = 0, log_dropped = 0;
+  std::uint64_t samples_dropped = 0;      ///< telemetry samples the full sample ring dropped
+  std::string mcap_path;                  ///< "" without an MCAP log
+  std::uint64_t mcap_messages = 0, mcap_bytes = 0;
   int pushes = 0, falls = 0, steps = 0;
   /// With fall protection: falls the monitor saw before the simulation's fall detection, and the
   /// mean time it saw them earlier (detection -> the simulation's fall flag).

@@ -4,8 +4,22 @@
 
 namespace capstep::tools {
 
+void RunLogger::write_samples(std::uint64_t up_to_cycle) {
+  if (samples_ == nullptr)
+    return;
+  while (const telemetry::TelemetrySample *s = samples_->front()) {
+    if (s->cycle > up_to_cycle)
+      return;
+    if (mcap_ != nullptr)
+      mcap_->write_sample(*s);
+    samples_->pop();
+  }
+}
+
 void RunLogger::write(const LogRecord &e) {
   const control::CycleRecord &r = e.cycle;
+  if (mcap_ != nullptr)
+    mcap_->write_cycle(r, e.true_y_m, e.true_ydot_m_s);
   std::fprintf(file_,
                "%llu,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,%d,%.4f,%.4f,%.5f,%.5f,%.5f,"
                "%.5f,%u,%u,%u,"

@@ -1,7 +1,8 @@
 #pragma once
 /// The robot process's logger thread side (tools/process/robot_process): drains
-/// the loop's log ring into run_log.csv, the push segmenter (the step
-/// efficiency) and the plots' series, within fixed memory bounds over hours.
+/// the loop's log ring into run_log.csv, run.mcap (with the telemetry samples'
+/// ring), the push segmenter (the step efficiency) and the plots' series,
+/// within fixed memory bounds over hours.
 /// Lowest priority; allocates and writes files (not the loop).
 #include <cstdio>
 #include <filesystem>
@@ -15,6 +16,7 @@
 #include "sim/experiment/push_segmenter.hpp"
 #include "tools/process/decimating_series.hpp"
 #include "tools/process/loop_channels.hpp"
+#include "tools/telemetry/run_mcap.hpp"
 
 namespace capstep::tools {
 
@@ -27,14 +29,17 @@ constexpr std::size_t kPlotRows = 10000;
 constexpr std::size_t kPushesWithTrajectories = 30;
 
 /// Drains the log ring into run_log.csv and the push segmenter (lowest
-/// priority). The segmenter reads the ground truth when the run has it (the
-/// embedded simulation), as the push experiment does, else the controller's
-/// estimate.
+/// priority), and with `mcap` the log and sample rings into run.mcap. The
+/// segmenter reads the ground truth when the run has it (the embedded
+/// simulation), as the push experiment does, else the controller's estimate.
 class RunLogger {
 public:
   RunLogger(rt::SpscRing<LogRecord> &log, const std::filesystem::path &csv,
-            const control::BalanceConfig &bc, bool ground_truth)
-      : log_(log), file_(std::fopen(csv.c_str(), "w")),
+            const control::BalanceConfig &bc, bool ground_truth,
+            rt::SpscRing<telemetry::TelemetrySample> *samples = nullptr,
+            telemetry::RunMcap *mcap = nullptr)
+      : log_(log), samples_(samples), mcap_(mcap),
+        file_(std::fopen(csv.c_str(), "w")),
         segmenter_(
             {bc.controller.omega, bc.controller.alpha, 3.0, 0.01, 0.005}),
         mode_(control::to_string(bc.mode)), ground_truth_(ground_truth) {
@@ -53,14 +58,17 @@ public:
   RunLogger(const RunLogger &) = delete;
   RunLogger &operator=(const RunLogger &) = delete;
 
-  /// Writes everything queued; returns the number of records written.
+  /// Writes everything queued; returns the number of records written. The
+  /// samples go into run.mcap in cycle order among the records.
   std::size_t drain() {
     std::size_t n = 0;
     LogRecord r;
     while (log_.try_pop(r)) {
+      write_samples(r.cycle.cycle);
       write(r);
       ++n;
     }
+    write_samples(~std::uint64_t{0});
     records_ += n;
     return n;
   }
@@ -75,8 +83,11 @@ public:
 
 private:
   void write(const LogRecord &e);
+  void write_samples(std::uint64_t up_to_cycle);
 
   rt::SpscRing<LogRecord> &log_;
+  rt::SpscRing<telemetry::TelemetrySample> *samples_;
+  telemetry::RunMcap *mcap_;
   std::FILE *file_;
   sim::PushSegmenter segmenter_;
   std::string mode_;

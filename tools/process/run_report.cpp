@@ -35,10 +35,9 @@ void write_histogram(const fs::path& csv, const rt::LatencyHistogram& h) {
 
 }  // namespace
 
-void write_run_report(const fs::path& out, const RobotProcessSummary& s, const RunSeries& series,
-                      const rt::LatencyHistogram& latency, const rt::LatencyHistogram& compute,
-                      const std::vector<sim::PushRecord>& pushes,
-                      const control::BalanceConfig& balance, bool png) {
+void write_run_plots(const fs::path& out, const RunSeries& series,
+                     const rt::LatencyHistogram& latency, const rt::LatencyHistogram& compute,
+                     bool png) {
   {
     CsvTable t;
     t.header = {"t_s", "com_y_in_support_m", "com_ydot_in_support_m_s"};
@@ -85,6 +84,13 @@ void write_run_report(const fs::path& out, const RobotProcessSummary& s, const R
                    "steps"}};
     render_png(lat, (out / "latency_histogram.png").string());
   }
+}
+
+void write_run_report(const fs::path& out, const RobotProcessSummary& s, const RunSeries& series,
+                      const rt::LatencyHistogram& latency, const rt::LatencyHistogram& compute,
+                      const std::vector<sim::PushRecord>& pushes,
+                      const control::BalanceConfig& balance, bool png) {
+  write_run_plots(out, series, latency, compute, png);
   if (!pushes.empty()) {
     sim::PushReportOptions o;
     o.omega_1_s = balance.controller.omega;
@@ -130,6 +136,9 @@ void write_run_report(const fs::path& out, const RobotProcessSummary& s, const R
      << "  \"loop_allocations_after_warmup\": " << s.allocations_after_warmup << ",\n"
      << "  \"log_records\": " << s.log_records << ",\n"
      << "  \"log_dropped\": " << s.log_dropped << ",\n"
+     << "  \"telemetry_samples_dropped\": " << s.samples_dropped << ",\n"
+     << "  \"mcap_messages\": " << s.mcap_messages << ",\n"
+     << "  \"mcap_bytes\": " << s.mcap_bytes << ",\n"
      << "  \"realtime_rights\": " << (s.realtime_ok ? "true" : "false") << "\n}\n";
 }
 

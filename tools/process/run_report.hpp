@@ -22,6 +22,13 @@ struct RunSeries {
   const std::vector<double>& fall_t_s;
 };
 
+/// The lateral CoM and latency plots with their CSVs (com_lateral, events, latency_histogram,
+/// compute_histogram); PNGs only with `png`. Also what `capstep log plot` redraws from run.mcap.
+void write_run_plots(const std::filesystem::path& out, const RunSeries& series,
+                     const rt::LatencyHistogram& latency, const rt::LatencyHistogram& compute,
+                     bool png);
+
+/// summary.json, the plots (write_run_plots) and, with pushes, the push experiment's figures.
 void write_run_report(const std::filesystem::path& out, const RobotProcessSummary& summary,
                       const RunSeries& series, const rt::LatencyHistogram& latency,
                       const rt::LatencyHistogram& compute,

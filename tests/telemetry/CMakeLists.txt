@@ -1,0 +1,8 @@
+# The telemetry library's unit tests, and the independent reader: @mcap/core from the npm registry
+# reads a `capstep run` MCAP log (skipped where node or npm are missing).
+capstep_add_test_folder(telemetry_tests DEPS capstep_telemetry nlohmann_json::nlohmann_json)
+add_test(NAME TelemetryNpm.McapCoreReadsARunLog
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mcap_npm_reader_test.sh $<TARGET_FILE:capstep>
+                 ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/npm_reader)
+set_tests_properties(TelemetryNpm.McapCoreReadsARunLog PROPERTIES SKIP_RETURN_CODE 77
+                     TIMEOUT 180)
