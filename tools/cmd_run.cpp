@@ -41,6 +41,7 @@ struct RunArgs {
   int cpu = -1;
   bool no_pushes = false;
   bool no_learn_persist = false;
+  bool no_params = false;
   double rate_hz = 0.0;  // 0: the servo rate of config/robot.yaml
   tools::HilOptions hil;
   std::string hardware;  // --hw real: the hardware file
@@ -99,6 +100,7 @@ void run(RunArgs& a) {
 
   tools::RobotProcessOptions& o = a.process;
   o.pushes = !a.no_pushes;
+  if (!a.no_params) o.balance_file = a.files.balance_config;
   const double rate_hz = a.rate_hz > 0.0 ? a.rate_hz : model.config().servo_rate_hz;
   o.loop.period_ns = static_cast<std::int64_t>(1e9 / rate_hz + 0.5);
   cycle.set_period(1.0 / rate_hz);
@@ -230,6 +232,10 @@ const tools::CommandRegistration kRun{[](CLI::App& app) {
   cmd->add_option("--mcap", a->process.mcap_path,
                   "The MCAP log (default: <out>/run.mcap; docs/telemetry.md)");
   cmd->add_flag("!--no-mcap", a->process.mcap, "No MCAP log");
+  cmd->add_option("--param-socket", a->process.param_socket,
+                  "Unix socket of the live parameters for `capstep param` (default: "
+                  "<out>/param.sock)");
+  cmd->add_flag("--no-params", a->no_params, "No live parameters");
   cmd->add_flag("!--no-png", a->process.png, "Skip the PNG plots");
   cmd->add_flag("!--no-status", a->process.status_line, "No status line every second");
   cmd->add_flag("--no-learner-file", a->no_learn_persist,

@@ -216,34 +216,24 @@ void write_alpha_delta(const std::string& path, double alpha, double delta) {
   write_identified(path, alpha, delta, std::nullopt);
 }
 
-void write_identified(const std::string& path, double alpha, double delta,
-                      std::optional<double> identified_c) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open: " + std::strerror(errno));
+std::string with_balance_value(const std::string& yaml_text, const std::string& section,
+                               const std::string& key, const std::string& value,
+                               const std::string& name) {
+  std::istringstream in(yaml_text);
   std::ostringstream out;
   std::string line;
-  bool in_controller = false;
+  std::string current;  // the top-level section the line is in
   int replaced = 0;
   while (std::getline(in, line)) {
     if (!line.empty() && line[0] != ' ' && line[0] != '#') {
-      in_controller = line.rfind("controller:", 0) == 0;
+      const std::size_t colon = line.find(':');
+      current = colon == std::string::npos ? "" : line.substr(0, colon);
     }
-    // An indented "alpha: <value>  # comment" or "delta: ..." line of the controller section.
+    // An indented "key: <value>  # comment" line of the section.
     const std::size_t indent = line.find_first_not_of(' ');
-    const bool is_alpha =
-        indent != std::string::npos && indent > 0 && line.compare(indent, 6, "alpha:") == 0;
-    const bool is_delta =
-        indent != std::string::npos && indent > 0 && line.compare(indent, 6, "delta:") == 0;
-    const bool is_c = identified_c && indent != std::string::npos && indent > 0 &&
-                      line.compare(indent, 13, "identified_c:") == 0;
-    if (in_controller && (is_alpha || is_delta || is_c)) {
-      char value[32];
-      if (is_c)
-        std::snprintf(value, sizeof value, "%.2f", *identified_c);
-      else
-        std::snprintf(value, sizeof value, "%.4f", is_alpha ? alpha : delta);
-      const std::size_t key_len = is_c ? 13 : 6;
-      std::string head = line.substr(0, indent + key_len) + " " + value;
+    if (current == section && indent != std::string::npos && indent > 0 &&
+        line.compare(indent, key.size() + 1, key + ":") == 0) {
+      std::string head = line.substr(0, indent + key.size() + 1) + " " + value;
       // Keep a comment where it was, at least one space after the value.
       const std::size_t hash = line.find('#', indent);
       if (hash != std::string::npos) {
@@ -254,12 +244,33 @@ void write_identified(const std::string& path, double alpha, double delta,
     }
     out << line << "\n";
   }
-  if (replaced != (identified_c ? 3 : 2)) {
-    throw std::runtime_error(path +
-                             ": controller.alpha / controller.delta / controller.identified_c "
-                             "lines not found; restore the file from config/balance.yaml");
+  if (replaced != 1) {
+    throw std::runtime_error(name + ": " + section + "." + key + ": " +
+                             (replaced == 0 ? "no such line" : "more than one line") +
+                             "; restore the file from config/balance.yaml");
   }
-  const std::string text = out.str();
+  return out.str();
+}
+
+void write_identified(const std::string& path, double alpha, double delta,
+                      std::optional<double> identified_c) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open: " + std::strerror(errno));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  char value[32];
+  std::snprintf(value, sizeof value, "%.4f", alpha);
+  std::string text = with_balance_value(ss.str(), "controller", "alpha", value, path);
+  std::snprintf(value, sizeof value, "%.4f", delta);
+  text = with_balance_value(text, "controller", "delta", value, path);
+  if (identified_c) {
+    std::snprintf(value, sizeof value, "%.2f", *identified_c);
+    text = with_balance_value(text, "controller", "identified_c", value, path);
+  }
+  write_balance_text(path, text);
+}
+
+void write_balance_text(const std::string& path, const std::string& text) {
   parse_balance_config(text, path);  // refuse to write something we could not load back
   const std::string tmp = path + ".tmp." + std::to_string(::getpid());
   {

@@ -24,6 +24,15 @@ struct BalanceConfig {
 BalanceConfig load_balance_config(const std::string& path);
 BalanceConfig parse_balance_config(const std::string& yaml_text, const std::string& name);
 
+/// `yaml_text` with the value of `section`.`key` replaced (the line's indent and comment kept);
+/// throws std::runtime_error naming `name` and the key when the line is missing or repeated. The
+/// result is not validated: parse it (parse_balance_config) before use.
+std::string with_balance_value(const std::string& yaml_text, const std::string& section,
+                               const std::string& key, const std::string& value,
+                               const std::string& name);
+/// Writes `text` to `path` atomically (temp file + rename) after checking it loads
+/// (parse_balance_config); throws naming the path otherwise.
+void write_balance_text(const std::string& path, const std::string& text);
 /// Writes alpha and delta into an existing balance config file in place (keeping comments and
 /// every other line), atomically (temp file + rename). Used by `capstep identify`.
 void write_alpha_delta(const std::string& path, double alpha, double delta);

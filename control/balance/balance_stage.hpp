@@ -65,6 +65,16 @@ class BalanceStage {
                               std::size_t q_size) noexcept;
 
   void set_mode(BalanceMode mode) noexcept { config_.mode = mode; }
+  /// Live tuning: the controller's, the learner's (its grid unchanged) and the gait's parameters,
+  /// validated by the caller (parse_balance_config), used from the next update on. Loop function.
+  void set_params(const CaptureStepParams& controller, const StepLearnerParams& learner,
+                  const SteppingGaitParams& gait) noexcept {
+    config_.controller = controller;
+    config_.learner = learner;
+    config_.gait = gait;
+    learner_.set_params(learner, controller.alpha);
+    gait_.set_params(gait);
+  }
   BalanceMode mode() const noexcept { return config_.mode; }
   int support_sign() const noexcept { return gait_.support_sign(); }
   const BalanceOutput& output() const noexcept { return out_; }

@@ -94,6 +94,13 @@ class StepLearner {
   void clear() noexcept;
 
   const StepLearnerParams& params() const noexcept { return params_; }
+  /// Replaces the rates and bounds (eta, max_correction, max_error, disturbance_energy,
+  /// record_from_phase) and alpha, keeping the table. Precondition: the grid (y_*, ydot_*) is the
+  /// one the table was sized for, and validate(params) is empty. Loop function.
+  void set_params(const StepLearnerParams& params, double alpha) noexcept {
+    params_ = params;
+    alpha_ = alpha;
+  }
   double alpha() const noexcept { return alpha_; }
   const StepLearnerStats& stats() const noexcept { return stats_; }
   /// Node values, index iy * ydot_nodes + id.

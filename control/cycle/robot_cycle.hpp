@@ -46,6 +46,8 @@ enum CycleFlags : std::uint16_t {
   kCycleDeviceHold = 1U << 9,
   kCycleSupplyWarning = 1U << 10,       ///< the supply is below faults.supply_warn_v
   kCycleTemperatureWarning = 1U << 11,  ///< a servo is above faults.temperature_warn_c
+  /// Filled by the loop: parameters changed while running took effect in this cycle.
+  kCycleParamsApplied = 1U << 12,
 };
 
 /// What one cycle saw and decided: the log record of the robot process and the input of the

@@ -134,6 +134,9 @@ class SteppingGait {
   /// the commanded touchdowns (leg odometry, +x forward).
   double sagittal_odometry() const noexcept { return x_odometry_; }
   const SteppingGaitParams& params() const noexcept { return params_; }
+  /// Replaces the parameters (validated by the caller: validate(params) empty); the gait uses them
+  /// from its next update on, mid-step included (live tuning). Loop function.
+  void set_params(const SteppingGaitParams& params) noexcept { params_ = params; }
 
  private:
   void exchange() noexcept;

@@ -34,6 +34,7 @@
 #include "tools/process/run_report.hpp"
 #include "tools/process/shutdown_watch.hpp"
 #include "tools/process/status_text.hpp"
+#include "tools/telemetry/param_server.hpp"
 #include "tools/telemetry/run_mcap.hpp"
 #include "tools/telemetry/telemetry_sample.hpp"
 
@@ -83,6 +84,10 @@ struct LoopContext {
   std::uint64_t sample_every = 1;
   telemetry::TelemetrySample sample;  // filled in place: 1 kB is too much to build on the stack
   rt::Mailbox<StateSnapshot> state;
+  // Live parameters: the server writes a complete set, the loop takes it at a cycle's start.
+  rt::Mailbox<telemetry::LiveBalanceParams> params;
+  std::uint64_t params_version = 0;
+  rt::SpscRing<telemetry::ParamChange> param_changes{64};  // server -> logger
   rt::LatencyHistogram compute{10000, 256};  // 1 us bins up to 10 ms
   // Read end -> cycle end (compute + write) and read overshoot past its deadline: their p99.9
   // is the time the read leaves before the cycle deadline.
@@ -199,7 +204,18 @@ struct LoopContext {
       }
     }
 
+    // A parameter change takes effect at this cycle boundary, before the cycle computes.
+    bool params_applied = false;
+    if (params.version() != params_version) {
+      telemetry::LiveBalanceParams live;
+      if (const std::uint64_t v = params.try_read(live, 4); v != 0) {
+        cycle.balance().set_params(live.controller, live.learner, live.gait);
+        params_version = v;
+        params_applied = true;
+      }
+    }
     control::CycleRecord record = cycle.update(frame, command);
+    if (params_applied) record.flags |= control::kCycleParamsApplied;
     if (options.lifecycle != nullptr) {
       options.lifecycle->apply(t, frame, cycle, command);
       const RobotState now = options.lifecycle->state();
@@ -388,7 +404,24 @@ RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle
   std::unique_ptr<telemetry::RunMcap> mcap;
   if (o.mcap) mcap = open_run_mcap(o, out, cycle, loop_options.period_ns);
   RunLogger logger(ctx->log, out / "run_log.csv", cycle.balance().config(), truth.has_value(),
-                   &ctx->samples, mcap.get());
+                   &ctx->samples, mcap.get(), &ctx->param_changes);
+  std::unique_ptr<telemetry::ParamServer> params;
+  if (!o.balance_file.empty()) {
+    params = std::make_unique<telemetry::ParamServer>(o.balance_file, ctx->params,
+                                                      ctx->param_changes);
+    const std::string socket =
+        o.param_socket.empty() ? (out / "param.sock").string() : o.param_socket;
+    try {
+      params->start(socket);
+      std::printf("live parameters on %s (capstep param list --socket %s)\n", socket.c_str(),
+                  socket.c_str());
+    } catch (const std::runtime_error& e) {
+      if (!o.param_socket.empty()) throw;  // asked for: an error
+      // The default socket (a long --out path, another run on the same folder): run without.
+      std::fprintf(stderr, "capstep run: warning: live parameters off: %s\n", e.what());
+      params.reset();
+    }
+  }
   rt::PeriodicLoop loop(loop_options);
   rt::install_stop_signal_handlers();
 
@@ -436,6 +469,7 @@ RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle
     }
   }
   behavior_thread.stop();
+  if (params) params->stop();
   loop.request_stop();
   loop.join();
   logger.drain();

@@ -45,6 +45,11 @@ struct RobotProcessOptions {
   /// before the loop starts). Off with `mcap` false.
   std::string mcap_path;
   bool mcap = true;
+  /// Live parameters (tools/telemetry/param_server.hpp): the balance config the cycle was built
+  /// from, served on a unix socket ("" = <out_dir>/param.sock) for `capstep param`. Off when
+  /// balance_file is empty.
+  std::string balance_file;
+  std::string param_socket;
   /// Falls of a world that resets the robot itself (hil: the world behind the emulated
   /// devices): each one resets the controller and stands before walking again, as after a
   /// simulated fall. Null: none.

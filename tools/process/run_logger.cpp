@@ -16,10 +16,25 @@ void RunLogger::write_samples(std::uint64_t up_to_cycle) {
   }
 }
 
+/// The parameter changes the loop applied in the cycle at `t_s`, one /events message each.
+void RunLogger::write_param_changes(double t_s) {
+  telemetry::ParamChange c;
+  while (param_changes_ != nullptr && param_changes_->try_pop(c)) {
+    if (mcap_ == nullptr)
+      continue;
+    char detail[128];
+    std::snprintf(detail, sizeof detail, "%s = %.10g (was %.10g)", c.name.data(),
+                  c.new_value, c.old_value);
+    mcap_->write_event("parameter", detail, t_s);
+  }
+}
+
 void RunLogger::write(const LogRecord &e) {
   const control::CycleRecord &r = e.cycle;
   if (mcap_ != nullptr)
     mcap_->write_cycle(r, e.true_y_m, e.true_ydot_m_s);
+  if (r.flags & control::kCycleParamsApplied)
+    write_param_changes(r.t_s);
   std::fprintf(file_,
                "%llu,%.6f,%.6f,%.6f,%.5f,%.5f,%.5f,%d,%.4f,%.4f,%.5f,%.5f,%.5f,"
                "%.5f,%u,%u,%u,"

@@ -16,6 +16,7 @@
 #include "sim/experiment/push_segmenter.hpp"
 #include "tools/process/decimating_series.hpp"
 #include "tools/process/loop_channels.hpp"
+#include "tools/telemetry/live_params.hpp"
 #include "tools/telemetry/run_mcap.hpp"
 
 namespace capstep::tools {
@@ -37,8 +38,9 @@ public:
   RunLogger(rt::SpscRing<LogRecord> &log, const std::filesystem::path &csv,
             const control::BalanceConfig &bc, bool ground_truth,
             rt::SpscRing<telemetry::TelemetrySample> *samples = nullptr,
-            telemetry::RunMcap *mcap = nullptr)
-      : log_(log), samples_(samples), mcap_(mcap),
+            telemetry::RunMcap *mcap = nullptr,
+            rt::SpscRing<telemetry::ParamChange> *param_changes = nullptr)
+      : log_(log), samples_(samples), mcap_(mcap), param_changes_(param_changes),
         file_(std::fopen(csv.c_str(), "w")),
         segmenter_(
             {bc.controller.omega, bc.controller.alpha, 3.0, 0.01, 0.005}),
@@ -84,10 +86,12 @@ public:
 private:
   void write(const LogRecord &e);
   void write_samples(std::uint64_t up_to_cycle);
+  void write_param_changes(double t_s);
 
   rt::SpscRing<LogRecord> &log_;
   rt::SpscRing<telemetry::TelemetrySample> *samples_;
   telemetry::RunMcap *mcap_;
+  rt::SpscRing<telemetry::ParamChange> *param_changes_;
   std::FILE *file_;
   sim::PushSegmenter segmenter_;
   std::string mode_;

@@ -1,0 +1,31 @@
+#pragma once
+/// What the parameter server (param_server.hpp) hands to the loop and to the logger. Both
+/// trivially copyable: the loop takes LiveBalanceParams from a seqlock mailbox at the start of a
+/// cycle (a lock-free swap at the cycle boundary), the logger takes ParamChange from an SPSC ring.
+#include <array>
+#include <cstdint>
+#include <type_traits>
+
+#include "control/balance/capture_step_controller.hpp"
+#include "control/balance/step_learner.hpp"
+#include "control/gait/stepping_gait.hpp"
+
+namespace capstep::telemetry {
+
+/// Server -> loop: the whole set of live balance parameters, validated by the YAML loader.
+struct LiveBalanceParams {
+  control::CaptureStepParams controller;
+  control::StepLearnerParams learner;
+  control::SteppingGaitParams gait;
+};
+
+/// Server -> logger: one accepted change, for the /events message of the cycle that applied it.
+struct ParamChange {
+  std::array<char, 48> name{};  ///< "section.key", NUL-terminated
+  double old_value = 0.0, new_value = 0.0;
+};
+
+static_assert(std::is_trivially_copyable_v<LiveBalanceParams>, "travels through a Mailbox");
+static_assert(std::is_trivially_copyable_v<ParamChange>, "travels through an SPSC ring");
+
+}  // namespace capstep::telemetry
