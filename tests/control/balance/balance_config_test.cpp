@@ -155,5 +155,27 @@ TEST(BalanceConfig, WriteIdentifiedWritesCBesideAlphaAndDelta) {
   std::filesystem::remove_all(dir);
 }
 
+TEST(BalanceConfig, WithBalanceValueReplacesOneKeyOfOneSectionKeepingItsComment) {
+  const std::string text =
+      with_balance_value(repo_text(), "gait", "step_height", "0.04", "balance.yaml");
+  EXPECT_NE(text.find("  step_height: 0.04 "), std::string::npos);
+  EXPECT_NE(text.find("# m, swing foot lift"), std::string::npos);
+  EXPECT_DOUBLE_EQ(parse_balance_config(text, "edited").gait.step_height, 0.04);
+  // max_step_time is a key of both controller and gait: only the section's line changes.
+  const BalanceConfig c = parse_balance_config(
+      with_balance_value(repo_text(), "gait", "max_step_time", "0.7", "b"), "edited");
+  EXPECT_DOUBLE_EQ(c.gait.max_step_time, 0.7);
+  EXPECT_DOUBLE_EQ(c.controller.max_step_time,
+                   parse_balance_config(repo_text(), "repo").controller.max_step_time);
+  try {
+    with_balance_value(repo_text(), "gait", "no_such_key", "1", "balance.yaml");
+    FAIL() << "no error";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("balance.yaml: gait.no_such_key: no such line"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
 }  // namespace
 }  // namespace capstep::control
