@@ -33,6 +33,9 @@ TEST(JsonWriter, WritesNullForNonFiniteNumbersAndFixedDecimals) {
   w.value(std::numeric_limits<float>::infinity()).fixed(1.5, 3).end_array();
   EXPECT_EQ(w.view(), "[null,null,1.500]");
   w.clear();
+  w.begin_array().fixed(1.5, 3).fixed(1e300, 6).end_array();  // past fixed notation's buffer
+  EXPECT_EQ(w.view(), "[1.500,1e+300]");
+  w.clear();
   w.begin_object().field("s", "a\nb").end_object();
   EXPECT_EQ(w.view(), R"({"s":"a\u000ab"})");
 }

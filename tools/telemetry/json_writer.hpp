@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <string>
 #include <string_view>
+#include <system_error>
 
 namespace capstep::telemetry {
 
@@ -40,6 +41,10 @@ class JsonWriter {
     if (!std::isfinite(v)) return raw("null");
     char buf[64];
     const auto r = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, decimals);
+    if (r.ec != std::errc()) {  // too large for fixed notation (a diverged estimate): exponent
+      comma_ = false;
+      return number(v);
+    }
     out_.append(buf, static_cast<std::size_t>(r.ptr - buf));
     comma_ = true;
     return *this;
