@@ -4,5 +4,7 @@ capstep_add_test_folder(telemetry_tests DEPS capstep_telemetry nlohmann_json::nl
 add_test(NAME TelemetryNpm.McapCoreReadsARunLog
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/mcap_npm_reader_test.sh $<TARGET_FILE:capstep>
                  ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/npm_reader)
+# Alone: its 10 s real-time run and node's parse of 13,000 messages would load the 2-core CI
+# machine under the other real-time end-to-end tests.
 set_tests_properties(TelemetryNpm.McapCoreReadsARunLog PROPERTIES SKIP_RETURN_CODE 77
-                     TIMEOUT 180)
+                     TIMEOUT 180 RUN_SERIAL TRUE)

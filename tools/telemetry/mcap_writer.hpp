@@ -25,8 +25,12 @@ struct McapWriterOptions {
   std::string profile;              ///< the header's profile ("" = none of the well-known ones)
   std::string library = "capstep";  ///< the header's writer name
   bool compress = true;             ///< zstd chunks (else uncompressed)
-  int zstd_level = 9;  ///< ~15 % smaller than 3 on run logs at ~2 % of a core (docs/telemetry.md)
-  std::size_t chunk_size = 1U << 20;  ///< uncompressed bytes before a chunk is closed
+  /// zstd's default: level 9 makes run logs ~15 % smaller but costs 3x the CPU in bursts that
+  /// compete with the devices' threads on a small machine (docs/telemetry.md).
+  int zstd_level = 3;
+  /// Uncompressed bytes before a chunk is closed: ~0.4 s of a 1 kHz run, so each compression is
+  /// a short burst and a killed run loses little; larger chunks compress no better.
+  std::size_t chunk_size = 256U << 10;
 };
 
 class McapWriter {

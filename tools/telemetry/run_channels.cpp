@@ -243,8 +243,8 @@ void encode_cycle(const control::CycleRecord& r, double true_y_m, double true_yd
   w.key("t_s").fixed(r.t_s, 6);
   w.field("cycle", r.cycle);
   // Cut (not rounded) to whole us: a value keeps its 1 us histogram bin when read back.
-  w.key("latency_us").fixed(std::floor(double{r.latency_us}), kMicros);
-  w.key("compute_us").fixed(std::floor(double{r.compute_us}), kMicros);
+  w.key("latency_us").fixed(std::floor(static_cast<double>(r.latency_us)), kMicros);
+  w.key("compute_us").fixed(std::floor(static_cast<double>(r.compute_us)), kMicros);
   w.key("phase").fixed(r.phase, kPhase);
   w.field("support_sign", int{r.support_sign}).field("steps", r.steps);
   w.field("walking", (r.flags & control::kCycleWalking) != 0).field("flags", unsigned{r.flags});

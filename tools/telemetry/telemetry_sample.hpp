@@ -12,7 +12,7 @@
 
 namespace capstep::telemetry {
 
-/// Joint states, attitude and CoM: 100 Hz (a 1 h run of 20 joints: ~110 MB of JSON before
+/// Joint states, attitude and CoM: 100 Hz (20 joints: ~120 kB/s of /joint_states JSON before
 /// compression); the servos' temperatures and voltages every kServoEvery-th sample (10 Hz).
 inline constexpr double kTelemetrySampleHz = 100.0;
 inline constexpr int kServoEvery = 10;
