@@ -152,6 +152,9 @@ class SteppingGait {
   /// them).
   double planned_stride_sum() const noexcept { return stride_sum_; }
   const SteppingGaitParams& params() const noexcept { return params_; }
+  /// Replaces the parameters (validated by the caller: validate(params) empty); the gait uses them
+  /// from its next update on, mid-step included (live tuning). Loop function.
+  void set_params(const SteppingGaitParams& params) noexcept { params_ = params; }
 
  private:
   void exchange() noexcept;

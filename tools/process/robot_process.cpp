@@ -34,6 +34,9 @@
 #include "tools/process/run_report.hpp"
 #include "tools/process/shutdown_watch.hpp"
 #include "tools/process/status_text.hpp"
+#include "tools/telemetry/param_server.hpp"
+#include "tools/telemetry/run_mcap.hpp"
+#include "tools/telemetry/telemetry_sample.hpp"
 
 namespace capstep::tools {
 namespace {
@@ -76,7 +79,15 @@ struct LoopContext {
   rt::Mailbox<OperatorCommand> commands;
   rt::SpscRing<PushRequest> push_requests{64};
   rt::SpscRing<LogRecord> log;
+  // Joints, servos, attitude and CoM at the telemetry rate: 1024 samples are ~10 s of logger lag.
+  rt::SpscRing<telemetry::TelemetrySample> samples{1024};
+  std::uint64_t sample_every = 1;
+  telemetry::TelemetrySample sample;  // filled in place: 1 kB is too much to build on the stack
   rt::Mailbox<StateSnapshot> state;
+  // Live parameters: the server writes a complete set, the loop takes it at a cycle's start.
+  rt::Mailbox<telemetry::LiveBalanceParams> params;
+  std::uint64_t params_version = 0;
+  rt::SpscRing<telemetry::ParamChange> param_changes{64};  // server -> logger
   rt::LatencyHistogram compute{10000, 256};  // 1 us bins up to 10 ms
   // Read end -> cycle end (compute + write) and read overshoot past its deadline: their p99.9
   // is the time the read leaves before the cycle deadline.
@@ -114,6 +125,9 @@ struct LoopContext {
   LoopContext(HardwareInterface& h, control::RobotCycle& c, sim::Simulation* s,
               const sim::SupportSoleTruth* t, const RobotProcessOptions& o, std::int64_t period)
       : hw(h), cycle(c), sim(s), truth(t), options(o), period_ns(period), log(o.log_capacity),
+        sample_every(std::max<std::uint64_t>(
+            1, static_cast<std::uint64_t>(std::llround(1e9 / telemetry::kTelemetrySampleHz /
+                                                       static_cast<double>(period))))),
         reserve_ns(period / 4),
         world_falls_seen(o.world_falls ? o.world_falls->load(std::memory_order_relaxed) : 0) {
     if (o.fall_config != nullptr && o.protect_motion != nullptr) {
@@ -190,7 +204,18 @@ struct LoopContext {
       }
     }
 
+    // A parameter change takes effect at this cycle boundary, before the cycle computes.
+    bool params_applied = false;
+    if (params.version() != params_version) {
+      telemetry::LiveBalanceParams live;
+      if (const std::uint64_t v = params.try_read(live, 4); v != 0) {
+        cycle.balance().set_params(live.controller, live.learner, live.gait);
+        params_version = v;
+        params_applied = true;
+      }
+    }
     control::CycleRecord record = cycle.update(frame, command);
+    if (params_applied) record.flags |= control::kCycleParamsApplied;
     if (options.lifecycle != nullptr) {
       options.lifecycle->apply(t, frame, cycle, command);
       const RobotState now = options.lifecycle->state();
@@ -265,6 +290,10 @@ struct LoopContext {
     compute.record(end_ns - start_ns, info.cycle);
     entry.cycle = record;
     log.try_push(entry);
+    if (info.cycle % sample_every == 0) {
+      telemetry::fill_telemetry_sample(frame, command, cycle, info.cycle, sample);
+      samples.try_push(sample);
+    }
     StateSnapshot snap;
     snap.record = record;
     snap.pushes = pushes;
@@ -318,6 +347,26 @@ void preflight_writable(const fs::path& file, const std::string& what) {
   fs::remove(probe, ec);
 }
 
+/// Opens the run's MCAP log, its folder checked first (an unwritable path fails now, not after
+/// the run), with the run's settings as metadata.
+std::unique_ptr<telemetry::RunMcap> open_run_mcap(const RobotProcessOptions& o, const fs::path& out,
+                                                  const control::RobotCycle& cycle,
+                                                  std::int64_t period_ns) {
+  const fs::path path = o.mcap_path.empty() ? out / "run.mcap" : fs::path(o.mcap_path);
+  preflight_writable(path, "the MCAP log");
+  std::vector<std::string> names;
+  for (std::size_t j = 0; j < cycle.model().dof(); ++j) names.push_back(cycle.model().joint(j).name);
+  const telemetry::StringMap info = {
+      {"robot", std::string(cycle.model().name())},
+      {"controller", control::to_string(cycle.balance().config().mode)},
+      {"loop_rate_hz", std::to_string(1e9 / static_cast<double>(period_ns))},
+      {"telemetry_rate_hz", std::to_string(telemetry::kTelemetrySampleHz)},
+      {"seed", std::to_string(o.seed)},
+      {"pushes", o.pushes ? "true" : "false"},
+  };
+  return std::make_unique<telemetry::RunMcap>(path, std::move(names), info);
+}
+
 void print_status(const StateSnapshot& s, const rt::LoopStats& st, double t0_s) {
   const auto& r = s.record;
   std::printf("t %7.1f s  %-14s  support %-5s  y %+6.3f m  ydot %+6.3f m/s  steps %5u  "
@@ -352,7 +401,27 @@ RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle
   if (sim != nullptr) truth.emplace(cycle.model(), *sim);
   auto ctx = std::make_unique<LoopContext>(hw, cycle, sim, truth ? &*truth : nullptr, o,
                                            loop_options.period_ns);
-  RunLogger logger(ctx->log, out / "run_log.csv", cycle.balance().config(), truth.has_value());
+  std::unique_ptr<telemetry::RunMcap> mcap;
+  if (o.mcap) mcap = open_run_mcap(o, out, cycle, loop_options.period_ns);
+  RunLogger logger(ctx->log, out / "run_log.csv", cycle.balance().config(), truth.has_value(),
+                   &ctx->samples, mcap.get(), &ctx->param_changes);
+  std::unique_ptr<telemetry::ParamServer> params;
+  if (!o.balance_file.empty()) {
+    params = std::make_unique<telemetry::ParamServer>(o.balance_file, ctx->params,
+                                                      ctx->param_changes);
+    const std::string socket =
+        o.param_socket.empty() ? (out / "param.sock").string() : o.param_socket;
+    try {
+      params->start(socket);
+      std::printf("live parameters on %s (capstep param list --socket %s)\n", socket.c_str(),
+                  socket.c_str());
+    } catch (const std::runtime_error& e) {
+      if (!o.param_socket.empty()) throw;  // asked for: an error
+      // The default socket (a long --out path, another run on the same folder): run without.
+      std::fprintf(stderr, "capstep run: warning: live parameters off: %s\n", e.what());
+      params.reset();
+    }
+  }
   rt::PeriodicLoop loop(loop_options);
   rt::install_stop_signal_handlers();
 
@@ -400,10 +469,15 @@ RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle
     }
   }
   behavior_thread.stop();
+  if (params) params->stop();
   loop.request_stop();
   loop.join();
   logger.drain();
   hw.deactivate();
+  if (mcap) {
+    mcap->write_event("run_end", std::to_string(loop.stats().cycles) + " cycles");
+    mcap->close();
+  }
 
   RobotProcessSummary s;
   const rt::LoopStats st = loop.stats();
@@ -433,6 +507,12 @@ RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle
   s.read_overshoot_p99_9_us = static_cast<double>(percentile_ns(ctx->read_overshoot, 0.999)) * 1e-3;
   s.log_records = logger.records();
   s.log_dropped = ctx->log.dropped();
+  s.samples_dropped = ctx->samples.dropped();
+  if (mcap) {
+    s.mcap_path = mcap->path().string();
+    s.mcap_messages = mcap->message_count();
+    s.mcap_bytes = mcap->bytes_written();
+  }
   s.pushes = ctx->pushes;
   s.falls = ctx->falls;
   s.falls_seen_early = ctx->falls_seen_early;
@@ -516,6 +596,13 @@ void print_summary(const RobotProcessSummary& s, const std::string& hw_name) {
   std::printf("  log records         %llu written, %llu dropped\n",
               static_cast<unsigned long long>(s.log_records),
               static_cast<unsigned long long>(s.log_dropped));
+  if (!s.mcap_path.empty())
+    std::printf("  MCAP log            %s: %llu messages, %.1f MB (%.0f kB/s of run); %llu "
+                "telemetry samples dropped\n",
+                s.mcap_path.c_str(), static_cast<unsigned long long>(s.mcap_messages),
+                static_cast<double>(s.mcap_bytes) * 1e-6,
+                s.duration_s > 0.0 ? static_cast<double>(s.mcap_bytes) * 1e-3 / s.duration_s : 0.0,
+                static_cast<unsigned long long>(s.samples_dropped));
   std::printf("  real-time rights    %s\n", s.realtime_ok ? "SCHED_FIFO + mlockall" : "missing "
                                                           "(ran without; see the warning above)");
 }
