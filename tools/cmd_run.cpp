@@ -1,9 +1,12 @@
 // `capstep run`: the robot process (tools/process/robot_process.hpp) on the embedded simulation
 // (--hw sim, paced in real time), the emulated devices (--hw hil) or the robot (--hw real).
+#include <algorithm>
 #include <cstdio>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <string>
+#include <thread>
 
 #include "control/actuation/actuation_config.hpp"
 #include "control/balance/balance_config.hpp"
@@ -39,11 +42,13 @@ struct RunArgs {
   tools::RobotProcessOptions process;
   int priority = 80;
   int cpu = -1;
+  bool hil_unpinned = false;  // --hw hil: leave the loop and the servo emulator unpinned
   bool no_pushes = false;
   bool no_learn_persist = false;
   double rate_hz = 0.0;  // 0: the servo rate of config/robot.yaml
   tools::HilOptions hil;
   std::string hardware;  // --hw real: the hardware file
+  std::string io_trace;  // --hw hil: the joined driver/emulator trace (CSV)
   bool fall_protect = false;  // sim: protective pose once the fall monitor sees a fall
   std::string fall_config = tools::data_file("config/falls.yaml");
   std::string protect_motion = tools::data_file("motions/fall_protect.yaml");
@@ -155,6 +160,22 @@ void run(RunArgs& a) {
     sim::SimConfig sim_config = sim::load_sim_config(a.files.sim_config);
     if (o.seed != 0) sim_config.seed = o.seed;
     o.pushes = false;  // the emulated devices' world is stepped by its own thread
+    a.hil.io_trace = !a.io_trace.empty();
+    if (!a.hil_unpinned) {
+      // The loop and the servo bus emulator share one CPU (the last, unless --cpu names one):
+      // each request is then served as soon as the loop blocks on its reply.
+      if (a.cpu < 0)
+        a.cpu = static_cast<int>(std::max(1u, std::thread::hardware_concurrency())) - 1;
+      o.loop.realtime.cpu = a.cpu;
+      a.hil.emulator_cpu = a.cpu;
+    }
+    if (a.hil.io_trace && !std::ofstream(a.io_trace)) {  // found now, not after the run
+      std::fprintf(stderr,
+                   "capstep run: --io-trace %s: cannot write there (missing folder or "
+                   "permission); choose another path\n",
+                   a.io_trace.c_str());
+      throw tools::ExitCode{2};
+    }
     tools::HilRig rig(model, sim_config, a.hil);
     std::printf("capstep run: %s controller through the real drivers on emulated devices (servos "
                 "on %s, IMU on a CAN socket stand-in), %.0f Hz, %.0f s\n",
@@ -164,6 +185,7 @@ void run(RunArgs& a) {
     const auto summary = tools::run_robot_process(rig.hardware(), cycle, nullptr, o);
     tools::print_summary(summary, "hil");
     rig.print_counters();
+    if (!a.io_trace.empty()) rig.write_io_trace(a.io_trace);
     return;
   }
   run_real(a, model, actuation, cycle, rate_hz);
@@ -206,6 +228,11 @@ const tools::CommandRegistration kRun{[](CLI::App& app) {
       ->transform(CLI::CheckedTransformer(
           std::map<std::string, sim::DxlTransport>{{"socket", sim::DxlTransport::socket},
                                                    {"pty", sim::DxlTransport::pty}}));
+  cmd->add_flag("--hil-unpinned", a->hil_unpinned,
+                "hil: do not pin the loop and the servo bus emulator to one CPU");
+  cmd->add_option("--io-trace", a->io_trace,
+                  "hil: write per-read timestamps of driver and emulator (CSV) to this file "
+                  "after the run");
   cmd->add_option("--drop-status", a->hil.faults.drop_status,
                   "hil: fraction of status packets the emulator drops")
       ->check(tools::finite_in(0.0, 1.0, ""));

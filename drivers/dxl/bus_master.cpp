@@ -52,8 +52,11 @@ BusMaster::BusMaster(drivers::SerialPort& port, std::span<const ServoConfig> ser
   tx_.resize(4 * (2 * (n * 5 + 16)) + 64);
   scratch_.resize(n * 4 + 16);
   rx_.resize(1024);
-  sync_read_size_ = n * (kStatusOverhead + kPresentLength);
-  fast_read_size_ = 8 + n * (4 + kPresentLength);
+}
+
+std::size_t BusMaster::present_rx_size(bool fast, std::uint16_t length) const noexcept {
+  const std::size_t n = servos_.size();
+  return fast ? 8 + n * (4 + length) : n * (kStatusOverhead + length);
 }
 
 std::int64_t BusMaster::transaction_timeout_ns(std::size_t tx_bytes, std::size_t rx_bytes,
@@ -89,7 +92,7 @@ std::size_t BusMaster::cycle_tx_bytes() const noexcept {
 }
 
 std::size_t BusMaster::cycle_rx_bytes() const noexcept {
-  return fast_read_ ? fast_read_size_ : sync_read_size_;
+  return present_rx_size(fast_read_, present_reads_ % 2 == 0 ? kPresentLength : kPresentLongLength);
 }
 
 void BusMaster::configure() {
@@ -139,22 +142,57 @@ bool BusMaster::transact(std::size_t tx_size, std::uint8_t id, std::size_t reply
                          Packet& reply) noexcept {
   parser_.reset();
   parser_.set_max_length(kMaxLength);
+  ReadTrace& tr = tx_trace_;
+  tr = ReadTrace{};
+  tr.begin_ns = rt::monotonic_now_ns();
+  tr.deadline_ns = deadline_ns;
+  tr.expected = 1;
+  const std::uint64_t stale_before = counters_.late_bytes;
   clear_input();
+  tr.stale_bytes = static_cast<std::uint32_t>(counters_.late_bytes - stale_before);
   const std::int64_t t0 = rt::monotonic_now_ns();
   if (!send(tx_size, kStatusOverhead + reply_data_bytes, 1, deadline_ns)) {
     ++counters_.write_failures;
     return false;
   }
   const std::int64_t until = std::min(deadline_ns, t0 + timeout_ns);
+  tr.written_ns = rt::monotonic_now_ns();
+  tr.until_ns = until;
+  tr.timeout_ns = timeout_ns;
+  tr.cut_by_deadline = until == deadline_ns ? 1 : 0;
   for (;;) {
     const long r = receive(until);
-    if (r <= 0) return false;
+    const std::int64_t now = rt::monotonic_now_ns();
+    tr.end_ns = now;
+    if (r <= 0) {
+      if (now - until > kLateWakeNs) tr.woke_late = 1;
+      return false;
+    }
+    note_chunk(tr, r, now);
     counters_.rx_bytes += static_cast<std::uint64_t>(r);
     parser_.feed(rx_.data(), static_cast<std::size_t>(r));
-    while (parser_.next(reply))
-      if (reply.id == id) return true;
-    if (rt::monotonic_now_ns() >= until) return false;  // bytes still flowing: not our reply
+    while (parser_.next(reply)) {
+      // A reply of another size (and a valid CRC) answers an earlier transaction: stale.
+      const bool sized = reply.data_size == reply_data_bytes || (reply.error & kErrorNumberMask);
+      if (reply.id == id && !sized) {
+        ++counters_.stale_replies;
+        ++tr.stale_replies;
+      }
+      if (reply.id == id && sized) {
+        tr.complete_ns = now;
+        tr.answered = 1;
+        return true;
+      }
+    }
+    if (now >= until) return false;  // bytes still flowing: not our reply
   }
+}
+
+void BusMaster::note_chunk(ReadTrace& trace, long bytes, std::int64_t now) noexcept {
+  if (trace.first_byte_ns == 0) trace.first_byte_ns = now;
+  trace.last_byte_ns = now;
+  ++trace.chunks;
+  trace.rx_bytes += static_cast<std::uint32_t>(bytes);
 }
 
 void BusMaster::clear_input() noexcept {
@@ -195,16 +233,29 @@ void BusMaster::begin_present(std::int64_t deadline_ns) noexcept {
   present_.fast = fast_read_;
   present_.pending = n;
   present_.woke_late = false;
+  const bool long_form = present_reads_++ % 2 == 1;
+  const std::uint16_t address = long_form ? kPresentLongAddress : kPresentAddress;
+  present_.length = long_form ? kPresentLongLength : kPresentLength;
+  present_.rx_size = present_rx_size(present_.fast, present_.length);
   parser_.reset();
   parser_.clear_crc_error_ids();
   // Sync Read: stuffing can lengthen a reply by a few bytes; anything longer is a corrupted
-  // length. Fast Sync Read: one combined reply.
-  parser_.set_max_length(present_.fast ? fast_read_size_ - kHeaderSize : 4 + kPresentLength + 4);
+  // length (the long form's bound, so the short read still sees a late long reply whole and
+  // drops it as stale). Fast Sync Read: one combined reply.
+  parser_.set_max_length(present_.fast ? present_rx_size(true, kPresentLongLength) - kHeaderSize
+                                       : 4 + kPresentLongLength + 4);
+  ReadTrace& tr = present_trace_;
+  tr = ReadTrace{};
+  tr.kind = TracedRead::present;
+  tr.begin_ns = rt::monotonic_now_ns();
+  tr.deadline_ns = deadline_ns;
+  tr.expected = static_cast<std::uint16_t>(n);
+  const std::uint64_t stale_before = counters_.late_bytes;
   clear_input();
-  const std::size_t tx = present_.fast
-                             ? encode_fast_sync_read(tx_, kPresentAddress, kPresentLength, ids_)
-                             : encode_sync_read(tx_, kPresentAddress, kPresentLength, ids_);
-  const std::size_t rx = present_.fast ? fast_read_size_ : sync_read_size_;
+  tr.stale_bytes = static_cast<std::uint32_t>(counters_.late_bytes - stale_before);
+  const std::size_t tx = present_.fast ? encode_fast_sync_read(tx_, address, present_.length, ids_)
+                                       : encode_sync_read(tx_, address, present_.length, ids_);
+  const std::size_t rx = present_.rx_size;
   const std::int64_t t0 = rt::monotonic_now_ns();
   std::fill(received_.begin(), received_.end(), std::uint8_t{0});
   if (!send(tx, rx, n, deadline_ns)) {
@@ -215,6 +266,11 @@ void BusMaster::begin_present(std::int64_t deadline_ns) noexcept {
   }
   present_.sent = true;
   present_.until_ns = std::min(deadline_ns, t0 + transaction_timeout_ns(tx, rx, n));
+  tr.seq = present_seq_++;
+  tr.written_ns = rt::monotonic_now_ns();
+  tr.until_ns = present_.until_ns;
+  tr.timeout_ns = transaction_timeout_ns(tx, rx, n);
+  tr.cut_by_deadline = present_.until_ns == deadline_ns ? 1 : 0;
 }
 
 bool BusMaster::present_complete() const noexcept {
@@ -222,6 +278,13 @@ bool BusMaster::present_complete() const noexcept {
 }
 
 void BusMaster::take_present(long r) noexcept {
+  const std::int64_t now = rt::monotonic_now_ns();
+  note_chunk(present_trace_, r, now);
+  take_present_bytes(r);
+  if (present_trace_.complete_ns == 0 && present_complete()) present_trace_.complete_ns = now;
+}
+
+void BusMaster::take_present_bytes(long r) noexcept {
   counters_.rx_bytes += static_cast<std::uint64_t>(r);
   parser_.feed(rx_.data(), static_cast<std::size_t>(r));
   const std::size_t n = servos_.size();
@@ -231,13 +294,16 @@ void BusMaster::take_present(long r) noexcept {
       const int idx = index_of_id_[pkt.id];
       if (idx < 0 || received_[static_cast<std::size_t>(idx)]) continue;
       const auto k = static_cast<std::size_t>(idx);
-      if (pkt.data_size != kPresentLength && (pkt.error & kErrorNumberMask) == 0) {
-        ++states_[k].counters.crc_errors;  // framing is right but the size is not: corrupted
+      if (pkt.data_size != present_.length && (pkt.error & kErrorNumberMask) == 0) {
+        // The CRC checked, so the size is what the servo sent: the reply to another (earlier)
+        // transaction, arriving late. Ours may still follow.
+        ++counters_.stale_replies;
+        ++present_trace_.stale_replies;
         continue;
       }
       received_[k] = 1;
       --present_.pending;
-      apply_present(k, pkt.error, pkt.data);
+      apply_present(k, pkt.error, pkt.data + (present_.length - kPresentLength));
       // Replies come in the listed order: after the last servo's, the missing ones are lost.
       if (k + 1 == n) present_.pending = 0;
     }
@@ -245,14 +311,22 @@ void BusMaster::take_present(long r) noexcept {
   }
   while (!present_.combined_in && parser_.next(pkt)) {
     if (!pkt.is_fast_status()) continue;
+    if (pkt.raw_size != present_.rx_size &&
+        pkt.raw_size == present_rx_size(true, present_.length == kPresentLength ? kPresentLongLength
+                                                                                : kPresentLength)) {
+      ++counters_.stale_replies;  // the other form's combined reply: the previous read's, late
+      ++present_trace_.stale_replies;
+      continue;
+    }
     present_.combined_in = true;
     std::array<FastStatusEntry, 256> entries;
-    const std::size_t got = split_fast_sync_status(pkt, kPresentLength, entries);
+    const std::size_t got = split_fast_sync_status(pkt, present_.length, entries);
+    const std::size_t skip = present_.length - kPresentLength;  // Present PWM of the long form
     for (std::size_t e = 0; e < got; ++e) {
       const int idx = index_of_id_[entries[e].id];
       if (idx < 0 || received_[static_cast<std::size_t>(idx)]) continue;
       received_[static_cast<std::size_t>(idx)] = 1;
-      apply_present(static_cast<std::size_t>(idx), entries[e].error, entries[e].data);
+      apply_present(static_cast<std::size_t>(idx), entries[e].error, entries[e].data + skip);
     }
     if (got < n) present_.crc_failed = true;
   }
@@ -271,6 +345,32 @@ void BusMaster::wait_present() noexcept {
 }
 
 bool BusMaster::end_present(std::int64_t deadline_ns) noexcept {
+  if (trace_ == nullptr || !present_.sent) return judge_present(deadline_ns);
+  std::uint64_t timeouts_before = 0, crc_before = 0;
+  for (const auto& s : states_) {
+    timeouts_before += s.counters.timeouts;
+    crc_before += s.counters.crc_errors;
+  }
+  const bool any = judge_present(deadline_ns);
+  {
+    ReadTrace& tr = present_trace_;
+    std::uint64_t timeouts = 0, crc = 0, answered = 0;
+    for (std::size_t k = 0; k < states_.size(); ++k) {
+      timeouts += states_[k].counters.timeouts;
+      crc += states_[k].counters.crc_errors;
+      answered += received_[k];
+    }
+    tr.answered = static_cast<std::uint16_t>(answered);
+    tr.timeouts = static_cast<std::uint16_t>(timeouts - timeouts_before);
+    tr.crc_errors = static_cast<std::uint16_t>(crc - crc_before);
+    tr.woke_late = present_.woke_late ? 1 : 0;
+    tr.end_ns = rt::monotonic_now_ns();
+    trace_->push(tr);
+  }
+  return any;
+}
+
+bool BusMaster::judge_present(std::int64_t deadline_ns) noexcept {
   const std::size_t n = servos_.size();
   if (!present_.fast) {
     if (!present_.sent) return false;  // counted as timeouts when the send failed
@@ -347,8 +447,20 @@ void BusMaster::read_slow(std::int64_t deadline_ns) noexcept {
   parser_.clear_crc_error_ids();
   parser_.set_max_length(4 + length + 2);
   auto& s = states_[pick];
-  if (!transact(tx, id, length, deadline_ns, needed, reply)) {
-    if (parser_.had_crc_error(id))
+  const bool ok = transact(tx, id, length, deadline_ns, needed, reply);
+  const bool crc = !ok && parser_.had_crc_error(id);
+  if (trace_ != nullptr && tx_trace_.written_ns != 0) {
+    ReadTrace tr = tx_trace_;
+    tr.kind = TracedRead::slow;
+    tr.seq = slow_seq_;
+    tr.id = id;
+    tr.crc_errors = crc ? 1 : 0;
+    tr.timeouts = !ok && !crc ? 1 : 0;
+    trace_->push(tr);
+  }
+  if (tx_trace_.written_ns != 0) ++slow_seq_;
+  if (!ok) {
+    if (crc)
       ++s.counters.crc_errors;
     else
       ++s.counters.timeouts;

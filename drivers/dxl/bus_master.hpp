@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "drivers/dxl/packet_parser.hpp"
+#include "drivers/dxl/read_trace.hpp"
 #include "drivers/hardware_interface.hpp"
 #include "drivers/serial_port.hpp"
 
@@ -95,6 +96,9 @@ struct BusCounters {
   std::uint64_t tx_bytes = 0;  ///< bytes written to the bus
   std::uint64_t rx_bytes = 0;  ///< bytes read from the bus
   std::uint64_t late_bytes = 0;  ///< stale bytes found before a transaction (late replies)
+  /// Replies with a valid CRC but the size of another transaction's (a late reply of an
+  /// earlier one): dropped, never taken for the reply awaited nor counted as CRC errors.
+  std::uint64_t stale_replies = 0;
   /// Servo timeouts in reads whose wait for the replies woke more than kLateWakeNs after it
   /// should have: the thread was not running (the host stalled), which says nothing about the
   /// servos. The rest of the timeouts are the bus's.
@@ -139,18 +143,31 @@ class BusMaster {
   bool using_fast_read() const noexcept { return fast_read_; }
   /// How long the last read()'s waits slept past their deadlines (SerialPort::take_wait_lateness_ns).
   std::int64_t read_wait_lateness_ns() const noexcept { return read_wait_lateness_ns_; }
+  /// Records every present and slow read into `ring` from now on (nullptr: stop). The ring
+  /// must outlive the master's use of it; set it before the loop starts.
+  void set_trace(ReadTraceRing* ring) noexcept { trace_ = ring; }
   /// Bytes of one cycle's transactions (for the wire-time limit of the bus rate).
   std::size_t cycle_tx_bytes() const noexcept;
-  std::size_t cycle_rx_bytes() const noexcept;
+  std::size_t cycle_rx_bytes() const noexcept;  ///< of the next present read
+  /// Reply bytes of a present read of `length` data bytes per servo.
+  std::size_t present_rx_size(bool fast, std::uint16_t length) const noexcept;
 
   static constexpr std::uint16_t kPresentAddress = 126;
   static constexpr std::uint16_t kPresentLength = 10;  ///< current(2) velocity(4) position(4)
+  /// Every other present read also asks for Present PWM (124, 2 bytes) before them, so two
+  /// consecutive present reads never expect replies of the same length: a reply that comes
+  /// one read late (USB latency, an emulator not scheduled) is told apart from the reply
+  /// awaited by its size and dropped as stale instead of being taken for this cycle's.
+  static constexpr std::uint16_t kPresentLongAddress = 124;
+  static constexpr std::uint16_t kPresentLongLength = 12;
 
  private:
   /// The present read (Sync Read, or Fast Sync Read on an all-X bus) in flight.
   struct PresentRead {
     bool fast = false;
     bool sent = false;         ///< the instruction went out (else nothing to wait for)
+    std::uint16_t length = kPresentLength;  ///< data bytes per servo asked for
+    std::size_t rx_size = 0;                ///< bytes of the replies
     std::size_t pending = 0;   ///< Sync Read: replies still missing
     bool combined_in = false;  ///< Fast Sync Read: the combined reply arrived
     bool crc_failed = false;   ///< Fast Sync Read: it lacked entries
@@ -159,7 +176,10 @@ class BusMaster {
   };
   void begin_present(std::int64_t deadline_ns) noexcept;
   bool present_complete() const noexcept;
-  void take_present(long bytes) noexcept;  ///< parses `bytes` bytes at rx_
+  void take_present(long bytes) noexcept;  ///< parses `bytes` bytes at rx_, traced
+  void take_present_bytes(long bytes) noexcept;
+  bool judge_present(std::int64_t deadline_ns) noexcept;  ///< counts what is missing
+  static void note_chunk(ReadTrace& trace, long bytes, std::int64_t now) noexcept;
   void wait_present() noexcept;            ///< receive() until complete or until_ns
   bool end_present(std::int64_t deadline_ns) noexcept;
   void read_slow(std::int64_t deadline_ns) noexcept;
@@ -193,8 +213,7 @@ class BusMaster {
   std::vector<std::uint8_t> rx_;
   std::vector<std::uint8_t> scratch_;
   std::vector<std::uint8_t> received_;
-  std::size_t sync_read_size_ = 0;
-  std::size_t fast_read_size_ = 0;
+  std::uint64_t present_reads_ = 0;  ///< present reads begun: picks the short or long form
   std::size_t slow_next_ = 0;
   std::int32_t torque_state_ = -1;  ///< -1 unknown, else last sent
   std::vector<std::uint16_t> sent_p_gain_;
@@ -205,6 +224,11 @@ class BusMaster {
   std::int64_t wire_idle_ns_ = 0;  ///< when the bytes written so far are off the wire
   std::int64_t replies_done_ns_ = 0;  ///< when the pending transaction's replies should be in
   PresentRead present_{};
+  ReadTraceRing* trace_ = nullptr;
+  ReadTrace present_trace_{};      ///< the present read in flight
+  ReadTrace tx_trace_{};           ///< the last single transaction (transact)
+  std::uint64_t present_seq_ = 0;  ///< present read instructions sent
+  std::uint64_t slow_seq_ = 0;     ///< slow read instructions sent
 };
 
 }  // namespace capstep::dxl

@@ -56,6 +56,8 @@ DxlBusEmulator::DxlBusEmulator(std::vector<EmulatedServoConfig> servos, ServoBac
     slave_path_ = pty.slave_path;
   }
   out_.resize(dxl::kMaxPacketSize * 2);
+  held_.reserve(dxl::kMaxPacketSize * 2);
+  replies_.reserve(dxl::kMaxPacketSize * 2);
 }
 
 DxlBusEmulator::~DxlBusEmulator() {
@@ -76,7 +78,7 @@ void DxlBusEmulator::start() {
   thread_ = std::thread([this] {
     // Best effort: without the right the emulator runs at normal priority (rt reports it).
     rt::RealtimeReport report;
-    rt::apply_thread_settings(rt::RealtimeOptions{options_.rt_priority}, report);
+    rt::apply_thread_settings(rt::RealtimeOptions{options_.rt_priority, options_.rt_cpu}, report);
     run();
   });
 }
@@ -116,6 +118,11 @@ void DxlBusEmulator::set_model_wire_time(bool on, std::uint32_t baud) {
   options_.baud = baud;
 }
 
+void DxlBusEmulator::answer_next_read_late() {
+  std::lock_guard lock(mutex_);
+  answer_late_pending_ = true;
+}
+
 DxlEmulatorCounters DxlBusEmulator::counters() {
   std::lock_guard lock(mutex_);
   return counters_;
@@ -126,12 +133,15 @@ void DxlBusEmulator::run() {
   const bool socket = options_.transport == DxlTransport::socket;
   const std::int64_t spin_ns = socket ? options_.listen_spin_ns : 0;
   std::int64_t spin_until = 0;
+  std::int64_t woke = 0;      // when the last wait for bytes ended (0: read without waiting)
+  std::int64_t first_rx = 0;  // when the bytes still in the parser started arriving
   while (running_.load(std::memory_order_relaxed)) {
     const ssize_t r = ::read(master_, in.data(), in.size());
     if (r <= 0) {
       if (spin_ns > 0 && rt::monotonic_now_ns() < spin_until) continue;
       pollfd p{master_, POLLIN, 0};
       poll(&p, 1, 10);
+      woke = rt::monotonic_now_ns();
       continue;
     }
     const std::int64_t now = rt::monotonic_now_ns();
@@ -139,12 +149,49 @@ void DxlBusEmulator::run() {
       std::lock_guard lock(mutex_);
       // One termios query per batch: the client's baud decides which servos hear it.
       client_baud_ = socket ? 0 : pty_client_baud(master_);
+      if (parser_.buffered() == 0) first_rx = now;
       parser_.feed(in.data(), static_cast<std::size_t>(r));
       dxl::Packet pkt;
-      while (parser_.next(pkt)) handle(pkt, now);
+      while (parser_.next(pkt)) {
+        if (!held_.empty()) {  // the previous read's replies, late on purpose
+          write_out(held_.data(), held_.size());
+          held_.clear();
+        }
+        trace_begin(pkt, woke != 0 ? woke : first_rx, first_rx, now);
+        const auto inst = static_cast<Instruction>(pkt.instruction);
+        if (answer_late_pending_ && (inst == Instruction::read || inst == Instruction::sync_read ||
+                                     inst == Instruction::fast_sync_read)) {
+          answer_late_pending_ = false;
+          holding_ = true;
+        }
+        handle(pkt, now);
+        flush_replies();
+        holding_ = false;
+        if (tracing_) trace_->push(current_);
+        tracing_ = false;
+        first_rx = now;  // what follows in the parser came with this batch
+      }
     }
+    woke = 0;
     if (spin_ns > 0) spin_until = rt::monotonic_now_ns() + spin_ns;
   }
+}
+
+void DxlBusEmulator::trace_begin(const dxl::Packet& pkt, std::int64_t woke_ns,
+                                 std::int64_t first_rx_ns, std::int64_t last_rx_ns) {
+  const auto inst = static_cast<Instruction>(pkt.instruction);
+  const bool present = inst == Instruction::sync_read || inst == Instruction::fast_sync_read;
+  if (!present && inst != Instruction::read) return;
+  // Numbered whether traced or not: the driver's sequence counts every instruction it sent.
+  const std::uint64_t seq = present ? present_seq_++ : slow_seq_++;
+  if (trace_ == nullptr) return;
+  current_ = InstructionTrace{};
+  current_.seq = seq;
+  current_.kind = present ? TracedInstruction::present : TracedInstruction::slow;
+  current_.woke_ns = woke_ns;
+  current_.first_rx_ns = first_rx_ns;
+  current_.last_rx_ns = last_rx_ns;
+  tracing_ = true;
 }
 
 EmulatedServo* DxlBusEmulator::find(std::uint8_t id) {
@@ -187,6 +234,7 @@ void DxlBusEmulator::wait_until(std::int64_t t_ns) {
 
 void DxlBusEmulator::send_raw(const std::uint8_t* data, std::size_t n,
                               std::uint8_t return_delay_2us) {
+  if (tracing_ && current_.computed_ns == 0) current_.computed_ns = rt::monotonic_now_ns();
   const DxlFaults& f = options_.faults;
   std::uniform_real_distribution<double> uni(0.0, 1.0);
   if (f.drop_status > 0 && uni(rng_) < f.drop_status) {
@@ -217,14 +265,40 @@ void DxlBusEmulator::send_raw(const std::uint8_t* data, std::size_t n,
     ++counters_.status_delayed;
     send_at = std::max(send_at, rt::monotonic_now_ns()) + f.delay_ns;
   }
-  if (send_at > 0) wait_until(send_at);
+  if (send_at > 0) {
+    flush_replies();  // what was due earlier goes out first
+    wait_until(send_at);
+  }
+  if (holding_ && held_.size() + n <= held_.capacity()) {
+    held_.insert(held_.end(), buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(n));
+    ++counters_.status_delayed;
+    return;  // written when the next instruction arrives
+  }
+  if (replies_.size() + n > replies_.capacity()) flush_replies();
+  replies_.insert(replies_.end(), buf.begin(), buf.begin() + static_cast<std::ptrdiff_t>(n));
+  ++counters_.status_sent;
+  if (tracing_) ++current_.statuses;
+  if (send_at > 0) flush_replies();  // paced by the wire model: this one is due now
+}
+
+void DxlBusEmulator::write_out(const std::uint8_t* data, std::size_t n) {
   std::size_t done = 0;
   while (done < n) {
-    const ssize_t w = ::write(master_, buf.data() + done, n - done);
+    const ssize_t w = ::write(master_, data + done, n - done);
     if (w <= 0) break;  // client not reading: the bytes are lost, as on a wire
     done += static_cast<std::size_t>(w);
   }
-  ++counters_.status_sent;
+}
+
+void DxlBusEmulator::flush_replies() {
+  if (replies_.empty()) return;
+  write_out(replies_.data(), replies_.size());
+  replies_.clear();
+  if (tracing_) {
+    const std::int64_t t = rt::monotonic_now_ns();
+    if (current_.first_tx_ns == 0) current_.first_tx_ns = t;
+    current_.last_tx_ns = t;
+  }
 }
 
 void DxlBusEmulator::send_status(EmulatedServo& s, std::uint8_t error_number,

@@ -19,6 +19,7 @@
 
 #include "drivers/dxl/packet_parser.hpp"
 #include "sim/emulators/emulated_servo.hpp"
+#include "sim/emulators/instruction_trace.hpp"
 #include "sim/emulators/servo_backend.hpp"
 
 namespace capstep::sim {
@@ -57,6 +58,11 @@ struct DxlBusEmulatorOptions {
   /// SCHED_FIFO priority for the serving thread (0 = normal); for wire-time measurements on a
   /// busy machine. Ignored when not permitted.
   int rt_priority = 0;
+  /// Pin the serving thread to this CPU (-1: no pinning). On the CPU of the client's thread,
+  /// an instruction is taken up the moment the client blocks waiting for the reply, instead
+  /// of waiting for another CPU to reschedule (which a non-preemptible kernel path there can
+  /// hold off for milliseconds).
+  int rt_cpu = -1;
   DxlTransport transport = DxlTransport::pty;
   /// After its last reply the emulator busy-polls for the next instruction this long before it
   /// sleeps in poll(), as a servo's UART is always listening (0 = always poll()). Socket
@@ -89,16 +95,29 @@ class DxlBusEmulator {
   void restore_servo(std::uint8_t id);
   void set_hardware_error(std::uint8_t id, std::uint8_t bits);
   void set_model_wire_time(bool on, std::uint32_t baud);
+  /// The replies to the next read instruction (Read, Sync or Fast Sync Read) are held back and
+  /// written only when the instruction after it has arrived, just before that one is answered:
+  /// one request answered late, as a reply delayed past the master's timeout by USB latency.
+  void answer_next_read_late();
   DxlEmulatorCounters counters();
+  /// Records every read instruction served into `ring` (nullptr: none). Call before start();
+  /// read the ring after stop().
+  void set_trace(InstructionTraceRing* ring) noexcept { trace_ = ring; }
 
  private:
   void run();
   void handle(const dxl::Packet& packet, std::int64_t received_ns);
+  /// Starts the trace record of `packet` when it is a traced read instruction.
+  void trace_begin(const dxl::Packet& packet, std::int64_t woke_ns, std::int64_t first_rx_ns,
+                   std::int64_t last_rx_ns);
   EmulatedServo* find(std::uint8_t id);
   bool answers(const EmulatedServo& s, std::uint8_t inst) const;
   void send_status(EmulatedServo& s, std::uint8_t error_number, const std::uint8_t* data,
                    std::size_t n);
   void send_raw(const std::uint8_t* data, std::size_t n, std::uint8_t return_delay_2us);
+  void write_out(const std::uint8_t* data, std::size_t n);
+  /// Writes the replies gathered for the instruction being served in one write().
+  void flush_replies();
   void wait_until(std::int64_t t_ns);
 
   std::mutex mutex_;  ///< guards servos_, faults_, options_, counters_
@@ -116,6 +135,19 @@ class DxlBusEmulator {
   std::thread thread_;
   std::int64_t wire_free_ns_ = 0;  ///< when the modelled wire is next idle
   std::vector<std::uint8_t> out_;
+  bool answer_late_pending_ = false;  ///< answer_next_read_late() asked, not yet applied
+  bool holding_ = false;              ///< the instruction being served is answered late
+  std::vector<std::uint8_t> held_;    ///< its replies, written before the next is answered
+  /// Replies to one instruction that are due at once (no wire time to wait out), written
+  /// together as a bus delivers them back to back: one write() and one client wake-up per
+  /// instruction instead of one per status packet, each of which let the client preempt the
+  /// emulator mid-reply when both share a CPU.
+  std::vector<std::uint8_t> replies_;
+  InstructionTraceRing* trace_ = nullptr;
+  InstructionTrace current_{};     ///< the traced instruction being served
+  bool tracing_ = false;           ///< current_ is filled in by send_raw
+  std::uint64_t present_seq_ = 0;  ///< Sync / Fast Sync Read instructions received
+  std::uint64_t slow_seq_ = 0;     ///< Read instructions received
 };
 
 }  // namespace capstep::sim

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <fstream>
 #include <stdexcept>
 
 #include "drivers/can/imu_can.hpp"
@@ -13,11 +14,20 @@
 #include "drivers/serial_port.hpp"
 #include "rt/clock.hpp"
 #include "sim/emulators/can_imu_emulator.hpp"
+#include "sim/hil/io_trace_join.hpp"
 #include "sim/hil/ode_device_world.hpp"
 
 namespace capstep::tools {
 
+namespace {
+/// Records kept per end: a minute at 1 kHz with a slow read every cycle, twice over.
+constexpr std::size_t kTraceCapacity = 1u << 18;
+}  // namespace
+
 struct HilRig::Impl {
+  std::unique_ptr<dxl::ReadTraceRing> driver_trace;
+  std::unique_ptr<sim::InstructionTraceRing> emulator_trace;
+  bool faults_injected = false;
   sim::OdeDeviceWorld world;
   sim::DxlBusEmulator bus_emulator;
   int fds[2] = {-1, -1};
@@ -43,6 +53,7 @@ struct HilRig::Impl {
     eo.model_wire_time = o.model_wire_time;
     eo.baud = o.baud;
     eo.rt_priority = o.emulator_priority;
+    eo.rt_cpu = o.emulator_cpu;
     eo.transport = o.servo_transport;
     return eo;
   }
@@ -50,6 +61,13 @@ struct HilRig::Impl {
   Impl(const control::RobotModel& model, const sim::SimConfig& sim_config, const HilOptions& o)
       : world(model, sim_config),
         bus_emulator(at_baud(world.emulated_servos(), o.baud), world, emulator_options(o)) {
+    faults_injected =
+        o.faults.drop_status > 0 || o.faults.corrupt_byte > 0 || o.faults.delay_status > 0;
+    if (o.io_trace) {
+      driver_trace = std::make_unique<dxl::ReadTraceRing>(kTraceCapacity);
+      emulator_trace = std::make_unique<sim::InstructionTraceRing>(kTraceCapacity);
+      bus_emulator.set_trace(emulator_trace.get());  // before its thread starts
+    }
     world.start(o.physics_priority);
     bus_emulator.start();
     if (socketpair(AF_UNIX, SOCK_SEQPACKET | SOCK_NONBLOCK, 0, fds) != 0)
@@ -70,6 +88,7 @@ struct HilRig::Impl {
     dxl::BusMasterConfig bc;
     bc.reply_margin_ns = 300 * rt::kNsPerUs;
     bus = std::make_unique<dxl::BusMaster>(port, world.servo_configs(), bc);
+    bus->set_trace(driver_trace.get());
     imu = std::make_unique<can::ImuCan>(can::CanSocket::adopt(fds[0]));
     fds[0] = -1;  // owned by the socket now
     hw = std::make_unique<drivers::RobotHardware>(*bus, imu.get());
@@ -163,6 +182,20 @@ void HilRig::print_counters() const {
       std::printf("%s%.2f", k ? ", " : "", falls[k] - falls[0]);
     std::printf("%s s after the first\n", falls.size() > 12 ? ", ..." : "");
   }
+}
+
+void HilRig::write_io_trace(const std::string& path) {
+  auto& i = *impl_;
+  if (!i.driver_trace) return;
+  i.bus_emulator.stop();  // its ring is read below: no more writes into it
+  const auto joined = sim::join_io_trace(*i.driver_trace, *i.emulator_trace, i.faults_injected);
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error("--io-trace " + path + ": cannot open for writing");
+  sim::write_io_trace_csv(out, joined);
+  out.close();
+  if (!out) throw std::runtime_error("--io-trace " + path + ": write failed");
+  std::printf("  io trace            %s -> %s\n", sim::describe(sim::summarize(joined)).c_str(),
+              path.c_str());
 }
 
 }  // namespace capstep::tools

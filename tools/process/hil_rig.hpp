@@ -24,9 +24,16 @@ struct HilOptions {
   /// time, and neither can delay the loop. 0 = normal scheduling.
   int emulator_priority = 70;
   int physics_priority = 60;
+  /// CPU of the servo bus emulator's thread (-1: not pinned). Give it the loop's CPU: the
+  /// loop blocks right after writing each request, so the emulator runs at once, with no
+  /// cross-CPU wake-up (measured: up to 2.5 ms on a loaded 2-core machine; docs/drivers.md).
+  int emulator_cpu = -1;
   /// The servo bus line: a pty (the kernel's tty layer, as a USB adapter goes through) or the
   /// emulator's socketpair (same bytes and driver code, without the tty layer's worker thread).
   sim::DxlTransport servo_transport = sim::DxlTransport::socket;
+  /// Keep per-read timestamps of both ends of the servo bus (preallocated rings, nothing
+  /// written until write_io_trace()): `capstep run --io-trace FILE`.
+  bool io_trace = false;
 };
 
 class HilRig {
@@ -46,6 +53,10 @@ class HilRig {
   const std::atomic<std::uint64_t>& world_falls() const noexcept;
   /// Every fault the drivers and the emulators counted, for the run summary.
   void print_counters() const;
+  /// With HilOptions::io_trace: stops the servo bus emulator, joins both ends' records, writes
+  /// them as CSV to `path` and prints where the timeouts came from. Call after the loop ended.
+  /// Throws when the file cannot be written.
+  void write_io_trace(const std::string& path);
 
  private:
   struct Impl;

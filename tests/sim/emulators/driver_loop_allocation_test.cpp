@@ -38,6 +38,9 @@ void run_without_allocating(std::uint16_t model) {
     cfg.push_back(c);
   }
   sim::DxlBusEmulator emu(ecfg, backend);
+  // Both ends traced, as `capstep run --hw hil --io-trace` does: recording must not allocate.
+  sim::InstructionTraceRing emu_trace(64);
+  emu.set_trace(&emu_trace);
   emu.start();
   drivers::SerialOptions so;
   so.warn_latency_timer = false;
@@ -45,6 +48,8 @@ void run_without_allocating(std::uint16_t model) {
   dxl::BusMasterConfig bc;
   bc.reply_margin_ns = 10 * rt::kNsPerMs;
   dxl::BusMaster bus(port, cfg, bc);
+  dxl::ReadTraceRing bus_trace(64);  // smaller than the cycles: the ring wraps in the loop
+  bus.set_trace(&bus_trace);
   int fds[2];
   ASSERT_EQ(socketpair(AF_UNIX, SOCK_SEQPACKET | SOCK_NONBLOCK, 0, fds), 0);
   sim::ConstantImuBackend imu_backend;
@@ -76,6 +81,7 @@ void run_without_allocating(std::uint16_t model) {
   }
   const auto allocations = scope.allocations();
   EXPECT_EQ(allocations, 0u) << "method: " << rt::allocation_counting_method();
+  EXPECT_GE(bus_trace.pushed(), 150u);  // every present read recorded
   EXPECT_TRUE(frame.imu.valid);
   EXPECT_TRUE(imu.socket().state().bus_off);
   EXPECT_EQ(frame.status[kN - 1], JointStatus::missing);
