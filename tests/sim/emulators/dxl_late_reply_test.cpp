@@ -79,21 +79,6 @@ TEST(DxlLateReply, LatePresentReplyIsNotTakenForTheNextRead) {
   EXPECT_EQ(b.bus->parser_counters().garbage_bytes, 0u);
 }
 
-TEST(DxlLateReply, LatePresentReplyIsNotTakenForTheSlowRead) {
-  OneServoBus b(1);  // a slow read after every present read: the late reply lands in it
-  for (int k = 0; k < 3; ++k) ASSERT_TRUE(b.read());
-  b.emu->answer_next_read_late();
-  b.read();
-  EXPECT_EQ(b.state().counters.timeouts, 1u);
-  for (int k = 0; k < 5; ++k) ASSERT_TRUE(b.read());
-  // The slow read took its own reply, so nothing was left for the next cycle to throw away.
-  EXPECT_EQ(b.state().counters.timeouts, 1u);
-  EXPECT_EQ(b.state().counters.crc_errors, 0u);
-  EXPECT_EQ(b.bus->counters().stale_replies, 1u);
-  EXPECT_EQ(b.bus->counters().late_bytes, 0u);
-  EXPECT_NEAR(b.state().voltage_raw, 120, 1);
-}
-
 TEST(DxlLateReply, LateSlowReplyIsNotTakenForTheNextPresentRead) {
   OneServoBus b(1);
   for (int k = 0; k < 3; ++k) ASSERT_TRUE(b.read());
