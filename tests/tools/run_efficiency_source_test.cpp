@@ -89,7 +89,9 @@ TEST(ToolsRunEfficiency, SimSummaryMeasuresStepEfficiencyOnTheGroundTruth) {
   // Small pushes, so the pushes are recovered: the first comes 6.5..8.5 s in, the window is 3 s.
   // The run is paced in real time, and on a loaded host a late loop can make the robot fall
   // before or after its push (a stale joint reading, then a backward fall): then there is no
-  // recovered push to measure, and the run is repeated (at most three runs).
+  // recovered push to measure, and the run is repeated (at most three runs). So is a run whose
+  // logger fell behind the loop (records dropped from the ring): its CSV lacks cycles the
+  // summary measured, and the recount below could not match.
   int status = -1;
   std::string output, js;
   for (int attempt = 0; attempt < 3; ++attempt) {
@@ -100,8 +102,10 @@ TEST(ToolsRunEfficiency, SimSummaryMeasuresStepEfficiencyOnTheGroundTruth) {
                  &status);
     ASSERT_EQ(status, 0) << output;
     js = read_text(out / "summary.json");
-    if (json_field(js, "step_efficiency_pushes") != "0") break;
+    if (json_field(js, "step_efficiency_pushes") != "0" && json_field(js, "log_dropped") == "0")
+      break;
   }
+  ASSERT_EQ(json_field(js, "log_dropped"), "0") << "the logger dropped records in every run";
   EXPECT_EQ(json_field(js, "step_efficiency_source"), "\"ground_truth\"") << js;
   EXPECT_NE(output.find("pushes; on the ground truth)"), std::string::npos) << output;
   EXPECT_EQ(json_field(js, "loop_allocations_after_warmup"), "0") << "reading the truth allocates";
