@@ -21,11 +21,12 @@ single_support_share: 0.9
 #   position_p_gain  the Position P Gain (addr 84, KpP = P/128) at stiffness 1, which the driver
 #                    scales by ActuatorCommand::stiffness. It MUST match what the drivers and the
 #                    simulator use as nominal: today config/sim.yaml servo.model_gains gives
-#                    MX-106-2.0 p 6000, and its default position_p_gain 850 applies to the MX-64.
+#                    MX-106-2.0 and XM540-W270 p 6000, and its default position_p_gain 850 applies
+#                    to the MX-64.
 #                    If the two disagree the substituted offsets produce the wrong torque.
 #   stall_current_a  one servo's stall current at 12 V (scaled by supply_voltage_v / 12), for
 #                    k_t = stall torque / stall current (the simulator's figures: MX-106 5.2 A,
-#                    MX-64 4.1 A, MX-28 1.4 A)
+#                    MX-64 4.1 A, MX-28 1.4 A, XM540-W270 4.4 A)
 #   stand, stance, swing, double_support  stiffness scales in [0, 1] per role: stand when
 #                    standing still and for arms and head always; stance for the leg carrying the
 #                    weight alone (single support); swing for a leg in the air; double_support for
@@ -40,6 +41,8 @@ single_support_share: 0.9
 # the command.
 servo_models:
   MX-106-2.0: {position_p_gain: 6000, stall_current_a: 5.2, stand: 1.0, stance: 1.0, swing: 1.0, double_support: 1.0,
+               feed_forward: false}
+  XM540-W270: {position_p_gain: 6000, stall_current_a: 4.4, stand: 1.0, stance: 1.0, swing: 1.0, double_support: 1.0,
                feed_forward: false}
   MX-64-2.0:  {position_p_gain: 850, stall_current_a: 4.1, stand: 1.0, stance: 1.0, swing: 1.0, double_support: 1.0,
                feed_forward: false}

@@ -30,6 +30,9 @@ servo:                     # Dynamixel MX(2.0) in position mode
     # 13.5 kg on MX-106 legs: at P = 850 the ankles' stiffness (2 x 41 N*m/rad) barely exceeds
     # the robot's gravity stiffness m*g*h (~80 N*m/rad) and it falls (docs/simulation.md).
     MX-106-2.0: {p: 6000, i: 0, d: 0}
+    # The knees' XM540-W270 (same Position P Gain item, KpP = P/128): the MX-106's P, so the
+    # knee stiffness scales with the stall torque as the loop's compliance stage assumes.
+    XM540-W270: {p: 6000, i: 0, d: 0}
   joint_gains: {}          # per joint name: {p: .., i: .., d: ..}; beats model_gains
   pwm_limit: 885           # addr 36, 885 = 100 %
   reflected_inertia: true  # motor rotor inertia x gear ratio^2 on each driven link (docs)

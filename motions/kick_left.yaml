@@ -5,7 +5,7 @@ bounds:
   all: {velocity_rad_s: 2.0, acceleration_rad_s2: 10.0}
   joints:
     left_hip_pitch: {velocity_rad_s: 4.5, acceleration_rad_s2: 60.0}
-    left_knee: {velocity_rad_s: 4.5, acceleration_rad_s2: 60.0}
+    left_knee: {velocity_rad_s: 3.1, acceleration_rad_s2: 60.0}  # XM540-W270: 3.14 rad/s no-load
     left_ankle_pitch: {velocity_rad_s: 4.5, acceleration_rad_s2: 60.0}
 keyframes:
   # Roll the trunk 20 deg over the right leg with both feet down: the right knee bends, the left
@@ -22,11 +22,13 @@ keyframes:
   - duration_s: 0.8
     hold_s: 0.3
     joints_deg: {left_hip_pitch: -45, left_knee: 80, left_ankle_pitch: -35}
-  # Wind up, then kick.
+  # Wind up, then kick. The knee swings at up to 3.1 rad/s (two XM540-W270: 3.14 rad/s no-load);
+  # at that speed the longer swing to hip -65, knee 30 tipped the robot forward on the way back,
+  # the swing to hip -45, knee 40 does not.
   - duration_s: 0.3
     joints_deg: {left_hip_pitch: -30, left_knee: 90, left_ankle_pitch: -30}
   - fastest: true
-    joints_deg: {left_hip_pitch: -65, left_knee: 30, left_ankle_pitch: -5}
+    joints_deg: {left_hip_pitch: -45, left_knee: 40, left_ankle_pitch: -10}
   - duration_s: 0.5
     hold_s: 0.2
     joints_deg: {left_hip_pitch: -45, left_knee: 80, left_ankle_pitch: -35}

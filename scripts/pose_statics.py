@@ -8,8 +8,9 @@ links (python3 standard library only): for designing get-ups and crouches (docs/
 Prints the trunk's forward lean (-(hip + knee + ankle)), the CoM ahead of the ankle axis (the sole
 spans -0.09 .. +0.13 m: heel .. toe), the heights of the hip and shoulder axes above the sole, and
 the gravity torque each knee, hip and ankle pitch joint must hold with the robot on its feet alone
-(N m per side; compare the URDF effort: 16.8 at hip pitch and knee, 8.4 at the ankle). Only pitch
-joints are honoured (rolls and yaws at zero): a planar model, not the simulation.
+(N m per side; compare the URDF effort: 16.8 at hip pitch, 21.2 at the knee (2 x XM540-W270),
+8.4 at the ankle). Only pitch joints are honoured (rolls and yaws at zero): a planar model, not the
+simulation.
 """
 import math
 import os

@@ -75,8 +75,13 @@ TEST(InitCli, OnTheShippedRobotItFindsTheShippedValues) {
   const CliResult r = run_capstep("init --urdf " + urdf + " --out " + out.string());
   ASSERT_EQ(r.status, 0) << r.output;
   const std::string robot = read_text(out / "robot.yaml");
-  // Two MX-106 in parallel where the URDF's effort is 16.8 N m (hip pitch, knee), one elsewhere.
-  EXPECT_NE(robot.find("{name: left_knee, model: MX-106-2.0, servos: [{id: 5, direction: 1, "
+  // Two XM540-W270 in parallel where the URDF's effort is 21.2 N m at 30 rev/min (knee), two MX-106
+  // at 16.8 N m (hip pitch), one elsewhere.
+  EXPECT_NE(robot.find("{name: left_hip_pitch, model: MX-106-2.0, servos: [{id: 3, direction: 1, "
+                       "zero_offset_deg: 0.0}, {id: 4,"),
+            std::string::npos)
+      << robot;
+  EXPECT_NE(robot.find("{name: left_knee, model: XM540-W270, servos: [{id: 5, direction: 1, "
                        "zero_offset_deg: 0.0}, {id: 6,"),
             std::string::npos)
       << robot;

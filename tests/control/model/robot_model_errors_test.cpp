@@ -274,14 +274,14 @@ TEST(RobotModelErrors, DuplicateServoId) {
 }
 
 TEST(RobotModelErrors, EffortBeyondServos) {
-  // One MX-106 on a knee whose URDF effort assumes two.
+  // One XM540-W270 on a knee whose URDF effort assumes two.
   const auto yaml = replace_once(kYamlText,
                                  "{id: 4, direction: 1, zero_offset_deg: 0.0},\n"
                                  "                                                            {id: 24, "
                                  "direction: -1, zero_offset_deg: 0.0}",
                                  "{id: 4, direction: 1, zero_offset_deg: 0.0}");
   const auto e = load_error(kUrdfText, yaml);
-  EXPECT_NE(e.find("'left_knee' effort limit 16.8 N m does not fit its servos"), std::string::npos) << e;
+  EXPECT_NE(e.find("'left_knee' effort limit 21.2 N m does not fit its servos"), std::string::npos) << e;
 }
 
 TEST(RobotModelErrors, YamlSyntaxError) {

@@ -60,10 +60,15 @@ TEST(RobotModel, ServoLimitsFollowTheEManual) {
   const RobotModel m = RobotModel::load(kUrdf, kConfig);
   const double rpm = 2.0 * std::numbers::pi / 60.0;
   const Joint& knee = m.joint(m.joint_index("left_knee"));
-  EXPECT_EQ(knee.servo.model, ServoModel::mx106_2);
-  EXPECT_EQ(knee.servo.count, 2u);  // two MX-106(2.0) in parallel
-  EXPECT_NEAR(knee.effort_nm, 2 * 8.4, 1e-9);
-  EXPECT_NEAR(knee.velocity_rad_s, 45 * rpm, 1e-6);
+  EXPECT_EQ(knee.servo.model, ServoModel::xm540_w270);
+  EXPECT_EQ(knee.servo.count, 2u);  // two XM540-W270 in parallel
+  EXPECT_NEAR(knee.effort_nm, 2 * 10.6, 1e-9);
+  EXPECT_NEAR(knee.velocity_rad_s, 30 * rpm, 1e-6);
+  const Joint& hip = m.joint(m.joint_index("left_hip_pitch"));
+  EXPECT_EQ(hip.servo.model, ServoModel::mx106_2);
+  EXPECT_EQ(hip.servo.count, 2u);  // two MX-106(2.0) in parallel
+  EXPECT_NEAR(hip.effort_nm, 2 * 8.4, 1e-9);
+  EXPECT_NEAR(hip.velocity_rad_s, 45 * rpm, 1e-6);
   const Joint& elbow = m.joint(m.joint_index("left_elbow"));
   EXPECT_EQ(elbow.servo.model, ServoModel::mx64_2);
   EXPECT_NEAR(elbow.effort_nm, 6.0, 1e-9);

@@ -151,3 +151,31 @@ TEST(MotionInSim, KickWithTheRightFootWithoutAFall) { kick("kick_right", control
 
 }  // namespace
 }  // namespace capstep::sim
+
+namespace capstep::sim {
+namespace {
+
+/// A get-up from the randomised lying placement (posture perturbed by up to 0.1 rad per joint,
+/// any heading, roll up to 0.15 rad, settled 1 s) on seeds 1-10: each ends standing on its feet,
+/// as `capstep motion play NAME --from SIDE --seed N` does.
+void get_up(const char* name, Lying side) {
+  const control::Motion motion = shipped_motion(name);
+  Simulation sim(shipped_robot(), shipped_sim_config());
+  const auto& standing = shipped_robot().standing_q_rad;
+  int stood = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    sim.reset(seed);
+    place_lying_randomised(sim, side, standing.data(), seed, 0.1, 0.15, 1.0);
+    const MotionRunResult r = play_motion_in_sim(sim, motion, kPeriodS, 1.0, {}, observer());
+    std::printf("%s seed %llu: %s\n", name, static_cast<unsigned long long>(seed),
+                describe(r).c_str());
+    EXPECT_TRUE(r.standing) << name << " seed " << seed << ": " << describe(r);
+    stood += r.standing ? 1 : 0;
+  }
+  std::printf("%s: %d of 10 seeds standing\n", name, stood);
+}
+
+TEST(MotionInSim, GetUpFromSupineStandsOnTenSeeds) { get_up("getup_supine", Lying::supine); }
+
+}  // namespace
+}  // namespace capstep::sim
