@@ -46,6 +46,7 @@ struct WalkResult {
   std::size_t max_current_joint = 0;
   int thermal_stops = 0;
   std::uint64_t steps = 0;
+  std::vector<double> joint_hottest_c;  // per joint, over the run
 };
 
 WalkResult walk(const control::RobotModel& model, const control::BalanceConfig& balance,
@@ -53,6 +54,7 @@ WalkResult walk(const control::RobotModel& model, const control::BalanceConfig& 
                 std::uint64_t seed, const WalkArgs& a) {
   sim::LockstepRig rig(model, balance, actuation, sim_cfg, seed);
   WalkResult r;
+  r.joint_hottest_c.assign(model.dof(), 0.0);
   const long stand = rig.periods(a.stand_s), total = rig.periods(a.duration_s);
   for (long i = 0; i < stand; ++i) rig.step();
   rig.cycle().set_walking(true);
@@ -82,6 +84,7 @@ WalkResult walk(const control::RobotModel& model, const control::BalanceConfig& 
     held = hold;
     const SensorFrame& f = rig.frame();
     for (std::size_t j = 0; j < model.dof(); ++j) {
+      r.joint_hottest_c[j] = std::max(r.joint_hottest_c[j], f.temperature_c[j]);
       if (f.temperature_c[j] > r.hottest_c) {
         r.hottest_c = f.temperature_c[j];
         r.hottest_joint = j;
@@ -120,6 +123,7 @@ void run_walk(const WalkArgs& a) {
               "hottest servo", "largest current", "thermal stops");
   int falls = 0;
   double hottest = 0.0;
+  std::vector<double> joint_hottest(model.dof(), 0.0);
   for (const std::string& c : a.controllers) {
     control::BalanceConfig balance = base;
     if (!control::parse_balance_mode(c, balance.mode))
@@ -131,6 +135,8 @@ void run_walk(const WalkArgs& a) {
       const WalkResult r = walk(model, balance, actuation, sim_cfg, sim_cfg.seed, a);
       falls += r.fell ? 1 : 0;
       hottest = std::max(hottest, r.hottest_c);
+      for (std::size_t j = 0; j < model.dof(); ++j)
+        joint_hottest[j] = std::max(joint_hottest[j], r.joint_hottest_c[j]);
       char fell[32];
       if (r.fell)
         std::snprintf(fell, sizeof fell, "after %.2f s", r.fell_after_s);
@@ -150,6 +156,11 @@ void run_walk(const WalkArgs& a) {
   }
   std::printf("%d falls in %zu runs; hottest servo %.1f C\n", falls,
               a.controllers.size() * a.seeds.size(), hottest);
+  // Every joint's peak, so a change to one joint's servos shows what it did to the others' heat.
+  std::printf("hottest per joint:");
+  for (std::size_t j = 0; j < model.dof(); ++j)
+    std::printf(" %s %.1f C%s", model.joint(j).name.c_str(), joint_hottest[j],
+                j + 1 < model.dof() ? "," : "\n");
   if (falls > 0) throw tools::ExitCode{3};
 }
 

@@ -62,12 +62,13 @@ constexpr std::array<ControlItem, 52> kItems{{
     {"present_temperature", 146, 1, true, false, 1.0, "degC"},
 }};
 
-constexpr std::array<ModelInfo, 5> kModels{{
+constexpr std::array<ModelInfo, 6> kModels{{
     {311, "MX-64(2.0)", 3.36e-3, false},
     {321, "MX-106(2.0)", 3.36e-3, false},
     {1020, "XM430-W350", 2.69e-3, true},
     {1030, "XM430-W210", 2.69e-3, true},
     {1100, "XH540-W270", 2.69e-3, true},
+    {1120, "XM540-W270", 2.69e-3, true},
 }};
 
 constexpr std::array<std::uint32_t, 8> kBauds{9600,    57600,   115200,  1000000,

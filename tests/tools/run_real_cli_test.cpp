@@ -484,7 +484,7 @@ TEST(RunRealRefuses, AMissingCanInterface) {
 
 TEST(RunRealRefuses, AServoOfTheWrongModel) {
   sim::EmulatedRobotOptions o;
-  const std::uint8_t id = robot().joint(robot().joint_index("left_knee")).servo.ids[0];
+  const std::uint8_t id = robot().joint(robot().joint_index("left_hip_pitch")).servo.ids[0];
   o.edit_servos = [id](std::vector<sim::EmulatedServoConfig>& s) {
     for (auto& e : s)
       if (e.id == id) e.model_number = 1020;  // an XM430-W350 where an MX-106 belongs
@@ -492,7 +492,7 @@ TEST(RunRealRefuses, AServoOfTheWrongModel) {
   Bench bench("run_real_wrong_model", o);
   const std::string out = refused(bench);
   EXPECT_NE(out.find("start-up refused in probe_servos: bus emulated (" +
-                     bench.robot_devices->servo_port() + ", 4000000 baud): joint left_knee servo ID " +
+                     bench.robot_devices->servo_port() + ", 4000000 baud): joint left_hip_pitch servo ID " +
                      std::to_string(id) +
                      " is model 1020 (XM430-W350), config/robot.yaml gives the joint model 321 "
                      "(MX-106(2.0)); fix the joint's `model:`"),
