@@ -42,9 +42,9 @@ single_support_share: 0.9
 servo_models:
   MX-106-2.0: {position_p_gain: 6000, stall_current_a: 5.2, stand: 1.0, stance: 1.0, swing: 1.0, double_support: 1.0,
                feed_forward: false}
-  XM540-W270: {position_p_gain: 6000, stall_current_a: 4.4, stand: 1.0, stance: 1.0, swing: 1.0, double_support: 1.0,
-               feed_forward: false}
   MX-64-2.0:  {position_p_gain: 850, stall_current_a: 4.1, stand: 1.0, stance: 1.0, swing: 1.0, double_support: 1.0,
+               feed_forward: false}
+  XM540-W270: {position_p_gain: 6000, stall_current_a: 4.4, stand: 1.0, stance: 1.0, swing: 1.0, double_support: 1.0,
                feed_forward: false}
 
 # Per joint by name: overrides of any of the keys above, e.g. a compliant stance ankle roll (the

@@ -47,6 +47,8 @@ single_support_share: 0.9
 servo_models:
   MX-106-2.0: {position_p_gain: 6000, stall_current_a: 5.2, stand: 1.0, stance: 1.0, swing: 1.0, double_support: 1.0,
                feed_forward: true}  # VARIANT
+  XM540-W270: {position_p_gain: 6000, stall_current_a: 4.4, stand: 1.0, stance: 1.0, swing: 1.0, double_support: 1.0,
+               feed_forward: true}  # the knees, as shipped
   MX-64-2.0:  {position_p_gain: 850, stall_current_a: 4.1, stand: 1.0, stance: 1.0, swing: 1.0, double_support: 1.0,
                feed_forward: true}  # VARIANT
 

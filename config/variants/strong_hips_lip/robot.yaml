@@ -23,12 +23,12 @@ supply_voltage_v: 14.8  # VARIANT: 4S LiPo
 # Two servos on one joint are mechanically in parallel (MX-106 dual mode).
 joints:
   - {name: left_hip_yaw,        model: MX-106-2.0, servos: [{id: 1, direction: 1, zero_offset_deg: 0.0}]}
-  # VARIANT: a second MX-106 on each hip roll (dual mode, as the hip pitch and knee)
+  # VARIANT: a second MX-106 on each hip roll (dual mode, as the hip pitch; knees as shipped)
   - {name: left_hip_roll,       model: MX-106-2.0, servos: [{id: 2, direction: 1, zero_offset_deg: 0.0},
                                                             {id: 22, direction: -1, zero_offset_deg: 0.0}]}
   - {name: left_hip_pitch,      model: MX-106-2.0, servos: [{id: 3, direction: 1, zero_offset_deg: 0.0},
                                                             {id: 23, direction: -1, zero_offset_deg: 0.0}]}
-  - {name: left_knee,           model: MX-106-2.0, servos: [{id: 4, direction: 1, zero_offset_deg: 0.0},
+  - {name: left_knee,           model: XM540-W270, servos: [{id: 4, direction: 1, zero_offset_deg: 0.0},
                                                             {id: 24, direction: -1, zero_offset_deg: 0.0}]}
   - {name: left_ankle_pitch,    model: MX-106-2.0, servos: [{id: 5, direction: 1, zero_offset_deg: 0.0}]}
   - {name: left_ankle_roll,     model: MX-106-2.0, servos: [{id: 6, direction: 1, zero_offset_deg: 0.0}]}
@@ -37,7 +37,7 @@ joints:
                                                             {id: 28, direction: -1, zero_offset_deg: 0.0}]}
   - {name: right_hip_pitch,     model: MX-106-2.0, servos: [{id: 9, direction: -1, zero_offset_deg: 0.0},
                                                             {id: 29, direction: 1, zero_offset_deg: 0.0}]}
-  - {name: right_knee,          model: MX-106-2.0, servos: [{id: 10, direction: -1, zero_offset_deg: 0.0},
+  - {name: right_knee,          model: XM540-W270, servos: [{id: 10, direction: -1, zero_offset_deg: 0.0},
                                                             {id: 30, direction: 1, zero_offset_deg: 0.0}]}
   - {name: right_ankle_pitch,   model: MX-106-2.0, servos: [{id: 11, direction: -1, zero_offset_deg: 0.0}]}
   - {name: right_ankle_roll,    model: MX-106-2.0, servos: [{id: 12, direction: 1, zero_offset_deg: 0.0}]}

@@ -65,10 +65,13 @@ TEST(ActuationConfig, RepositoryConfigLoadsAndResolvesPerJoint) {
   EXPECT_DOUBLE_EQ(c.gravity_scale, 1.0);
   EXPECT_DOUBLE_EQ(c.single_support_share, 0.9);
   for (std::size_t j = 0; j < m.dof(); ++j) {
-    const bool mx106 = m.joint(j).servo.model == ServoModel::mx106_2;
-    // The nominal gains the drivers and the simulator use (config/sim.yaml).
-    EXPECT_DOUBLE_EQ(c.joints[j].position_p_gain, mx106 ? 6000.0 : 850.0) << m.joint(j).name;
-    EXPECT_DOUBLE_EQ(c.joints[j].stall_current_a, mx106 ? 5.2 : 4.1);
+    const ServoModel model = m.joint(j).servo.model;
+    const bool mx64 = model == ServoModel::mx64_2;
+    // The nominal gains the drivers and the simulator use (config/sim.yaml): 6000 for the legs'
+    // MX-106 and the knees' XM540-W270, the default 850 for the MX-64.
+    EXPECT_DOUBLE_EQ(c.joints[j].position_p_gain, mx64 ? 850.0 : 6000.0) << m.joint(j).name;
+    EXPECT_DOUBLE_EQ(c.joints[j].stall_current_a,
+                     mx64 ? 4.1 : model == ServoModel::xm540_w270 ? 4.4 : 5.2);
     EXPECT_FALSE(c.joints[j].feed_forward);  // shipped off (config/actuation.yaml says why)
   }
 }
@@ -88,9 +91,9 @@ TEST(ActuationConfig, JointOverridesApplyToThatJointOnly) {
                      j == ankle ? 0.3 : 1.0);
     EXPECT_EQ(a.feed_forward, j == ankle);
     EXPECT_DOUBLE_EQ(a.stiffness[static_cast<std::size_t>(ActuationRole::swing)], 1.0);
-    EXPECT_DOUBLE_EQ(a.position_p_gain, j == head                                       ? 400.0
-                                        : m.joint(j).servo.model == ServoModel::mx106_2 ? 6000.0
-                                                                                        : 850.0);
+    EXPECT_DOUBLE_EQ(a.position_p_gain, j == head                                      ? 400.0
+                                        : m.joint(j).servo.model == ServoModel::mx64_2 ? 850.0
+                                                                                       : 6000.0);
   }
   const ActuationConfig g = parse_actuation_config(
       replaced("mode: position_substitution", "mode: goal_current"), "t.yaml", m);
