@@ -25,8 +25,9 @@ TEST(SimConfig, ShippedFileLoads) {
   const SimConfig c = testing::shipped_sim_config();
   EXPECT_EQ(c.physics.step_s, 0.001);
   EXPECT_EQ(c.physics.solver, Solver::quickstep);
-  ASSERT_EQ(c.servo.model_gains.size(), 1U);
+  ASSERT_EQ(c.servo.model_gains.size(), 2U);
   EXPECT_EQ(c.servo.model_gains[0].first, "MX-106-2.0");
+  EXPECT_EQ(c.servo.model_gains[1].first, "XM540-W270");  // the knees
 }
 
 TEST(SimConfig, ErrorsNameFileLineAndKey) {

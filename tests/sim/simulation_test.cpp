@@ -59,8 +59,9 @@ TEST(Simulation, RobotStandsThirtySecondsUnderPositionControl) {
   EXPECT_LT(s.max_tilt_rad, 2.0 * std::numbers::pi / 180.0);
   EXPECT_LT(s.tilt_drift_rad, 0.3 * std::numbers::pi / 180.0);  // 0.1 deg per 10 s
   // Yaw creeps 0.40 deg in 30 s since the servos' reflected rotor inertia weighs the light hip
-  // and ankle links (0.01 deg without it; QuickStep's convergence, docs/simulation.md).
-  EXPECT_LT(s.yaw_drift_rad, 0.6 * std::numbers::pi / 180.0);
+  // and ankle links (0.01 deg without it; QuickStep's convergence, docs/simulation.md); 0.62 deg
+  // since the knees carry two XM540-W270, whose rotor inertia differs from the MX-106's.
+  EXPECT_LT(s.yaw_drift_rad, 0.7 * std::numbers::pi / 180.0);
   // The feet stay put: QuickStep's random row order let them creep 1.6-2 mm/s (docs).
   EXPECT_LT(s.com_drift_m, 0.015);
   EXPECT_GE(s.foot_points_end, 6);
