@@ -33,6 +33,7 @@ WalkOutcome walk_in_sim(const control::RobotModel& model, const control::Balance
                         std::uint64_t seed, const WalkSpec& spec) {
   LockstepRig rig(model, balance, actuation, sim_config, seed);
   WalkOutcome r;
+  r.joint_hottest_c.assign(model.dof(), 0.0);
   const long stand = rig.periods(spec.stand_s), total = rig.periods(spec.duration_s);
   const long measure_from = rig.periods(spec.measure_from_s);
   const long sample = std::max(1L, rig.periods(0.01));
@@ -65,6 +66,7 @@ WalkOutcome walk_in_sim(const control::RobotModel& model, const control::Balance
     held = hold;
     const SensorFrame& f = rig.frame();
     for (std::size_t j = 0; j < model.dof(); ++j) {
+      r.joint_hottest_c[j] = std::max(r.joint_hottest_c[j], f.temperature_c[j]);
       if (f.temperature_c[j] > r.hottest_c) {
         r.hottest_c = f.temperature_c[j];
         r.hottest_joint = j;

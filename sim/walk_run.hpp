@@ -8,6 +8,7 @@
 /// leg odometry's figure over the same window beside it.
 #include <cstdint>
 #include <cstdio>
+#include <vector>
 
 #include "control/actuation/actuation_config.hpp"
 #include "control/balance/balance_config.hpp"
@@ -38,6 +39,7 @@ struct WalkOutcome {
   double measured_s = 0.0;            ///< length of the measuring window (0: none)
   control::WalkVelocity walked;       ///< ground truth over the window
   control::WalkVelocity odometry;     ///< the gait's leg odometry over the window
+  std::vector<double> joint_hottest_c;  ///< per joint, the run's peak temperature
 };
 
 /// One walk; throws what the rig throws on bad configs.

@@ -64,6 +64,7 @@ void run_walk(const WalkArgs& a) {
     std::printf("walking at v_x %.3f m/s, v_y %.3f m/s, omega_z %.3f rad/s (after the walk limits); "
                 "velocity measured from 5 s of stepping on\n", v.v_x, v.v_y, v.omega_z);
   }
+  std::vector<double> joint_hottest(model.dof(), 0.0);
   for (const std::string& c : a.controllers) {
     control::BalanceConfig balance = base;
     if (!control::parse_balance_mode(c, balance.mode))
@@ -92,6 +93,8 @@ void run_walk(const WalkArgs& a) {
       }
       falls += r.fell ? 1 : 0;
       hottest = std::max(hottest, r.hottest_c);
+      for (std::size_t j = 0; j < model.dof(); ++j)
+        joint_hottest[j] = std::max(joint_hottest[j], r.joint_hottest_c[j]);
       char fell[32];
       if (r.fell)
         std::snprintf(fell, sizeof fell, "after %.2f s", r.fell_after_s);
@@ -116,6 +119,11 @@ void run_walk(const WalkArgs& a) {
                 "leg odometry %.4f, %.4f, %.4f\n", w.measured_s, w.walked.v_x, w.walked.v_y,
                 w.walked.omega_z, w.odometry.v_x, w.odometry.v_y, w.odometry.omega_z);
   }
+  // Every joint's peak, so a change to one joint's servos shows what it did to the others' heat.
+  std::printf("hottest per joint:");
+  for (std::size_t j = 0; j < model.dof(); ++j)
+    std::printf(" %s %.1f C%s", model.joint(j).name.c_str(), joint_hottest[j],
+                j + 1 < model.dof() ? "," : "\n");
   if (falls > 0) throw tools::ExitCode{3};
 }
 
