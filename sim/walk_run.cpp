@@ -28,6 +28,12 @@ struct HeadingIntegral {
 
 }  // namespace
 
+void write_walk_trace_header(std::FILE* trace) {
+  std::fprintf(trace,
+               "t,support_sign,phase,y,ydot,T,step_size,F_model,correction,apex_error,case,true_y,"
+               "true_ydot,trunk_x,trunk_y,trunk_yaw,odom_x,odom_y,odom_yaw\n");
+}
+
 WalkOutcome walk_in_sim(const control::RobotModel& model, const control::BalanceConfig& balance,
                         const control::ActuationConfig& actuation, const SimConfig& sim_config,
                         std::uint64_t seed, const WalkSpec& spec) {

@@ -42,6 +42,9 @@ struct WalkOutcome {
   std::vector<double> joint_hottest_c;  ///< per joint, the run's peak temperature
 };
 
+/// Writes the header of WalkSpec::trace's per-cycle CSV.
+void write_walk_trace_header(std::FILE* trace);
+
 /// One walk; throws what the rig throws on bad configs.
 WalkOutcome walk_in_sim(const control::RobotModel& model, const control::BalanceConfig& balance,
                         const control::ActuationConfig& actuation, const SimConfig& sim_config,

@@ -77,9 +77,7 @@ void run_walk(const WalkArgs& a) {
       if (!a.trace.empty()) {
         trace = std::fopen(a.trace.c_str(), "w");
         if (!trace) throw std::runtime_error(a.trace + ": cannot create the trace file");
-        std::fprintf(trace,
-                     "t,support_sign,phase,y,ydot,T,step_size,F_model,correction,apex_error,"
-                     "case,true_y,true_ydot,trunk_x,trunk_y,trunk_yaw,odom_x,odom_y,odom_yaw\n");
+        sim::write_walk_trace_header(trace);
       }
       sim::WalkSpec spec;
       spec.stand_s = a.stand_s;

@@ -122,7 +122,11 @@ const BalanceOutput& BalanceStage::update(const BalanceInput& in, double* q_targ
   walk_now_ = ramp_toward(config_.walk, walk_now_, launching ? WalkVelocity{} : walk_target_, dt);
   const double step_time = gait_.time_in_step() + out_.command.T;
   const double stride = walk_now_.v_x * step_time, turn = walk_now_.omega_z * step_time;
-  if (walk_now_.v_y * l > 0.0) out_.command.step_size += 2.0 * walk_now_.v_y * step_time;
+  if (walk_now_.v_y * l > 0.0) {
+    // The wider step stays within the reach the controller's step limits allow.
+    const double wider = std::abs(out_.command.step_size) + 2.0 * std::abs(walk_now_.v_y) * step_time;
+    out_.command.step_size = l * std::min(wider, config_.controller.max_step_size);
+  }
   // The capture point's reference moves with the walk (x + xdot / omega is v_x / omega ahead of
   // the CoM), and so does the spot the pull-back aims at (the planned strides).
   const double xi = in.com_x_in_support +

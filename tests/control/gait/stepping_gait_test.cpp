@@ -104,7 +104,6 @@ TEST(SteppingGait, WalkingStridesLandAheadAndTheOdometryAddsThemUp) {
   const double dt = 0.001, stride = 0.04;
   int steps = 0;
   double x_support_prev = 0.0;
-  double max_rate_change = 0.0, rate_prev = std::numeric_limits<double>::quiet_NaN();
   for (int i = 0; i < 5000 && steps < 8; ++i) {
     GaitCommand c{0.3 - g.time_in_step(), 0.12 * g.support_sign(), 0.0};
     c.stride = stride;
@@ -117,14 +116,9 @@ TEST(SteppingGait, WalkingStridesLandAheadAndTheOdometryAddsThemUp) {
         EXPECT_NEAR(xw - xs, stride, 2e-3) << "step " << steps;
       }
       ++steps;
-      rate_prev = std::numeric_limits<double>::quiet_NaN();
     } else if (steps >= 2 && g.phase() > 0.1 && g.phase() < 0.9) {
       // The trunk moves over the support foot at stride / step time, no stop within the step.
       const double rate = (g.foot(support).p_hip_sole[0] - x_support_prev) / dt;
-      if (std::isfinite(rate_prev)) {
-        max_rate_change = std::max(max_rate_change, std::abs(rate - rate_prev));
-      }
-      rate_prev = rate;
       EXPECT_LT(rate, 0.0) << "the support foot moves backward under the trunk";
     }
     x_support_prev = g.foot(g.support_leg()).p_hip_sole[0];
