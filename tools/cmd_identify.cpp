@@ -8,6 +8,10 @@
 // (control/cycle/robot_cycle.hpp) runs on the simulated sensors, with the IMU attitude estimate and
 // the kinematics rotated about the support foot.
 //
+// It also fits the single-support dynamics ydd = C (y - p) to whole steps
+// (control/balance/lateral_trajectory_fit.hpp) on the robot's estimate and on the simulator's
+// truth, and writes C as identified_c where the estimate's fit is a pendulum (C > 0, R^2 >= 0.8).
+//
 // `--step-sizes` walks the open loop once per commanded step size instead and fits the measured
 // landing and apex against it (control/balance/step_size_response.hpp): the learner's rule assumes
 // the LIP's answer, a larger step giving a larger apex. Nothing is written then.
@@ -27,6 +31,7 @@
 #include "control/balance/balance_config.hpp"
 #include "control/balance/balance_model_check.hpp"
 #include "control/balance/lateral_dynamics_fit.hpp"
+#include "control/balance/lateral_trajectory_fit.hpp"
 #include "control/balance/step_size_response.hpp"
 #include "control/cycle/robot_cycle.hpp"
 #include "control/model/robot_model.hpp"
@@ -60,7 +65,9 @@ struct IdentifyArgs {
 // One open-loop walk: what identify measures, and where the feet landed.
 struct OpenLoopWalk {
   capstep::control::AlphaDeltaEstimate estimate;
-  capstep::control::LateralDynamics dynamics;
+  capstep::control::LateralDynamics dynamics;        // per-sample second difference
+  capstep::control::LateralTrajectory trajectory;    // whole steps, the robot's estimate
+  capstep::control::LateralTrajectory true_trajectory;  // whole steps, the simulator's truth
   capstep::control::RunningStats landed;  // |swing sole y| in the support frame at each exchange
   bool fell = false;
   double fell_after_s = 0.0;  // of stepping
@@ -86,6 +93,9 @@ OpenLoopWalk walk_open_loop(const IdentifyArgs& a, const capstep::control::Robot
   // constants after each exchange, where the filter still carries the jump of the frame.
   const double guard_s = 3.0 * model.config().kinematics.com_vel_filter_tau_s;
   LateralDynamicsFit dynamics(static_cast<std::size_t>(std::lround(guard_s / rig.period_s())));
+  // The trajectory fit uses positions only: it leaves out the touchdown's impact (20 ms).
+  const auto traj_guard = static_cast<std::size_t>(std::lround(0.02 / rig.period_s()));
+  LateralTrajectoryFit trajectory(traj_guard), true_trajectory(traj_guard);
   OpenLoopWalk walk;
 
   std::FILE* trace = nullptr;
@@ -94,7 +104,7 @@ OpenLoopWalk walk_open_loop(const IdentifyArgs& a, const capstep::control::Robot
     if (!trace) throw std::runtime_error(a.trace + ": cannot create the trace file");
     std::fprintf(trace,
                  "t,support_sign,phase,y,ydot,T,step_size,case,com_world_y,tilt,fall,swing_sole_y,"
-                 "swing_sole_z,swing_err_y,swing_err_z,support_err_y,support_err_z,true_y,true_ydot\n");
+                 "swing_sole_z,swing_err_y,swing_err_z,support_err_y,support_err_z,true_y,true_ydot,roll,true_roll,fk_roll\n");
   }
   // Stand (the estimator converges), then step open-loop.
   const double t_walk = sim.time_s() + a.settle_s;
@@ -108,15 +118,20 @@ OpenLoopWalk walk_open_loop(const IdentifyArgs& a, const capstep::control::Robot
     const CycleRecord& r = rig.sense();
     const int l = r.support_sign;
     id.observe(l * double{r.y_m}, l * double{r.ydot_m_s}, r.t_s);
-    if (id.steps() >= static_cast<std::uint64_t>(a.skip_steps))
-      dynamics.observe(l * double{r.y_m}, l * double{r.ydot_m_s}, r.t_s,
-                       double{r.phase} >= bc.gait.lift_start_phase);
+    if (id.steps() >= static_cast<std::uint64_t>(a.skip_steps)) {
+      const bool single = double{r.phase} >= bc.gait.lift_start_phase;
+      dynamics.observe(l * double{r.y_m}, l * double{r.ydot_m_s}, r.t_s, single);
+      trajectory.observe(l * double{r.y_m}, r.t_s, single);
+      true_trajectory.observe(l * rig.true_lateral_state().y_m, r.t_s, single);
+    }
     if (r.flags & kCycleExchanged) {
       // This cycle's kinematics are the last of the old support: the swing sole has landed.
       if (id.steps() >= static_cast<std::uint64_t>(a.skip_steps))
         walk.landed.add(std::abs(cycle.support().swing_sole_in_support.y()));
       id.support_exchanged();
       dynamics.support_exchanged();
+      trajectory.support_exchanged();
+      true_trajectory.support_exchanged();
     }
     if (trace) {
       // Sole tracking error (measured minus the gait's target of the previous cycle, trunk frame):
@@ -132,6 +147,10 @@ OpenLoopWalk walk_open_loop(const IdentifyArgs& a, const capstep::control::Robot
         err[k] = kin.X_trunk_link[static_cast<std::size_t>(model.sole_link(f))].p - want;
       }
       const sim::GroundTruth gt = sim.ground_truth();
+      const Eigen::Matrix3d R_wt = gt.X_world_trunk.rotation();
+      // The trunk's attitude if the support sole were flat on the ground (kinematics alone).
+      const Eigen::Matrix3d R_st =
+          kin.X_trunk_link[static_cast<std::size_t>(model.sole_link(foot))].R.transpose();
       const Eigen::Vector3d& swing = cycle.support().swing_sole_in_support;
       // Ground truth of the CoM relative to the gait's support sole (not mirrored), beside the
       // robot's own estimate (y, ydot).
@@ -139,11 +158,13 @@ OpenLoopWalk walk_open_loop(const IdentifyArgs& a, const capstep::control::Robot
       std::fprintf(
           trace,
           "%.4f,%d,%.4f,%.5f,%.5f,%.4f,%.4f,%s,%.5f,%.4f,%d,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,"
-          "%.5f\n",
+          "%.5f,%.5f,%.5f,%.5f\n",
           r.t_s, l, double{r.phase}, double{r.y_m}, double{r.ydot_m_s}, double{r.T_s},
           double{r.step_size_m}, to_string(static_cast<CaptureStepCase>(r.controller_case)),
           gt.com_in_world.y(), gt.trunk_tilt_rad, static_cast<int>(sim.fall()), swing.y(),
-          swing.z(), err[0].y(), err[0].z(), err[1].y(), err[1].z(), truth.y_m, truth.ydot_m_s);
+          swing.z(), err[0].y(), err[0].z(), err[1].y(), err[1].z(), truth.y_m, truth.ydot_m_s,
+          double{r.roll_rad}, std::atan2(R_wt(2, 1), R_wt(2, 2)),
+          std::atan2(R_st(2, 1), R_st(2, 2)));
     }
     rig.actuate();
     if (rig.fell()) {
@@ -155,6 +176,8 @@ OpenLoopWalk walk_open_loop(const IdentifyArgs& a, const capstep::control::Robot
   if (trace) std::fclose(trace);
   walk.estimate = id.estimate();
   walk.dynamics = dynamics.result();
+  walk.trajectory = trajectory.result();
+  walk.true_trajectory = true_trajectory.result();
   walk.steps = id.steps();
   return walk;
 }
@@ -207,13 +230,21 @@ void run_identify(const IdentifyArgs& a) {
   std::printf("landing:  %llu steps, feet %.4f m apart (std %.4f) for a commanded %.4f m\n",
               static_cast<unsigned long long>(walk.landed.n), walk.landed.mean,
               walk.landed.stddev(), bc.controller.nominal_step_size);
-  const LateralDynamics& d = walk.dynamics;
+  const LateralTrajectory& d = walk.trajectory;
+  const LateralTrajectory& dt = walk.true_trajectory;
+  const LateralDynamics& dd = walk.dynamics;
   const double w2 = bc.controller.omega_gravity * bc.controller.omega_gravity;
   std::printf(
-      "single support: ydd = C (y - p) with C = %+.1f 1/s^2, p = %.4f m, R^2 = %.2f (%llu samples);"
-      " the pendulum of the model's CoM height has C = g/h = %+.1f 1/s^2, p = 0\n",
-      d.k_1_s2, d.centre_m, d.r2, static_cast<unsigned long long>(d.samples), w2);
-  if (d.samples > 0 && d.k_1_s2 < 0.0)
+      "single support: ydd = C (y - p) fitted to whole steps: C = %+.1f 1/s^2, p = %.4f m, "
+      "R^2 = %.2f (%llu steps, residual %.1f mm); the pendulum of the model's CoM height has "
+      "C = g/h = %+.1f 1/s^2, p = 0\n",
+      d.c_1_s2, d.pivot_m, d.r2, static_cast<unsigned long long>(d.segments),
+      1e3 * d.rms_residual_m, w2);
+  std::printf("  the simulator's true CoM: C = %+.1f 1/s^2, p = %.4f m, R^2 = %.2f\n", dt.c_1_s2,
+              dt.pivot_m, dt.r2);
+  std::printf("  per-sample second difference: C = %+.1f 1/s^2, p = %.4f m, R^2 = %.2f\n",
+              dd.k_1_s2, dd.centre_m, dd.r2);
+  if (d.segments > 0 && d.c_1_s2 < 0.0)
     std::printf(
         "  C < 0: the CoM is carried along the gait's sway, not falling away from the foot like "
         "the controller's pendulum (docs/capture_steps.md, \"Known problems\")\n");
@@ -249,7 +280,7 @@ void run_identify(const IdentifyArgs& a) {
   // C is written only where the fit found a pendulum (C > 0, R^2 >= kPendulumFitMinR2);
   // otherwise 0, and the controller keeps omega = sqrt(g/h).
   const double c_written =
-      d.samples > 0 && d.k_1_s2 > 0.0 && d.r2 >= kPendulumFitMinR2 ? d.k_1_s2 : 0.0;
+      d.segments > 0 && d.c_1_s2 > 0.0 && d.r2 >= kPendulumFitMinR2 ? d.c_1_s2 : 0.0;
   write_identified(a.balance_config, e.alpha, e.delta, c_written);
   std::printf("wrote alpha = %.4f, delta = %.4f, identified_c = %.2f to %s\n", e.alpha, e.delta,
               c_written, a.balance_config.c_str());
@@ -299,7 +330,8 @@ void run_step_size_sweep(const IdentifyArgs& a) {
     s_ok.push_back(S);
     landed.push_back(w.landed.mean);
     alpha.push_back(e.alpha);
-    if (w.dynamics.samples > 0 && w.dynamics.k_1_s2 > 0.0) fitted_c.push_back(w.dynamics.k_1_s2);
+    if (w.trajectory.segments > 0 && w.trajectory.c_1_s2 > 0.0)
+      fitted_c.push_back(w.trajectory.c_1_s2);
   }
   const std::size_t n = s_ok.size();
   if (n < 2 || *std::min_element(s_ok.begin(), s_ok.end()) ==
