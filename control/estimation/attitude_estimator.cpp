@@ -76,6 +76,7 @@ void reset_attitude(AttitudeEstimatorData& data, const Eigen::Matrix3d& R_world_
   data.R_world_trunk = data.q_world_trunk.toRotationMatrix();
   data.heading_rad = yaw_of(data.R_world_trunk);
   data.initialised = true;
+  data.since_init_s = 1e9;  // an attitude given exactly has no initial error to wait out
 }
 
 double tilt_compensated_heading(const Eigen::Matrix3d& R_world_trunk,
@@ -132,14 +133,22 @@ void update_attitude(const AttitudeEstimatorModel& model, AttitudeEstimatorData&
     d.init_samples = 0;
     d.mag_norm_mean = mag_norm;
     d.initialised = true;
+    d.since_init_s = 0.0;
   }
+  d.since_init_s += dt_s;
+  // The gyro bias learns only once the attitude has converged from its initialisation (three
+  // time constants of the correction): before that the error is the initial one, not a bias.
+  // Without this hold each reset (a robot set down after a fall) added its settling error to
+  // the bias: 0.0015 rad/s per reset, 0.07 rad/s after 40 (docs/capture_steps.md).
+  const bool acc_bias_learns = d.since_init_s >= 3.0 / std::max(p.kp_acc, 1e-3);
+  const bool mag_bias_learns = d.since_init_s >= 3.0 / std::max(p.kp_mag, 1e-3);
   const Eigen::Matrix3d R = d.q_world_trunk.toRotationMatrix();
   Eigen::Vector3d correction = Eigen::Vector3d::Zero();
   // Accelerometer: tilt correction and bias, only near 1 g.
   if (std::abs(acc_norm - kStandardGravity) < p.acc_gate_m_s2 && std::isfinite(acc_norm)) {
     const Eigen::Vector3d v = R.row(2).transpose();  // R^T e_z
     const Eigen::Vector3d e = (acc / acc_norm).cross(v);
-    if (e.squaredNorm() < kBiasWindow * kBiasWindow) {  // no wind-up while converging from far
+    if (acc_bias_learns && e.squaredNorm() < kBiasWindow * kBiasWindow) {  // no wind-up from far
       d.gyro_bias_in_trunk -= (stepping ? p.ki_acc_stepping : p.ki_acc) * e * dt_corr;
       d.gyro_bias_in_trunk =
           d.gyro_bias_in_trunk.cwiseMax(-p.bias_limit_rad_s).cwiseMin(p.bias_limit_rad_s);
@@ -159,7 +168,7 @@ void update_attitude(const AttitudeEstimatorModel& model, AttitudeEstimatorData&
       const double e_psi = angle_to_north(m_w.x(), m_w.y(), p.declination_rad);
       d.mag_heading_rad = std::remainder(yaw_of(R) + e_psi, 2.0 * std::numbers::pi);
       const Eigen::Vector3d e_mag = R.row(2).transpose() * e_psi;  // about world z, trunk frame
-      if (std::abs(e_psi) < kBiasWindow) {
+      if (mag_bias_learns && std::abs(e_psi) < kBiasWindow) {
         d.gyro_bias_in_trunk -= p.ki_mag * e_mag * dt_corr;
         d.gyro_bias_in_trunk =
             d.gyro_bias_in_trunk.cwiseMax(-p.bias_limit_rad_s).cwiseMin(p.bias_limit_rad_s);

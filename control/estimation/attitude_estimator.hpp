@@ -64,6 +64,7 @@ struct AttitudeEstimatorData {
   std::uint64_t acc_rejected = 0;  ///< samples whose accelerometer failed the gate
   std::uint64_t mag_rejected = 0;
   double since_fresh_s = 0.0;      ///< time since the last fresh sample (corrections' dt)
+  double since_init_s = 0.0;       ///< time since the estimate was (re)initialised
   Eigen::Vector3d init_acc_sum = Eigen::Vector3d::Zero();  ///< resting samples before init
   int init_samples = 0;
 };

@@ -122,6 +122,32 @@ TEST(AttitudeEstimator, InitialisesOnlyFromARestingSample) {
   EXPECT_LT(tilt_error(sim.d.R_world_trunk, truth), 0.5 * kDeg);
 }
 
+// A robot set down again and again (the push experiment resets it after every fall): each time
+// it initialises from samples taken while it still settles (here 0.03 rad off), then stands
+// 0.5 s. The initial error is not a gyro bias: the bias must not grow from reset to reset.
+TEST(AttitudeEstimator, ResetsDoNotWindUpTheGyroBias) {
+  Sim sim;
+  const Eigen::Matrix3d level = Eigen::Matrix3d::Identity();
+  for (int reset = 0; reset < 40; ++reset) {
+    reset_attitude(sim.d);
+    for (int i = 0; i < 20; ++i)
+      update_attitude(sim.em, sim.d,
+                      sim.sample(level, Eigen::Vector3d::Zero(), 0.0,
+                                 Eigen::Vector3d(0.3, 0.0, 0.0)),
+                      0.001);
+    ASSERT_TRUE(sim.d.initialised);
+    for (int i = 0; i < 500; ++i)
+      update_attitude(sim.em, sim.d, sim.sample(level, Eigen::Vector3d::Zero(), 0.0), 0.001);
+  }
+  EXPECT_LT(sim.d.gyro_bias_in_trunk.norm(), 1e-3) << sim.d.gyro_bias_in_trunk.transpose();
+  // A long stand still learns a real bias once the attitude has converged.
+  const Eigen::Vector3d bias(0.01, -0.02, 0.0);
+  for (int i = 0; i < 120000; ++i)
+    update_attitude(sim.em, sim.d, sim.sample(level, bias, 0.0), 0.001);
+  EXPECT_LT((sim.d.gyro_bias_in_trunk - bias).head<2>().norm(), 2e-3)
+      << sim.d.gyro_bias_in_trunk.transpose();
+}
+
 TEST(AttitudeEstimator, TiltConvergenceRateDoesNotDependOnTheImuRate) {
   // Loop at 1 kHz, IMU fresh every cycle or every 2.5 cycles (400 Hz): from the same 10 deg
   // error, the tilt error after 1 s must be the same (the gains are per second). Before the
