@@ -4,6 +4,8 @@
 #include <limits>
 #include <numbers>
 
+#include "control/localization/compass_heading.hpp"
+
 namespace capstep::control {
 namespace {
 
@@ -100,7 +102,7 @@ double line_log_likelihood(const PreparedDetection& d, const PoseTrig& p,
 }
 
 double compass_log_likelihood(const CompassModel& m, double z_rad, double theta_rad) noexcept {
-  const double e = z_rad - (theta_rad + m.field_heading_rad - m.declination_rad);
+  const double e = z_rad - expected_compass_heading(m, theta_rad);
   return -(1.0 - std::cos(e)) / (m.sigma_rad * m.sigma_rad);
 }
 

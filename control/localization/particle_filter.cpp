@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "control/localization/compass_heading.hpp"
 #include "control/localization/motion_model.hpp"
 
 namespace capstep::control {
@@ -30,7 +31,7 @@ FieldPose random_pose(const LocalizationModel& model, LocalizationData& data,
   FieldPose p{data.rng.uniform(-hl, hl), data.rng.uniform(-hw, hw), 0.0};
   if (compass != nullptr) {
     const CompassModel& c = model.config.compass;
-    p.theta_rad = wrap_angle(compass->heading_rad - c.field_heading_rad + c.declination_rad +
+    p.theta_rad = wrap_angle(field_theta_from_compass(c, compass->heading_rad) +
                              c.sigma_rad * data.rng.normal());
   } else {
     p.theta_rad = data.rng.uniform(-std::numbers::pi, std::numbers::pi);
