@@ -65,6 +65,7 @@ void SteppingGait::reset(int support_sign) noexcept {
   // The support sole stands half a hip width to its side of the robot's pose.
   support_in_odom_ = {0.0, -l * 0.5 * params_.hip_width, 0.0};
   odometry_ = {};
+  ++odometry_epoch_;
   phi_ = phi0_ = 0.0;
   rate_ = -1.0;
   support_held_ = false;

@@ -148,6 +148,8 @@ class SteppingGait {
   /// Leg odometry: the robot's pose (midway between the soles, their mean yaw) in the frame it
   /// stood in at reset(), from the commanded touchdowns; updated at each support exchange.
   const Pose2d& odometry() const noexcept { return odometry_; }
+  /// Counts the reset()s: a reader that sees it change knows odometry() restarted from zero.
+  std::uint32_t odometry_epoch() const noexcept { return odometry_epoch_; }
   /// [m] the strides planned since reset() (the spot the sagittal pull-back aims at moves with
   /// them).
   double planned_stride_sum() const noexcept { return stride_sum_; }
@@ -184,6 +186,7 @@ class SteppingGait {
   double yaw_support0_ = 0.0, yaw_swing0_ = 0.0;  // the same at the step's start
   Pose2d support_in_odom_{};  // the support sole's pose in the odometry frame
   Pose2d odometry_{};
+  std::uint32_t odometry_epoch_ = 0;
   std::array<FootTarget, 2> feet_{};
 };
 

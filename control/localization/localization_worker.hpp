@@ -30,6 +30,11 @@ class LocalizationWorker {
   LocalizationWorker(const LocalizationWorker&) = delete;
   LocalizationWorker& operator=(const LocalizationWorker&) = delete;
 
+  /// Spreads the particles around `pose` (a known start; the constructor spreads them over the
+  /// whole field). Only before start().
+  void init_around(const FieldPose& pose, double sigma_xy_m, double sigma_theta_rad) noexcept {
+    control::init_around(model_, data_, pose, sigma_xy_m, sigma_theta_rad);
+  }
   /// Starts the thread (once).
   void start();
   /// Processes what is queued, then stops and joins (also done by the destructor).

@@ -22,6 +22,12 @@ FieldPose compose(const FieldPose& pose, const OdometryIncrement& u) noexcept {
           wrap_angle(pose.theta_rad + u.dtheta_rad)};
 }
 
+OdometryIncrement increment_between(const FieldPose& from, const FieldPose& to) noexcept {
+  const double c = std::cos(from.theta_rad), s = std::sin(from.theta_rad);
+  const double dx = to.x_m - from.x_m, dy = to.y_m - from.y_m;
+  return {c * dx + s * dy, -s * dx + c * dy, wrap_angle(to.theta_rad - from.theta_rad)};
+}
+
 OdometryIncrement chain(const OdometryIncrement& first, const OdometryIncrement& second) noexcept {
   const FieldPose end = compose(compose(FieldPose{}, first), second);
   return {end.x_m, end.y_m, end.theta_rad};

@@ -28,6 +28,10 @@ void sample_motion(const MotionNoise& noise, const OdometryIncrement& u, FieldPo
 /// Composes a pose with an increment without noise (also used by the simulator's walker).
 FieldPose compose(const FieldPose& pose, const OdometryIncrement& u) noexcept;
 
+/// The increment from `from` to `to` in the frame of `from` (compose(from, u) == to): turns two
+/// cumulative odometry poses into the motion between them.
+OdometryIncrement increment_between(const FieldPose& from, const FieldPose& to) noexcept;
+
 /// The increment `first` then `second` as one (for a producer that could not deliver `first`).
 OdometryIncrement chain(const OdometryIncrement& first, const OdometryIncrement& second) noexcept;
 

@@ -55,5 +55,17 @@ TEST(MotionModel, IncrementsTurnWithTheHeadingAndChain) {
   EXPECT_NEAR(two.theta_rad, one.theta_rad, 1e-12);
 }
 
+TEST(MotionModel, IncrementBetweenTwoOdometryPosesComposesBack) {
+  // Facing +y at (1, 1), then at (0.8, 1.5) turned 0.1 rad further: 0.5 m forward, 0.2 m left.
+  const FieldPose from{1.0, 1.0, std::numbers::pi / 2}, to{0.8, 1.5, std::numbers::pi / 2 + 0.1};
+  const OdometryIncrement u = increment_between(from, to);
+  EXPECT_NEAR(u.dx_m, 0.5, 1e-12);
+  EXPECT_NEAR(u.dy_m, 0.2, 1e-12);
+  EXPECT_NEAR(u.dtheta_rad, 0.1, 1e-12);
+  // Across the +-pi seam the turn stays small.
+  const OdometryIncrement w = increment_between({0.0, 0.0, 3.1}, {0.0, 0.0, -3.1});
+  EXPECT_NEAR(w.dtheta_rad, 2.0 * std::numbers::pi - 6.2, 1e-12);
+}
+
 }  // namespace
 }  // namespace capstep::control
