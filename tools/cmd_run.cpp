@@ -5,6 +5,7 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <numbers>
 #include <string>
 #include <thread>
 
@@ -27,6 +28,7 @@
 #include "tools/process/hardware_config.hpp"
 #include "tools/process/hil_rig.hpp"
 #include "tools/process/lifecycle.hpp"
+#include "tools/process/localization_setup.hpp"
 #include "tools/process/real_rig.hpp"
 #include "tools/process/robot_process.hpp"
 #include "tools/real_startup.hpp"
@@ -54,7 +56,30 @@ struct RunArgs {
   std::string fall_config = tools::data_file("config/falls.yaml");
   std::string protect_motion = tools::data_file("motions/fall_protect.yaml");
   std::string getup_prone, getup_supine;  // sim, with --fall-protect: the get-ups ("" = none)
+  tools::LocalizationFiles localization{
+      tools::data_file("config/field.yaml"), tools::data_file("config/localization.yaml"),
+      tools::data_file("config/localization_run.yaml"),
+      tools::data_file("config/perception.yaml")};
+  bool localize = false, no_localize = false;  // override config/localization_run.yaml
 };
+
+/// The localization's start-up when it runs on this hardware (null: it does not), printed.
+std::unique_ptr<tools::LocalizationSetup> start_localization(const RunArgs& a, bool simulation) {
+  if (a.localize && a.no_localize) {
+    std::fprintf(stderr, "capstep run: --localize and --no-localize contradict; give one\n");
+    throw tools::ExitCode{2};
+  }
+  const control::LocalizationRunConfig run =
+      control::load_localization_run_config(a.localization.run);
+  if (!tools::localization_wanted(run, simulation, a.localize, a.no_localize)) return nullptr;
+  auto setup = std::make_unique<tools::LocalizationSetup>(a.localization, simulation);
+  const control::FieldPose& p = setup->run().start_pose;
+  std::printf("localization at %.0f Hz from (%.2f m, %.2f m, %.0f deg) on the field: %s\n",
+              setup->run().rate_hz, p.x_m, p.y_m, p.theta_rad * 180.0 / std::numbers::pi,
+              simulation ? "leg odometry, the estimator's compass heading and simulated detections"
+                         : "leg odometry and the estimator's compass heading (no vision yet)");
+  return setup;
+}
 
 void run_real(RunArgs& a, const control::RobotModel& model,
               const control::ActuationConfig& actuation, control::RobotCycle& cycle,
@@ -88,6 +113,8 @@ void run_real(RunArgs& a, const control::RobotModel& model,
   lc.stand_s = hw.shutdown_stand_s;
   tools::Lifecycle lifecycle(lc);
   o.lifecycle = &lifecycle;
+  const auto localization = start_localization(a, false);
+  if (localization) localization->apply(o);
   const auto summary = tools::run_robot_process(rig->hardware(), cycle, nullptr, o);
   tools::print_summary(summary, "real");
   rig->print_counters();
@@ -118,10 +145,18 @@ void run(RunArgs& a) {
   if (a.hw == "sim") {
     sim::SimConfig sim_config = sim::load_sim_config(a.files.sim_config);
     if (o.seed != 0) sim_config.seed = o.seed;
+    // The simulated north turns with the field so the compass agrees with its calibration.
+    const auto localization = start_localization(a, true);
+    if (localization)
+      sim_config.magnetometer.north_heading_rad = localization->simulated_north_rad(model);
     const sim::RobotDescription description = sim::describe_robot(model);
     auto simulation = std::make_unique<sim::Simulation>(description, sim_config);
     sim::check_actuation_gains(model, actuation, *simulation);
     simulation->reset(sim_config.seed);
+    if (localization) {
+      localization->place_in(*simulation);
+      localization->apply(o);
+    }
     sim::SimulatedHardware hw(*simulation,
                               {sim::Pacing::real_time, 1.0 / rate_hz});
     hw.configure();
@@ -184,6 +219,8 @@ void run(RunArgs& a) {
                 control::to_string(balance.mode), rig.servo_port().c_str(), rate_hz,
                 o.duration_s);
     o.world_falls = &rig.world_falls();  // the world resets itself: restart the controller too
+    const auto localization = start_localization(a, false);
+    if (localization) localization->apply(o);
     const auto summary = tools::run_robot_process(rig.hardware(), cycle, nullptr, o);
     tools::print_summary(summary, "hil");
     rig.print_counters();
@@ -267,6 +304,19 @@ const tools::CommandRegistration kRun{[](CLI::App& app) {
   cmd->add_flag("!--no-status", a->process.status_line, "No status line every second");
   cmd->add_flag("--no-learner-file", a->no_learn_persist,
                 "Do not load/save the learned step corrections");
+  cmd->add_flag("--localize", a->localize,
+                "Run the localization (default: config/localization_run.yaml, on in simulation)");
+  cmd->add_flag("--no-localize", a->no_localize, "Do not run the localization");
+  cmd->add_option("--field-config", a->localization.field, "Soccer field")->capture_default_str();
+  cmd->add_option("--localization-config", a->localization.localization,
+                  "Particle-filter parameters")
+      ->capture_default_str();
+  cmd->add_option("--localization-run-config", a->localization.run,
+                  "How the localization runs in the process (rate, start pose)")
+      ->capture_default_str();
+  cmd->add_option("--perception-config", a->localization.perception,
+                  "sim: the simulated camera")
+      ->capture_default_str();
   tools::add_robot_file_options(cmd, a->files);
   cmd->callback([a] { run(*a); });
 }};

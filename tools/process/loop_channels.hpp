@@ -44,6 +44,16 @@ struct StateSnapshot {
       RobotState::running; ///< the lifecycle's (running without one)
   std::uint32_t states_seen =
       0; ///< bit s: the loop was in state s (none is missed between reads)
+  /// For the localization: the attitude estimator's heading (the yaw of R_world_trunk, fused
+  /// from the magnetometer; control/estimation), valid once the estimator runs with it.
+  double heading_rad = 0.0;
+  bool heading_valid = false;
+  /// The gait's leg odometry and its epoch (a new epoch: it restarted from zero).
+  control::Pose2d odometry;
+  std::uint32_t odometry_epoch = 0;
+  /// On the embedded simulation: the trunk's true planar pose in the simulation's world.
+  bool has_truth = false;
+  control::Pose2d truth_in_world;
 };
 
 static_assert(std::is_trivially_copyable_v<LogRecord>,

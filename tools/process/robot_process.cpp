@@ -301,12 +301,29 @@ struct LoopContext {
     snap.log_dropped = log.dropped();
     snap.state = lifecycle_state;
     snap.states_seen = states_seen;
+    fill_localization_state(snap);
     state.write(snap);
     const std::int64_t done_ns = rt::monotonic_now_ns();
     after_read.record(done_ns - read_end_ns, info.cycle);
     if (info.cycle % 256 == 255) update_reserve();
     if (done_ns > deadline_ns) note_overrun(start_ns, read_deadline_ns, read_end_ns,
                                             write_end_ns - write_start_ns);
+  }
+
+  /// The heading, odometry and (simulation) true pose the localization thread reads.
+  void fill_localization_state(StateSnapshot& snap) const noexcept {
+    const control::AttitudeEstimatorData& att = cycle.attitude();
+    snap.heading_rad = att.heading_rad;
+    snap.heading_valid = att.initialised && cycle.model().config().estimator.kp_mag > 0.0;
+    const control::SteppingGait& gait = cycle.balance().gait();
+    snap.odometry = gait.odometry();
+    snap.odometry_epoch = gait.odometry_epoch();
+    if (sim != nullptr) {
+      const Eigen::Isometry3d X = sim->world().link_pose(0);
+      snap.has_truth = true;
+      snap.truth_in_world = {X.translation().x(), X.translation().y(),
+                             std::atan2(X.linear()(1, 0), X.linear()(0, 0))};
+    }
   }
 
   void note_overrun(std::int64_t read_start_ns, std::int64_t read_deadline_ns,
@@ -367,16 +384,18 @@ std::unique_ptr<telemetry::RunMcap> open_run_mcap(const RobotProcessOptions& o, 
   return std::make_unique<telemetry::RunMcap>(path, std::move(names), info);
 }
 
-void print_status(const StateSnapshot& s, const rt::LoopStats& st, double t0_s) {
+void print_status(const StateSnapshot& s, const rt::LoopStats& st, double t0_s,
+                  const std::string& pose) {
   const auto& r = s.record;
   std::printf("t %7.1f s  %-14s  support %-5s  y %+6.3f m  ydot %+6.3f m/s  steps %5u  "
               "pushes %3d  falls %2d  latency max %6.1f us  overruns %llu  log drops %llu  "
-              "faults: %s\n",
+              "faults: %s%s%s\n",
               r.t_s - t0_s, activity_text(s.state, r.flags), r.support_sign > 0 ? "right" : "left",
               double{r.y_m}, double{r.ydot_m_s}, r.steps, s.pushes, s.falls,
               static_cast<double>(st.max_latency_ns) * 1e-3,
               static_cast<unsigned long long>(st.overrun_cycles),
-              static_cast<unsigned long long>(s.log_dropped), fault_text(r.flags).c_str());
+              static_cast<unsigned long long>(s.log_dropped), fault_text(r.flags).c_str(),
+              pose.empty() ? "" : "  ", pose.c_str());
   std::fflush(stdout);
 }
 
@@ -422,6 +441,11 @@ RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle
       params.reset();
     }
   }
+  // Localization below the loop's priority, fed from its state mailbox (allocated here, before
+  // the loop runs).
+  std::optional<LocalizationThread> localization;
+  if (o.localization != nullptr)
+    localization.emplace(*o.localization, o.localization_run, ctx->state, o.camera);
   rt::PeriodicLoop loop(loop_options);
   rt::install_stop_signal_handlers();
 
@@ -439,6 +463,7 @@ RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle
   behavior.seed = o.seed;
   BehaviorThread behavior_thread(behavior, ctx->state, ctx->commands, ctx->push_requests);
   behavior_thread.start();
+  if (localization) localization->start();
   const auto t0 = std::chrono::steady_clock::now();
   auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -463,12 +488,16 @@ RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle
       StateSnapshot s;
       if (ctx->state.read(s) != 0) {
         if (status_t0 < 0.0) status_t0 = s.record.t_s - now;
-        print_status(s, loop.stats(), status_t0);
+        control::LocalizationEstimate e;
+        const bool has = localization && localization->estimates().read(e) != 0;
+        print_status(s, loop.stats(), status_t0,
+                     localization ? localization_status_text(has, e) : std::string());
       }
       next_status += 1.0;
     }
   }
   behavior_thread.stop();
+  if (localization) localization->stop();
   if (params) params->stop();
   loop.request_stop();
   loop.join();
@@ -533,6 +562,14 @@ RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle
   s.step_efficiency = eff.mean;
   s.step_efficiency_ci_lo = eff.ci_lo;
   s.step_efficiency_ci_hi = eff.ci_hi;
+  if (localization) {
+    s.localization.ran = true;
+    control::LocalizationEstimate last;  // read into a whole object (GCC's stringop check)
+    s.localization.has_estimate = localization->estimates().read(last) != 0;
+    s.localization.estimate = last;
+    s.localization.feed = localization->report();
+    s.localization.compass = o.localization->config.compass;
+  }
 
   RunSeries series{logger.lateral().column(0), logger.lateral().column(1),
                    logger.lateral().column(2), logger.push_t, logger.push_j, logger.fall_t};
@@ -591,6 +628,7 @@ void print_summary(const RobotProcessSummary& s, const std::string& hw_name) {
               "%.0f us)\n",
               s.read_reserve_us, s.after_read_p99_9_us, s.read_overshoot_p99_9_us,
               s.max_read_overshoot_us);
+  print_localization_summary(s.localization);
   std::printf("  loop allocations    %llu after warm-up\n",
               static_cast<unsigned long long>(s.allocations_after_warmup));
   std::printf("  log records         %llu written, %llu dropped\n",

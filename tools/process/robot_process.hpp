@@ -7,6 +7,9 @@
 ///                 lateral CoM state when there is one) -> logger thread -> run_log.csv, run.mcap
 ///   loop       -> sample ring (joints, servos, attitude, CoM at 100 Hz) -> logger -> run.mcap
 ///   loop       -> state mailbox (latest snapshot)        -> status thread (one line a second)
+///   loop       -> state mailbox (heading, leg odometry)  -> localization thread -> worker ring
+///                 -> particle filter -> estimate mailbox -> status line, summary
+///                 (tools/process/localization_thread.hpp)
 /// The loop never blocks on them: a full ring drops (and counts) a record, a mailbox write is
 /// wait-free.
 #include <atomic>
@@ -20,6 +23,7 @@
 #include "drivers/hardware_interface.hpp"
 #include "rt/periodic_loop.hpp"
 #include "tools/process/lifecycle.hpp"
+#include "tools/process/localization_report.hpp"
 
 namespace capstep::sim {
 class Simulation;
@@ -73,6 +77,12 @@ struct RobotProcessOptions {
   /// Null: no get-up from that side. Must outlive the run.
   const control::Motion* getup_prone = nullptr;
   const control::Motion* getup_supine = nullptr;
+  /// The localization (tools/process/localization_thread.hpp) with this model, started at
+  /// localization_run.start_pose; null: off. `camera`: simulated detections (the embedded
+  /// simulation only); null: odometry and compass only. Both must outlive the run.
+  const control::LocalizationModel* localization = nullptr;
+  control::LocalizationRunConfig localization_run;
+  const SimulatedCamera* camera = nullptr;
 };
 
 struct RobotProcessSummary {
@@ -111,6 +121,7 @@ struct RobotProcessSummary {
   /// support-sole frame (as `capstep push`); false: on the controller's estimate (hil, real).
   bool efficiency_on_ground_truth = false;
   bool realtime_ok = false;      ///< SCHED_FIFO and memory locking were granted
+  LocalizationSummary localization;
 };
 
 /// Runs the process on `hw` (configured and activated by the caller). `sim`, when given, is the

@@ -139,6 +139,7 @@ void write_run_report(const fs::path& out, const RobotProcessSummary& s, const R
      << "  \"telemetry_samples_dropped\": " << s.samples_dropped << ",\n"
      << "  \"mcap_messages\": " << s.mcap_messages << ",\n"
      << "  \"mcap_bytes\": " << s.mcap_bytes << ",\n"
+     << "  \"localization\": " << localization_json(s.localization) << ",\n"
      << "  \"realtime_rights\": " << (s.realtime_ok ? "true" : "false") << "\n}\n";
 }
 
