@@ -213,13 +213,16 @@ void run(RunArgs& a) {
                    a.io_trace.c_str());
       throw tools::ExitCode{2};
     }
+    // As in simulation: the emulated compass's north turns with the field's calibration.
+    const auto localization = start_localization(a, false);
+    if (localization)
+      sim_config.magnetometer.north_heading_rad = localization->simulated_north_rad(model);
     tools::HilRig rig(model, sim_config, a.hil);
     std::printf("capstep run: %s controller through the real drivers on emulated devices (servos "
                 "on %s, IMU on a CAN socket stand-in), %.0f Hz, %.0f s\n",
                 control::to_string(balance.mode), rig.servo_port().c_str(), rate_hz,
                 o.duration_s);
     o.world_falls = &rig.world_falls();  // the world resets itself: restart the controller too
-    const auto localization = start_localization(a, false);
     if (localization) localization->apply(o);
     const auto summary = tools::run_robot_process(rig.hardware(), cycle, nullptr, o);
     tools::print_summary(summary, "hil");
