@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -40,6 +41,14 @@ inline std::filesystem::path fresh_path(const std::string& name) {
   const std::filesystem::path d = std::filesystem::temp_directory_path() / name;
   std::filesystem::remove_all(d);
   return d;
+}
+
+/// A new, empty folder of its own in the temporary folder (mkdtemp): tests running at the same
+/// time never share it.
+inline std::filesystem::path unique_temp_dir(const std::string& prefix) {
+  std::string pattern = (std::filesystem::temp_directory_path() / (prefix + "-XXXXXX")).string();
+  if (mkdtemp(pattern.data()) == nullptr) return {};
+  return pattern;
 }
 
 }  // namespace capstep::test
