@@ -16,8 +16,7 @@ control::FieldPose world_to_field(const FieldPlacement& p,
                                   const control::FieldPose& in_world) noexcept {
   const double c = std::cos(p.theta_rad), s = std::sin(p.theta_rad);
   const double dx = in_world.x_m - p.x_m, dy = in_world.y_m - p.y_m;
-  return {c * dx + s * dy, -s * dx + c * dy,
-          control::wrap_angle(in_world.theta_rad - p.theta_rad)};
+  return {c * dx + s * dy, -s * dx + c * dy, control::wrap_angle(in_world.theta_rad - p.theta_rad)};
 }
 
 double magnetic_north_for(const FieldPlacement& placement, const control::CompassModel& compass,

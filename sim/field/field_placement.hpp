@@ -8,7 +8,8 @@
 ///
 /// The compass: with simulated magnetic north at angle n from world +x (sim.yaml
 /// `magnetometer.north_heading_deg`), the attitude estimator of a robot at world yaw psi reads
-///   h = psi - n - d_robot                     (d_robot: config/robot.yaml `compass.declination_deg`)
+///   h = psi - n - d_robot                     (d_robot: config/robot.yaml
+///   `compass.declination_deg`)
 /// and the localization expects h = theta_field + field_heading - d_loc (compass_heading.hpp) with
 /// theta_field = psi - placement.theta, so
 ///   n = placement.theta - field_heading + d_loc - d_robot.

@@ -41,8 +41,10 @@ fs::path edited_config(const fs::path& dir, const std::string& name,
 }
 
 json run_localized(const fs::path& out, const std::string& extra) {
-  const CliResult r = run_capstep("run --duration 5 --no-pushes --no-png --no-status --no-mcap "
-                                  "--no-params --out " + (out / "run").string() + " " + extra);
+  const CliResult r = run_capstep(
+      "run --duration 5 --no-pushes --no-png --no-status --no-mcap "
+      "--no-params --out " +
+      (out / "run").string() + " " + extra);
   EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("localization error"), std::string::npos) << r.output;
   const std::string text = read_text(out / "run" / "summary.json");
@@ -93,8 +95,8 @@ TEST(RunLocalization, TheCompassIsTheEstimatorsHeadingMappedThroughTheFieldHeadi
                                       // must find the pose.
                                       {"sigma_xy_m: 0.3", "sigma_xy_m: 1.0"},
                                       {"sigma_theta_deg: 15.0", "sigma_theta_deg: 60.0"}});
-  const json s = run_localized(dir, "--localization-config " + loc.string() +
-                                        " --localization-run-config " + run.string());
+  const json s = run_localized(
+      dir, "--localization-config " + loc.string() + " --localization-run-config " + run.string());
   expect_localized(s);
   const json& l = s["localization"];
   ASSERT_TRUE(l["compass_valid"]) << l.dump();
@@ -108,6 +110,22 @@ TEST(RunLocalization, TheCompassIsTheEstimatorsHeadingMappedThroughTheFieldHeadi
   EXPECT_NEAR(wrap_deg(heading - 38.0 - l["truth"]["theta_deg"].get<double>()), 0.0, 5.0)
       << l.dump();
   EXPECT_NEAR(wrap_deg(l["truth"]["theta_deg"].get<double>() + 135.0), 0.0, 5.0) << l.dump();
+  fs::remove_all(dir);
+}
+
+TEST(RunLocalization, ContradictingFlagsAndABadRunConfigAreClearErrors) {
+  const CliResult both = run_capstep("run --duration 1 --localize --no-localize");
+  EXPECT_EQ(both.status, 2) << both.output;
+  EXPECT_NE(both.output.find("--localize and --no-localize contradict"), std::string::npos)
+      << both.output;
+  const fs::path dir = unique_temp_dir("capstep-run-bad-localization");
+  ASSERT_FALSE(dir.empty());
+  const fs::path run =
+      edited_config(dir, "localization_run.yaml", {{"rate_hz: 10.0", "rate_hz: -1"}});
+  const CliResult bad = run_capstep("run --duration 1 --localization-run-config " + run.string());
+  EXPECT_NE(bad.status, 0) << bad.output;
+  EXPECT_NE(bad.output.find(run.string() + ":7: rate_hz: value -1 out of range"), std::string::npos)
+      << bad.output;
   fs::remove_all(dir);
 }
 

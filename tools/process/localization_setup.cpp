@@ -11,8 +11,8 @@ namespace capstep::tools {
 
 LocalizationSetup::LocalizationSetup(const LocalizationFiles& files, bool simulation)
     : field_(std::make_unique<control::FieldModel>(control::load_field_model(files.field))),
-      model_(std::make_unique<control::LocalizationModel>(
-          control::LocalizationModel{*field_, control::load_localization_config(files.localization)})),
+      model_(std::make_unique<control::LocalizationModel>(control::LocalizationModel{
+          *field_, control::load_localization_config(files.localization)})),
       run_(control::load_localization_run_config(files.run)) {
   if (simulation) perception_ = sim::load_perception_config(files.perception);
 }
@@ -38,8 +38,8 @@ void LocalizationSetup::apply(RobotProcessOptions& o) const {
   o.camera = has_camera_ ? &camera_ : nullptr;
 }
 
-bool localization_wanted(const control::LocalizationRunConfig& run, bool simulation,
-                         bool force_on, bool force_off) noexcept {
+bool localization_wanted(const control::LocalizationRunConfig& run, bool simulation, bool force_on,
+                         bool force_off) noexcept {
   if (force_on) return true;
   if (force_off) return false;
   return simulation ? run.in_simulation : run.on_robot;

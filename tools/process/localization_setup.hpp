@@ -56,7 +56,7 @@ class LocalizationSetup {
 
 /// Whether the localization runs: --localize / --no-localize, else the run config's default for
 /// the hardware (in_simulation for sim, on_robot for hil and real).
-bool localization_wanted(const control::LocalizationRunConfig& run, bool simulation,
-                         bool force_on, bool force_off) noexcept;
+bool localization_wanted(const control::LocalizationRunConfig& run, bool simulation, bool force_on,
+                         bool force_off) noexcept;
 
 }  // namespace capstep::tools

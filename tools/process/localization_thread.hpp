@@ -32,12 +32,12 @@ struct SimulatedCamera {
 
 /// What the thread last fed and saw (read after stop()).
 struct LocalizationFeedReport {
-  std::uint64_t inputs = 0;      ///< inputs queued for the worker
-  std::uint64_t dropped = 0;     ///< inputs the full ring refused
-  std::uint64_t updates = 0;     ///< worker updates
+  std::uint64_t inputs = 0;              ///< inputs queued for the worker
+  std::uint64_t dropped = 0;             ///< inputs the full ring refused
+  std::uint64_t updates = 0;             ///< worker updates
   std::uint64_t worker_allocations = 0;  ///< after the worker's first update
-  std::uint64_t detections = 0;  ///< simulated detections fed in all
-  bool vision = false;           ///< detections fed (simulation); false: odometry and compass
+  std::uint64_t detections = 0;          ///< simulated detections fed in all
+  bool vision = false;  ///< detections fed (simulation); false: odometry and compass
   /// The last input's compass reading and the estimator heading of the snapshot it came from.
   bool compass_valid = false;
   double compass_heading_rad = 0.0, estimator_heading_rad = 0.0;

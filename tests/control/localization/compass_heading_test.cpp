@@ -28,8 +28,8 @@ TEST(CompassHeading, FieldThetaIsTheReadingLessTheFieldHeadingPlusTheDeclination
   // An uncorrected magnetic reading: 3 deg of declination are added back.
   EXPECT_NEAR(field_theta_from_compass(compass(30.0, 3.0), 72.0 * kDeg), 45.0 * kDeg, 1e-12);
   // Facing the own goal of a field whose axis is 170 deg: the reading -10 deg wraps to 180 deg.
-  EXPECT_NEAR(std::abs(field_theta_from_compass(compass(170.0, 0.0), -10.0 * kDeg)),
-              180.0 * kDeg, 1e-12);
+  EXPECT_NEAR(std::abs(field_theta_from_compass(compass(170.0, 0.0), -10.0 * kDeg)), 180.0 * kDeg,
+              1e-12);
   // The field heading of -100 deg, reading 170 deg: 270 deg, that is -90 deg.
   EXPECT_NEAR(field_theta_from_compass(compass(-100.0, 0.0), 170.0 * kDeg), -90.0 * kDeg, 1e-12);
 }

@@ -27,8 +27,8 @@ TEST(FieldPlacement, TheRobotsWorldPoseMapsToTheStartPose) {
   EXPECT_NEAR(back.theta_rad, start.theta_rad, 1e-12);
   // One metre along the robot's forward axis is one metre along the field's +y.
   const control::FieldPose ahead =
-      world_to_field(p, {robot.x_m + std::cos(robot.theta_rad), robot.y_m + std::sin(robot.theta_rad),
-                         robot.theta_rad});
+      world_to_field(p, {robot.x_m + std::cos(robot.theta_rad),
+                         robot.y_m + std::sin(robot.theta_rad), robot.theta_rad});
   EXPECT_NEAR(ahead.x_m, -1.5, 1e-12);
   EXPECT_NEAR(ahead.y_m, -1.0, 1e-12);
 }
@@ -44,12 +44,13 @@ TEST(FieldPlacement, TheEstimatorsHeadingMapsToTheStartHeadingOnTheField) {
   SimConfig cfg = testing::shipped_sim_config();
   cfg.magnetometer.north_heading_rad =
       magnetic_north_for(p, compass, model.config().estimator.declination_rad);
-  LockstepRig rig(model, control::load_balance_config(std::string(CAPSTEP_SOURCE_DIR) +
-                                                      "/config/balance.yaml"),
-                  cfg, 3);
+  LockstepRig rig(
+      model, control::load_balance_config(std::string(CAPSTEP_SOURCE_DIR) + "/config/balance.yaml"),
+      cfg, 3);
   ASSERT_TRUE(rig.run_for(1.5));
   ASSERT_TRUE(rig.cycle().attitude().initialised);
-  const double theta = control::field_theta_from_compass(compass, rig.cycle().attitude().heading_rad);
+  const double theta =
+      control::field_theta_from_compass(compass, rig.cycle().attitude().heading_rad);
   EXPECT_NEAR(control::wrap_angle(theta - start.theta_rad), 0.0, 1.5 * kDeg) << theta / kDeg;
 }
 
