@@ -4,29 +4,19 @@
 
 #include <gtest/gtest.h>
 
-#include <fstream>
 #include <numbers>
 #include <regex>
-#include <sstream>
-#include <stdexcept>
+
+#include "tests/control/localization/config_text.hpp"
 
 namespace capstep::control {
 namespace {
 
-std::string shipped_text() {
-  std::ifstream in(std::string(CAPSTEP_SOURCE_DIR) + "/config/localization_run.yaml");
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+std::string shipped_text() { return test::shipped_config_text("localization_run.yaml"); }
 
 std::string error_of(const std::string& text) {
-  try {
-    localization_run_config_from_string(text, "config/localization_run.yaml");
-  } catch (const std::runtime_error& e) {
-    return e.what();
-  }
-  return "";
+  return test::load_error(localization_run_config_from_string, text,
+                          "config/localization_run.yaml");
 }
 
 std::string edited(const char* from, const char* to) {
