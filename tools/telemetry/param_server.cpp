@@ -172,6 +172,11 @@ std::string ParamServer::handle(const std::string& request) {
   return "error: '" + request + "': use list, get NAME, set NAME VALUE or save FILE\n";
 }
 
+std::map<std::string, double> ParamServer::values() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return values_;
+}
+
 std::string ParamServer::set(const std::string& name, const std::string& value) {
   const auto it = values_.find(name);
   if (it == values_.end()) {

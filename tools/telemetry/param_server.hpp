@@ -44,6 +44,8 @@ class ParamServer {
 
   /// One request; returns the reply (what the socket sends back). Thread-safe.
   std::string handle(const std::string& request);
+  /// The live keys and their current values. Thread-safe.
+  std::map<std::string, double> values();
 
  private:
   void serve();

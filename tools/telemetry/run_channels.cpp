@@ -167,11 +167,6 @@ std::array<RunChannelSpec, static_cast<std::size_t>(RunChannel::count)> make_spe
   }};
 }
 
-void time_field(std::uint64_t log_time_ns, JsonWriter& w) {
-  w.key("timestamp").begin_object();
-  w.field("sec", log_time_ns / 1000000000U).field("nsec", log_time_ns % 1000000000U);
-  w.end_object();
-}
 
 void vec3_field(std::string_view name, const std::array<float, 3>& v, int decimals, JsonWriter& w) {
   w.key(name).begin_object();
@@ -224,6 +219,12 @@ constexpr int kUnit = 3;  // stiffness scales
 const std::array<RunChannelSpec, static_cast<std::size_t>(RunChannel::count)>& run_channels() {
   static const auto specs = make_specs();
   return specs;
+}
+
+void time_field(std::uint64_t log_time_ns, JsonWriter& w) {
+  w.key("timestamp").begin_object();
+  w.field("sec", log_time_ns / 1000000000U).field("nsec", log_time_ns % 1000000000U);
+  w.end_object();
 }
 
 std::uint64_t RunClock::to_log_time(std::int64_t stamp_ns) {

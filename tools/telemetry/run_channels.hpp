@@ -49,6 +49,9 @@ struct RunClock {
   std::uint64_t to_log_time(std::int64_t stamp_ns);
 };
 
+/// A Foxglove time field `"timestamp":{"sec":..,"nsec":..}` of `log_time_ns` (ns since the epoch).
+void time_field(std::uint64_t log_time_ns, JsonWriter& w);
+
 /// Encoders: each clears `w` and writes one message.
 /// The whole CycleRecord, with the ground truth of the lateral CoM state (NaN: none).
 void encode_cycle(const control::CycleRecord& r, double true_y_m, double true_ydot_m_s,
