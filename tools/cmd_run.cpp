@@ -106,6 +106,7 @@ void run(RunArgs& a) {
   tools::RobotProcessOptions& o = a.process;
   o.pushes = !a.no_pushes;
   if (!a.no_params) o.balance_file = a.files.balance_config;
+  o.urdf_path = a.files.urdf;
   const double rate_hz = a.rate_hz > 0.0 ? a.rate_hz : model.config().servo_rate_hz;
   o.loop.period_ns = static_cast<std::int64_t>(1e9 / rate_hz + 0.5);
   cycle.set_period(1.0 / rate_hz);
@@ -263,6 +264,16 @@ const tools::CommandRegistration kRun{[](CLI::App& app) {
                   "Unix socket of the live parameters for `capstep param` (default: "
                   "<out>/param.sock)");
   cmd->add_flag("--no-params", a->no_params, "No live parameters");
+  cmd->add_option("--viz", a->process.viz_port,
+                  "Serve the live stream for Foxglove (Foxglove WebSocket protocol) on this port "
+                  "(default 8765 when given without one; 0: any free port; docs/observability.md)")
+      ->expected(0, 1)
+      ->default_str("8765")
+      ->check(CLI::Range(0, 65535));
+  cmd->add_option("--viz-address", a->process.viz_address,
+                  "The live stream's IPv4 address (0.0.0.0: every interface, e.g. to watch the "
+                  "robot from a laptop)")
+      ->capture_default_str();
   cmd->add_flag("!--no-png", a->process.png, "Skip the PNG plots");
   cmd->add_flag("!--no-status", a->process.status_line, "No status line every second");
   cmd->add_flag("--no-learner-file", a->no_learn_persist,

@@ -34,6 +34,7 @@
 #include "tools/process/run_report.hpp"
 #include "tools/process/shutdown_watch.hpp"
 #include "tools/process/status_text.hpp"
+#include "tools/process/viz_stream.hpp"
 #include "tools/telemetry/param_server.hpp"
 #include "tools/telemetry/run_mcap.hpp"
 #include "tools/telemetry/telemetry_sample.hpp"
@@ -422,6 +423,8 @@ RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle
       params.reset();
     }
   }
+  std::unique_ptr<telemetry::VizServer> viz = start_viz_stream(o, cycle.model(), params.get());
+  logger.set_viz(viz.get());
   rt::PeriodicLoop loop(loop_options);
   rt::install_stop_signal_handlers();
 
@@ -474,6 +477,7 @@ RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle
   loop.join();
   logger.drain();
   hw.deactivate();
+  if (viz) viz->stop();
   if (mcap) {
     mcap->write_event("run_end", std::to_string(loop.stats().cycles) + " cycles");
     mcap->close();
@@ -513,6 +517,7 @@ RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle
     s.mcap_messages = mcap->message_count();
     s.mcap_bytes = mcap->bytes_written();
   }
+  if (viz) note_viz_stats(*viz, s);
   s.pushes = ctx->pushes;
   s.falls = ctx->falls;
   s.falls_seen_early = ctx->falls_seen_early;
@@ -603,6 +608,7 @@ void print_summary(const RobotProcessSummary& s, const std::string& hw_name) {
                 static_cast<double>(s.mcap_bytes) * 1e-6,
                 s.duration_s > 0.0 ? static_cast<double>(s.mcap_bytes) * 1e-3 / s.duration_s : 0.0,
                 static_cast<unsigned long long>(s.samples_dropped));
+  print_viz_summary(s);
   std::printf("  real-time rights    %s\n", s.realtime_ok ? "SCHED_FIFO + mlockall" : "missing "
                                                           "(ran without; see the warning above)");
 }

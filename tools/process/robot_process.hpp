@@ -50,6 +50,11 @@ struct RobotProcessOptions {
   /// balance_file is empty.
   std::string balance_file;
   std::string param_socket;
+  /// The live stream for Foxglove (tools/telemetry/viz_server.hpp): listens on
+  /// viz_address:viz_port (0: a free port; -1: off) and carries the URDF at `urdf_path`.
+  int viz_port = -1;
+  std::string viz_address = "127.0.0.1";
+  std::string urdf_path;
   /// Falls of a world that resets the robot itself (hil: the world behind the emulated
   /// devices): each one resets the controller and stands before walking again, as after a
   /// simulated fall. Null: none.
@@ -94,6 +99,11 @@ struct RobotProcessSummary {
   std::uint64_t samples_dropped = 0;      ///< telemetry samples the full sample ring dropped
   std::string mcap_path;                  ///< "" without an MCAP log
   std::uint64_t mcap_messages = 0, mcap_bytes = 0;
+  /// The live stream (viz_port >= 0): its port, connections, what it sent, the data messages
+  /// slow clients' full queues dropped, and the records the logger could not hand it.
+  int viz_port = -1;
+  std::uint64_t viz_clients = 0, viz_messages = 0, viz_bytes = 0, viz_dropped = 0,
+                viz_feed_dropped = 0;
   int pushes = 0, falls = 0, steps = 0;
   /// With fall protection: falls the monitor saw before the simulation's fall detection, and the
   /// mean time it saw them earlier (detection -> the simulation's fall flag).

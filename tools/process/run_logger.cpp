@@ -12,6 +12,8 @@ void RunLogger::write_samples(std::uint64_t up_to_cycle) {
       return;
     if (mcap_ != nullptr)
       mcap_->write_sample(*s);
+    if (viz_ != nullptr)
+      viz_->offer_sample(*s);
     samples_->pop();
   }
 }
@@ -33,6 +35,8 @@ void RunLogger::write(const LogRecord &e) {
   const control::CycleRecord &r = e.cycle;
   if (mcap_ != nullptr)
     mcap_->write_cycle(r, e.true_y_m, e.true_ydot_m_s);
+  if (viz_ != nullptr)
+    viz_->offer_cycle(r, e.true_y_m, e.true_ydot_m_s);
   if (r.flags & control::kCycleParamsApplied)
     write_param_changes(r.t_s);
   std::fprintf(file_,

@@ -18,6 +18,7 @@
 #include "tools/process/loop_channels.hpp"
 #include "tools/telemetry/live_params.hpp"
 #include "tools/telemetry/run_mcap.hpp"
+#include "tools/telemetry/viz_server.hpp"
 
 namespace capstep::tools {
 
@@ -74,6 +75,8 @@ public:
     records_ += n;
     return n;
   }
+  /// Hands copies of the records and samples to the live stream too (null: none).
+  void set_viz(telemetry::VizServer *viz) noexcept { viz_ = viz; }
   std::uint64_t records() const noexcept { return records_; }
   /// Support exchanges in the logged records of the whole run (across falls and
   /// restarts).
@@ -91,6 +94,7 @@ private:
   rt::SpscRing<LogRecord> &log_;
   rt::SpscRing<telemetry::TelemetrySample> *samples_;
   telemetry::RunMcap *mcap_;
+  telemetry::VizServer *viz_ = nullptr;
   rt::SpscRing<telemetry::ParamChange> *param_changes_;
   std::FILE *file_;
   sim::PushSegmenter segmenter_;

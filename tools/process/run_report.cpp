@@ -139,6 +139,10 @@ void write_run_report(const fs::path& out, const RobotProcessSummary& s, const R
      << "  \"telemetry_samples_dropped\": " << s.samples_dropped << ",\n"
      << "  \"mcap_messages\": " << s.mcap_messages << ",\n"
      << "  \"mcap_bytes\": " << s.mcap_bytes << ",\n"
+     << "  \"viz\": {\"port\": " << s.viz_port << ", \"clients\": " << s.viz_clients
+     << ", \"messages\": " << s.viz_messages << ", \"bytes\": " << s.viz_bytes
+     << ", \"dropped\": " << s.viz_dropped << ", \"feed_dropped\": " << s.viz_feed_dropped
+     << "},\n"
      << "  \"realtime_rights\": " << (s.realtime_ok ? "true" : "false") << "\n}\n";
 }
 
