@@ -8,3 +8,9 @@ add_test(NAME TelemetryNpm.McapCoreReadsARunLog
 # machine under the other real-time end-to-end tests.
 set_tests_properties(TelemetryNpm.McapCoreReadsARunLog PROPERTIES SKIP_RETURN_CODE 77
                      TIMEOUT 180 RUN_SERIAL TRUE)
+# The live stream read by @foxglove/ws-protocol (npm): a 12 s run with a stalled second client.
+add_test(NAME TelemetryNpm.FoxgloveClientReadsTheLiveStream
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/viz_npm_test.sh $<TARGET_FILE:capstep>
+                 ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/npm_viz)
+set_tests_properties(TelemetryNpm.FoxgloveClientReadsTheLiveStream PROPERTIES SKIP_RETURN_CODE 77
+                     TIMEOUT 120 RUN_SERIAL TRUE)

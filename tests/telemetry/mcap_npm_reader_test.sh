@@ -1,19 +1,10 @@
 #!/bin/sh
 # CTest: a 10 s `capstep run`, then its run.mcap read by @mcap/core from the npm registry
-# (mcap_check.mjs). Skips (exit 77) only where node or npm are missing.
+# (mcap_check.mjs). Skips (exit 77) where node or npm are missing or the registry is unreachable.
 # Usage: mcap_npm_reader_test.sh CAPSTEP_EXE SOURCE_DIR WORK_DIR
 set -eu
 capstep=$1 src=$2 work=$3
-if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
-  echo "SKIP: node or npm not installed (scripts/install-deps.sh installs them)"
-  exit 77
-fi
-mkdir -p "$work/npm"
-if [ ! -f "$work/npm/node_modules/@mcap/core/package.json" ] ||
-   [ ! -f "$work/npm/node_modules/fzstd/package.json" ]; then
-  (cd "$work/npm" && npm install --no-audit --no-fund --no-save --loglevel=error \
-    @mcap/core@2.2.2 fzstd@0.1.1)
-fi
+"$src/npm_install.sh" "$work/npm" @mcap/core@2.2.2 fzstd@0.1.1
 cp "$src/mcap_check.mjs" "$work/npm/mcap_check.mjs"
 rm -rf "$work/run"
 "$capstep" run --duration 10 --no-png --no-status --out "$work/run" > "$work/run.txt"
