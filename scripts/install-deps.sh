@@ -13,8 +13,9 @@ for p in $PKGS; do
     missing="$missing $p"
   fi
 done
-# Node.js and npm run the independent MCAP reader test (@mcap/core); a Node.js from elsewhere
-# (e.g. a newer one that brings its own npm) is kept.
+# Node.js and npm run the independent reader tests (@mcap/core, @foxglove/ws-protocol; the live
+# stream needs no library: tools/telemetry/websocket.cpp); a Node.js from elsewhere (e.g. a newer
+# one that brings its own npm) is kept.
 if ! command -v node >/dev/null 2>&1 || ! command -v npm >/dev/null 2>&1; then
   missing="$missing nodejs npm"
 fi

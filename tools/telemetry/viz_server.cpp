@@ -3,6 +3,7 @@
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <poll.h>
+#include <pthread.h>
 #include <sys/resource.h>
 #include <sys/socket.h>
 #include <sys/syscall.h>
@@ -196,6 +197,7 @@ void VizServer::Impl::drain_feed() {
 void VizServer::Impl::serve() {
   // Below the logger: the stream is the first thing to give way when the CPU is short.
   ::setpriority(PRIO_PROCESS, static_cast<id_t>(::syscall(SYS_gettid)), 10);
+  ::pthread_setname_np(::pthread_self(), "capstep-viz");  // for top -H and ps -L
   std::vector<pollfd> fds;
   while (!stop.load()) {
     fds.assign(1, pollfd{listen_fd, POLLIN, 0});
