@@ -1,5 +1,6 @@
 // `capstep param`: read and change the live parameters of a running `capstep run` over its unix
-// socket (tools/telemetry/param_server.hpp): list, get NAME, set NAME VALUE, save FILE.
+// socket (tools/telemetry/param_server.hpp): list, get NAME, set NAME VALUE, save FILE,
+// save-actuation FILE.
 #include <sys/socket.h>
 #include <sys/un.h>
 #include <unistd.h>
@@ -77,6 +78,10 @@ const tools::CommandRegistration kParam{[](CLI::App& app) {
   auto* save = param->add_subcommand("save", "Write the balance config with the changes");
   save->add_option("file", a->name, "The YAML file to write")->required();
   save->callback([a] { request(*a, "save " + a->name); });
+  auto* save_actuation = param->add_subcommand(
+      "save-actuation", "Write the actuation config with the changes of its compliance scales");
+  save_actuation->add_option("file", a->name, "The YAML file to write")->required();
+  save_actuation->callback([a] { request(*a, "save-actuation " + a->name); });
 }};
 
 }  // namespace

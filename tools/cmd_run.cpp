@@ -105,7 +105,10 @@ void run(RunArgs& a) {
 
   tools::RobotProcessOptions& o = a.process;
   o.pushes = !a.no_pushes;
-  if (!a.no_params) o.balance_file = a.files.balance_config;
+  if (!a.no_params) {
+    o.balance_file = a.files.balance_config;
+    o.actuation_file = a.files.actuation_config;
+  }
   o.urdf_path = a.files.urdf;
   const double rate_hz = a.rate_hz > 0.0 ? a.rate_hz : model.config().servo_rate_hz;
   o.loop.period_ns = static_cast<std::int64_t>(1e9 / rate_hz + 0.5);

@@ -22,6 +22,13 @@ ActuationStage::ActuationStage(const RobotModel& model, const ActuationConfig& c
   roles_.fill(ActuationRole::stand);
 }
 
+void ActuationStage::set_config(const ActuationConfig& config) noexcept {
+  config_ = config;
+  bool any = false;
+  for (std::size_t j = 0; j < dof_; ++j) any = any || config.joints[j].feed_forward;
+  any_feed_forward_ = any && config.gravity_scale > 0.0;
+}
+
 void ActuationStage::update(const KinematicsData& kin, const Eigen::Vector3d& g_in_trunk,
                             double share_left, const double* q_ref, ActuatorCommand& out) noexcept {
   const double s_left = std::clamp(share_left, 0.0, 1.0);

@@ -37,6 +37,13 @@ class ActuationStage {
   void update(const KinematicsData& kin, const Eigen::Vector3d& g_in_trunk, double share_left,
               const double* q_ref, ActuatorCommand& out) noexcept;
 
+  /// A live change (control/actuation/actuation_edit.hpp): the stiffness scales, the gravity
+  /// scale, the limp floor, the goal-current margin and the single-support share of `config`
+  /// from the next update. Precondition: `config` was loaded against the same model and keeps
+  /// the servo constants, the mode and the feed-forward switches this stage was built with (they
+  /// are not live). Loop function: noexcept, allocation-free (a copy).
+  void set_config(const ActuationConfig& config) noexcept;
+
   /// Standing still: every joint uses its `stand` scale (the default is walking roles). Loop-safe.
   void set_standing(bool standing) noexcept { standing_ = standing; }
   bool standing() const noexcept { return standing_; }

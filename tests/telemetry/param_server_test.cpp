@@ -6,6 +6,8 @@
 
 #include <string>
 
+#include "control/model/robot_model.hpp"
+
 namespace {
 
 using namespace capstep;
@@ -43,6 +45,37 @@ TEST(ParamServer, ARefusedValueChangesNothing) {
   EXPECT_EQ(server.handle("get controller.min_step_size"), before);
   EXPECT_EQ(server.handle("set no.such 1").rfind("error: no.such: no such live parameter", 0), 0U);
   EXPECT_EQ(server.handle("bogus").rfind("error:", 0), 0U);
+}
+
+TEST(ParamServer, ActuationScalesAreLiveAndItsServoConstantsAreNot) {
+  const auto model = control::RobotModel::load(std::string(CAPSTEP_SOURCE_DIR) + "/models/teensize.urdf",
+                                               std::string(CAPSTEP_SOURCE_DIR) + "/config/robot.yaml");
+  rt::Mailbox<LiveBalanceParams> to_loop;
+  rt::SpscRing<ParamChange> to_logger(8);
+  ParamServer server(kBalance, model, std::string(CAPSTEP_SOURCE_DIR) + "/config/actuation.yaml",
+                     to_loop, to_logger);
+  const std::string key = "actuation.servo_models.MX-106-2.0.double_support";
+  const std::string r = server.handle("set " + key + " 0.7");
+  EXPECT_EQ(r.rfind("ok " + key + " = 0.7 (was 1)", 0), 0U) << r;
+  LiveBalanceParams p;
+  ASSERT_EQ(to_loop.read(p), 1U);
+  ASSERT_TRUE(p.has_actuation);
+  int scaled = 0;  // the joints driven by that servo model
+  for (std::size_t j = 0; j < model.dof(); ++j) {
+    if (model.joint(j).servo.model != control::ServoModel::mx106_2) continue;
+    EXPECT_DOUBLE_EQ(p.actuation.joints[j].stiffness[3], 0.7);
+    ++scaled;
+  }
+  EXPECT_GT(scaled, 0);
+  EXPECT_DOUBLE_EQ(p.controller.alpha, 0.058);  // the balance part as loaded
+  ParamChange c;
+  ASSERT_TRUE(to_logger.try_pop(c));
+  EXPECT_STREQ(c.name.data(), key.c_str());
+  // Out of [0, 1]: the actuation loader refuses it; the servo constants are start-only.
+  EXPECT_EQ(server.handle("set " + key + " 1.5").rfind("error: " + key + " = 1.5 rejected", 0), 0U);
+  const std::string gain = server.handle("set actuation.servo_models.MX-106-2.0.position_p_gain 100");
+  EXPECT_NE(gain.find("read at start only"), std::string::npos) << gain;
+  EXPECT_EQ(to_loop.version(), 1U);
 }
 
 }  // namespace

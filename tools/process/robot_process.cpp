@@ -87,6 +87,7 @@ struct LoopContext {
   rt::Mailbox<StateSnapshot> state;
   // Live parameters: the server writes a complete set, the loop takes it at a cycle's start.
   rt::Mailbox<telemetry::LiveBalanceParams> params;
+  telemetry::LiveBalanceParams live_params;  // read in place: ~2 kB with the actuation config
   std::uint64_t params_version = 0;
   rt::SpscRing<telemetry::ParamChange> param_changes{64};  // server -> logger
   rt::LatencyHistogram compute{10000, 256};  // 1 us bins up to 10 ms
@@ -208,9 +209,10 @@ struct LoopContext {
     // A parameter change takes effect at this cycle boundary, before the cycle computes.
     bool params_applied = false;
     if (params.version() != params_version) {
-      telemetry::LiveBalanceParams live;
+      telemetry::LiveBalanceParams& live = live_params;
       if (const std::uint64_t v = params.try_read(live, 4); v != 0) {
         cycle.balance().set_params(live.controller, live.learner, live.gait);
+        if (live.has_actuation) cycle.set_actuation_config(live.actuation);
         params_version = v;
         params_applied = true;
       }
@@ -408,8 +410,12 @@ RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle
                    &ctx->samples, mcap.get(), &ctx->param_changes);
   std::unique_ptr<telemetry::ParamServer> params;
   if (!o.balance_file.empty()) {
-    params = std::make_unique<telemetry::ParamServer>(o.balance_file, ctx->params,
-                                                      ctx->param_changes);
+    params = o.actuation_file.empty()
+                 ? std::make_unique<telemetry::ParamServer>(o.balance_file, ctx->params,
+                                                            ctx->param_changes)
+                 : std::make_unique<telemetry::ParamServer>(o.balance_file, cycle.model(),
+                                                            o.actuation_file, ctx->params,
+                                                            ctx->param_changes);
     const std::string socket =
         o.param_socket.empty() ? (out / "param.sock").string() : o.param_socket;
     try {

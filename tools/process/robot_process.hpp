@@ -50,6 +50,9 @@ struct RobotProcessOptions {
   /// balance_file is empty.
   std::string balance_file;
   std::string param_socket;
+  /// With balance_file: the actuation config the cycle was built from, whose compliance scales
+  /// are live too ("" = none).
+  std::string actuation_file;
   /// The live stream for Foxglove (tools/telemetry/viz_server.hpp): listens on
   /// viz_address:viz_port (0: a free port; -1: off) and carries the URDF at `urdf_path`.
   int viz_port = -1;

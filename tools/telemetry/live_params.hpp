@@ -6,22 +6,26 @@
 #include <cstdint>
 #include <type_traits>
 
+#include "control/actuation/actuation_config.hpp"
 #include "control/balance/capture_step_controller.hpp"
 #include "control/balance/step_learner.hpp"
 #include "control/gait/stepping_gait.hpp"
 
 namespace capstep::telemetry {
 
-/// Server -> loop: the whole set of live balance parameters, validated by the YAML loader.
+/// Server -> loop: the whole set of live parameters, validated by the YAML loaders: the balance
+/// config's and, when the server has the actuation config, its compliance settings.
 struct LiveBalanceParams {
   control::CaptureStepParams controller;
   control::StepLearnerParams learner;
   control::SteppingGaitParams gait;
+  bool has_actuation = false;
+  control::ActuationConfig actuation;
 };
 
 /// Server -> logger: one accepted change, for the /events message of the cycle that applied it.
 struct ParamChange {
-  std::array<char, 48> name{};  ///< "section.key", NUL-terminated
+  std::array<char, 64> name{};  ///< "section.key", NUL-terminated
   double old_value = 0.0, new_value = 0.0;
 };
 

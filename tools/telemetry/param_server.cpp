@@ -16,6 +16,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "control/actuation/actuation_edit.hpp"
 #include "control/balance/balance_config.hpp"
 
 namespace capstep::telemetry {
@@ -47,19 +48,33 @@ std::map<std::string, double> live_values(const std::string& text) {
   return out;
 }
 
-LiveBalanceParams live_params(const control::BalanceConfig& c) {
-  return {c.controller, c.learner, c.gait};
+/// Live actuation keys are the actuation config's paths behind this prefix.
+constexpr std::string_view kActuation = "actuation.";
+
+std::string read_text(const std::string& file, const char* what) {
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error(file + ": cannot read " + what + " for live parameters");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
 }
 
-/// The loader's message for the edited text, or "" when it loads.
-std::string load_error(const std::string& text, const std::string& name,
-                       control::BalanceConfig& out) {
+/// The loader's message when `load` throws, or "" when it loads.
+template <typename Load>
+std::string load_error(Load load) {
   try {
-    out = control::parse_balance_config(text, name);
+    load();
     return "";
   } catch (const std::runtime_error& e) {
     return e.what();
   }
+}
+
+/// The reply to a value the loader refused (its message: file, line, key, rule).
+std::string refusal(const std::string& name, const std::string& value, std::string err) {
+  while (!err.empty() && (err.back() == ' ' || err.back() == ';')) err.pop_back();
+  return "error: " + name + " = " + value + " rejected by the config's rules: " + err +
+         "; nothing changed\n";
 }
 
 }  // namespace
@@ -67,12 +82,22 @@ std::string load_error(const std::string& text, const std::string& name,
 ParamServer::ParamServer(std::string balance_file, rt::Mailbox<LiveBalanceParams>& to_loop,
                          rt::SpscRing<ParamChange>& to_logger)
     : file_(std::move(balance_file)), to_loop_(to_loop), to_logger_(to_logger) {
-  std::ifstream in(file_);
-  if (!in) throw std::runtime_error(file_ + ": cannot read the balance config for live parameters");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  text_ = ss.str();
+  text_ = read_text(file_, "the balance config");
+  balance_ = control::parse_balance_config(text_, file_);
   values_ = live_values(text_);
+  loaded_ = values_;
+}
+
+ParamServer::ParamServer(std::string balance_file, const control::RobotModel& model,
+                         std::string actuation_file, rt::Mailbox<LiveBalanceParams>& to_loop,
+                         rt::SpscRing<ParamChange>& to_logger)
+    : ParamServer(std::move(balance_file), to_loop, to_logger) {
+  model_ = &model;
+  actuation_file_ = std::move(actuation_file);
+  actuation_text_ = read_text(actuation_file_, "the actuation config");
+  actuation_ = control::parse_actuation_config(actuation_text_, actuation_file_, model);
+  for (const auto& [k, v] : control::actuation_live_values(actuation_text_))
+    values_[std::string(kActuation) + k] = v;
   loaded_ = values_;
 }
 
@@ -169,7 +194,9 @@ std::string ParamServer::handle(const std::string& request) {
   }
   if (verb == "set" && !value.empty() && extra.empty()) return set(name, value);
   if (verb == "save" && !name.empty() && value.empty()) return save(name);
-  return "error: '" + request + "': use list, get NAME, set NAME VALUE or save FILE\n";
+  if (verb == "save-actuation" && !name.empty() && value.empty()) return save_actuation(name);
+  return "error: '" + request +
+         "': use list, get NAME, set NAME VALUE, save FILE or save-actuation FILE\n";
 }
 
 std::map<std::string, double> ParamServer::values() {
@@ -183,12 +210,16 @@ std::string ParamServer::set(const std::string& name, const std::string& value) 
     if (kStartOnly.count(name) != 0)
       return "error: " + name + " sizes the learner's table and is read at start only; edit " +
              file_ + " and restart\n";
+    if (name.rfind(kActuation, 0) == 0 && control::actuation_start_only(name))
+      return "error: " + name + " is read at start only (the servo constants and what the "
+             "servos are sent); edit " + actuation_file_ + " and restart\n";
     return "error: " + name + ": no such live parameter (`capstep param list` names them)\n";
   }
   char* end = nullptr;
   const double v = std::strtod(value.c_str(), &end);
   if (end == value.c_str() || *end != '\0' || !std::isfinite(v))
     return "error: " + name + ": '" + value + "' is not a finite number; nothing changed\n";
+  if (name.rfind(kActuation, 0) == 0) return set_actuation(name, value, v);
   const std::size_t dot = name.find('.');
   std::string text;
   try {
@@ -198,22 +229,56 @@ std::string ParamServer::set(const std::string& name, const std::string& value) 
     return std::string("error: ") + e.what() + "\n";
   }
   control::BalanceConfig config;
-  std::string err = load_error(text, file_, config);  // the edit keeps the file's line numbers
-  if (!err.empty()) {
-    while (!err.empty() && (err.back() == ' ' || err.back() == ';')) err.pop_back();
-    return "error: " + name + " = " + value + " rejected by the config's rules: " + err +
-           "; nothing changed\n";
+  std::string err = load_error([&] { config = control::parse_balance_config(text, file_); });
+  if (!err.empty()) return refusal(name, value, err);
+  text_ = std::move(text);
+  balance_ = config;
+  const double was = publish(name, v);
+  return "ok " + name + " = " + number_text(v) + " (was " + number_text(was) +
+         "); the loop uses it from its next cycle\n";
+}
+
+std::string ParamServer::set_actuation(const std::string& name, const std::string& value,
+                                       double v) {
+  const std::string key = name.substr(kActuation.size());
+  std::string text;
+  try {
+    text = control::with_actuation_value(actuation_text_, key, value, actuation_file_);
+  } catch (const std::runtime_error& e) {
+    return std::string("error: ") + e.what() + "\n";
   }
+  control::ActuationConfig config;
+  std::string err = load_error(
+      [&] { config = control::parse_actuation_config(text, actuation_file_, *model_); });
+  if (!err.empty()) return refusal(name, value, err);
+  actuation_text_ = std::move(text);
+  actuation_ = config;
+  const double was = publish(name, v);
+  return "ok " + name + " = " + number_text(v) + " (was " + number_text(was) +
+         "); the loop uses it from its next cycle\n";
+}
+
+double ParamServer::publish(const std::string& name, double v) {
+  double& current = values_.at(name);
   ParamChange change;
   std::snprintf(change.name.data(), change.name.size(), "%s", name.c_str());
-  change.old_value = it->second;
+  change.old_value = current;
   change.new_value = v;
   to_logger_.try_push(change);  // first: the logger finds it once the loop flags the cycle
-  to_loop_.write(live_params(config));
-  text_ = std::move(text);
-  it->second = v;
-  return "ok " + name + " = " + number_text(v) + " (was " + number_text(change.old_value) +
-         "); the loop uses it from its next cycle\n";
+  LiveBalanceParams p{balance_.controller, balance_.learner, balance_.gait, model_ != nullptr,
+                      actuation_};
+  to_loop_.write(p);
+  current = v;
+  return change.old_value;
+}
+
+std::string ParamServer::save_actuation(const std::string& file) {
+  if (model_ == nullptr) return "error: this run has no live actuation parameters\n";
+  std::ofstream out(file, std::ios::trunc);
+  out << actuation_text_;
+  out.flush();
+  if (!out) return "error: " + file + ": cannot write the actuation config\n";
+  return "ok saved " + file + " (the actuation config with this run's changes)\n";
 }
 
 std::string ParamServer::save(const std::string& file) {

@@ -1,7 +1,8 @@
 #pragma once
 /// Live parameters of a running robot process: the controller's, the learner's (its rates and
-/// bounds; not its grid) and the gait's numeric keys of the balance config, read and changed over
-/// a local unix socket by `capstep param` while the loop runs.
+/// bounds; not its grid) and the gait's numeric keys of the balance config, and with the actuation
+/// config its compliance scales (`actuation.<path>`, control/actuation/actuation_edit.hpp), read
+/// and changed over a local unix socket by `capstep param` while the loop runs.
 ///
 /// A change is validated by the balance config's own loader: the value is put into the file's text
 /// in place (control::with_balance_value) and the whole text parsed again
@@ -12,7 +13,8 @@
 /// kept.
 ///
 /// Protocol: one request line, one reply, then the server closes: `list`, `get NAME`,
-/// `set NAME VALUE`, `save FILE`; the reply starts with `ok` or `error`. The socket thread runs at
+/// `set NAME VALUE`, `save FILE` (the balance config), `save-actuation FILE`; the reply starts
+/// with `ok` or `error`. The socket thread runs at
 /// normal priority and never touches the loop but through the mailbox.
 #include <atomic>
 #include <map>
@@ -20,6 +22,8 @@
 #include <string>
 #include <thread>
 
+#include "control/balance/balance_config.hpp"
+#include "control/model/robot_model.hpp"
 #include "rt/mailbox.hpp"
 #include "rt/spsc_ring.hpp"
 #include "tools/telemetry/live_params.hpp"
@@ -31,6 +35,11 @@ class ParamServer {
   /// Reads `balance_file` (the config the run loaded) and lists its live keys. Throws naming the
   /// file when it cannot be read. `to_loop` and `to_logger` must outlive the server.
   ParamServer(std::string balance_file, rt::Mailbox<LiveBalanceParams>& to_loop,
+              rt::SpscRing<ParamChange>& to_logger);
+  /// Also the actuation config `actuation_file`, loaded against `model` (which must outlive the
+  /// server), as it was when the loop's actuation stage was built from it.
+  ParamServer(std::string balance_file, const control::RobotModel& model,
+              std::string actuation_file, rt::Mailbox<LiveBalanceParams>& to_loop,
               rt::SpscRing<ParamChange>& to_logger);
   ~ParamServer();
   ParamServer(const ParamServer&) = delete;
@@ -50,10 +59,18 @@ class ParamServer {
  private:
   void serve();
   std::string set(const std::string& name, const std::string& value);
+  std::string set_actuation(const std::string& name, const std::string& value, double v);
   std::string save(const std::string& file);
+  std::string save_actuation(const std::string& file);
+  /// Hands an accepted change to the logger and the complete set to the loop; the old value.
+  double publish(const std::string& name, double v);
 
   std::string file_;
   std::string text_;                      // the balance config as changed so far
+  control::BalanceConfig balance_;        // as loaded from text_
+  const control::RobotModel* model_ = nullptr;  // with the actuation config
+  std::string actuation_file_, actuation_text_;
+  control::ActuationConfig actuation_;
   std::map<std::string, double> values_;  // live keys and their values
   std::map<std::string, double> loaded_;  // as loaded, to count the changes
   rt::Mailbox<LiveBalanceParams>& to_loop_;
