@@ -182,7 +182,8 @@ std::string ParamServer::handle(const std::string& request) {
   in >> verb >> name >> value >> extra;
   if (verb == "list" && name.empty()) {
     std::string out =
-        "ok " + std::to_string(values_.size()) + " live parameters of " + file_ + "\n";
+        "ok " + std::to_string(values_.size()) + " live parameters of " + file_ +
+        (actuation_file_.empty() ? "" : " and " + actuation_file_) + "\n";
     for (const auto& [k, v] : values_) out += k + " " + number_text(v) + "\n";
     return out;
   }
@@ -233,9 +234,7 @@ std::string ParamServer::set(const std::string& name, const std::string& value) 
   if (!err.empty()) return refusal(name, value, err);
   text_ = std::move(text);
   balance_ = config;
-  const double was = publish(name, v);
-  return "ok " + name + " = " + number_text(v) + " (was " + number_text(was) +
-         "); the loop uses it from its next cycle\n";
+  return accept(name, v);
 }
 
 std::string ParamServer::set_actuation(const std::string& name, const std::string& value,
@@ -253,12 +252,10 @@ std::string ParamServer::set_actuation(const std::string& name, const std::strin
   if (!err.empty()) return refusal(name, value, err);
   actuation_text_ = std::move(text);
   actuation_ = config;
-  const double was = publish(name, v);
-  return "ok " + name + " = " + number_text(v) + " (was " + number_text(was) +
-         "); the loop uses it from its next cycle\n";
+  return accept(name, v);
 }
 
-double ParamServer::publish(const std::string& name, double v) {
+std::string ParamServer::accept(const std::string& name, double v) {
   double& current = values_.at(name);
   ParamChange change;
   std::snprintf(change.name.data(), change.name.size(), "%s", name.c_str());
@@ -269,7 +266,8 @@ double ParamServer::publish(const std::string& name, double v) {
                       actuation_};
   to_loop_.write(p);
   current = v;
-  return change.old_value;
+  return "ok " + name + " = " + number_text(v) + " (was " + number_text(change.old_value) +
+         "); the loop uses it from its next cycle\n";
 }
 
 std::string ParamServer::save_actuation(const std::string& file) {

@@ -62,8 +62,8 @@ class ParamServer {
   std::string set_actuation(const std::string& name, const std::string& value, double v);
   std::string save(const std::string& file);
   std::string save_actuation(const std::string& file);
-  /// Hands an accepted change to the logger and the complete set to the loop; the old value.
-  double publish(const std::string& name, double v);
+  /// Hands an accepted change to the logger and the complete set to the loop; the reply.
+  std::string accept(const std::string& name, double v);
 
   std::string file_;
   std::string text_;                      // the balance config as changed so far
