@@ -1,6 +1,7 @@
 // A Foxglove WebSocket client against `capstep run --viz`: @foxglove/ws-protocol's FoxgloveClient
 // (over the `ws` package) checks the advertised channels, the rates of /joint_states and /tf,
-// the transforms against the URDF, and the parameters (one accepted change, one refused);
+// the transforms against the URDF, and the parameters (one accepted change, seen on /events, one
+// refused);
 // meanwhile a second client subscribes to every channel and stops reading for STALL_S seconds.
 // Usage: node viz_check.mjs URL STALL_S
 import foxglove from "@foxglove/ws-protocol";  // CommonJS: its exports through the default
@@ -66,6 +67,7 @@ const arrivals = new Map();  // topic -> arrival times (ms)
 const last = new Map();      // topic -> last message
 const replies = new Map();   // parameterValues by id
 const statuses = [];
+const events = [];           // /events messages
 let stalled;
 client.on("serverInfo", (info) => {
   expect(info.capabilities.includes("parameters"), "serverInfo lists the parameters capability");
@@ -73,7 +75,7 @@ client.on("serverInfo", (info) => {
 });
 client.on("advertise", (list) => {
   for (const c of list) channels.set(c.topic, c);
-  for (const topic of ["/joint_states", "/tf", "/robot_description", "/cycle"]) {
+  for (const topic of ["/joint_states", "/tf", "/robot_description", "/cycle", "/events"]) {
     const c = channels.get(topic);
     expect(c !== undefined, `${topic} advertised`);
     if (c) subs.set(client.subscribe(c.id), topic);
@@ -88,7 +90,9 @@ client.on("message", ({ subscriptionId, data }) => {
   const topic = subs.get(subscriptionId);
   if (!arrivals.has(topic)) arrivals.set(topic, []);
   arrivals.get(topic).push(performance.now());
-  last.set(topic, JSON.parse(text.decode(data)));
+  const m = JSON.parse(text.decode(data));
+  last.set(topic, m);
+  if (topic === "/events") events.push(m);
 });
 client.on("parameterValues", (p) => replies.set(p.id, p.parameters));
 client.on("status", (s) => statuses.push(s));
@@ -134,6 +138,8 @@ expect(replies.get("get")?.find((p) => p.name === "/robot_description")?.value =
 client.setParameters([{ name: key, value: 0.5 }], "set-ok");
 await waitFor("setParameters reply", () => replies.has("set-ok"));
 expect(replies.get("set-ok")?.find((p) => p.name === key)?.value === 0.5, `${key} set to 0.5`);
+await waitFor("the change's /events message on the stream", () =>
+  events.some((e) => e.kind === "parameter" && e.detail.startsWith(`${key} = 0.5 (was `)));
 client.setParameters([{ name: key, value: 99 }], "set-bad");
 await waitFor("refused setParameters reply", () => replies.has("set-bad"));
 const refusal = statuses.find((s) => s.id === "set-bad");

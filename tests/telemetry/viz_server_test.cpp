@@ -165,6 +165,31 @@ TEST(VizServer, AdvertisesTheRunsChannelsAndStreamsTfToASubscriber) {
   EXPECT_EQ(st["id"], "s");
 }
 
+TEST(VizServer, AVanishedClientIsDroppedAndTheNextOneServed) {
+  telemetry::VizOptions o;
+  o.port = 0;
+  telemetry::VizServer server(model(), "<robot/>", nullptr, o);
+  const int port = server.start();
+  {
+    Client gone(port);
+    gone.handshake("foxglove.websocket.v1");
+    gone.send_text(R"({"op":"subscribe","subscriptions":[{"id":1,"channelId":8}]})");
+  }  // closed without a close frame
+  for (int i = 0; i < 20; ++i) server.offer_event("parameter", "x = 1 (was 0)", 1.0 + i);
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  Client next(port);
+  next.handshake("foxglove.websocket.v1");
+  EXPECT_EQ(next.text()["op"], "serverInfo");
+  next.text();  // advertise
+  next.send_text(R"({"op":"subscribe","subscriptions":[{"id":5,"channelId":8}]})");
+  std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  server.offer_event("parameter", "gait.step_height = 0.04 (was 0.03)", 2.0);
+  const auto [op, p] = next.frame();
+  ASSERT_EQ(op, 2);
+  EXPECT_EQ(nlohmann::json::parse(p.substr(13))["detail"], "gait.step_height = 0.04 (was 0.03)");
+  EXPECT_EQ(server.stats().clients, 2U);
+}
+
 TEST(VizServer, RefusesAClientWithoutTheSubprotocol) {
   telemetry::VizOptions o;
   o.port = 0;

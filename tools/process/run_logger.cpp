@@ -18,16 +18,18 @@ void RunLogger::write_samples(std::uint64_t up_to_cycle) {
   }
 }
 
-/// The parameter changes the loop applied in the cycle at `t_s`, one /events message each.
+/// The parameter changes the loop applied in the cycle at `t_s`, one /events message each (in
+/// run.mcap and on the live stream).
 void RunLogger::write_param_changes(double t_s) {
   telemetry::ParamChange c;
   while (param_changes_ != nullptr && param_changes_->try_pop(c)) {
-    if (mcap_ == nullptr)
-      continue;
     char detail[128];
     std::snprintf(detail, sizeof detail, "%s = %.10g (was %.10g)", c.name.data(),
                   c.new_value, c.old_value);
-    mcap_->write_event("parameter", detail, t_s);
+    if (mcap_ != nullptr)
+      mcap_->write_event("parameter", detail, t_s);
+    if (viz_ != nullptr)
+      viz_->offer_event("parameter", detail, t_s);
   }
 }
 

@@ -9,6 +9,8 @@
 #include <sys/syscall.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <cerrno>
 #include <cmath>
@@ -34,6 +36,19 @@ struct CycleFeed {
   control::CycleRecord record;
   double true_y_m, true_ydot_m_s;
 };
+
+struct EventFeed {
+  std::array<char, 32> kind{};
+  std::array<char, 160> detail{};
+  double t_s = 0.0;
+};
+
+template <std::size_t N>
+void copy_text(std::string_view from, std::array<char, N>& to) noexcept {
+  const std::size_t n = std::min(from.size(), N - 1);
+  std::memcpy(to.data(), from.data(), n);
+  to[n] = '\0';
+}
 
 std::uint64_t wall_time_ns() {
   timespec t{};
@@ -94,6 +109,7 @@ struct VizServer::Impl : MessageSink {
   std::uint64_t tf_every, samples = 0;
   rt::SpscRing<CycleFeed> cycles{4096};  // 4 s at 1 kHz
   rt::SpscRing<TelemetrySample> sample_feed{512};
+  rt::SpscRing<EventFeed> event_feed{64};
   std::vector<std::unique_ptr<VizClient>> clients;
   int listen_fd = -1, port = -1;
   std::thread thread;
@@ -157,6 +173,14 @@ void VizServer::offer_sample(const TelemetrySample& s) noexcept {
   impl_->sample_feed.try_push(s);
 }
 
+void VizServer::offer_event(std::string_view kind, std::string_view detail, double t_s) noexcept {
+  EventFeed e;
+  copy_text(kind, e.kind);
+  copy_text(detail, e.detail);
+  e.t_s = t_s;
+  impl_->event_feed.try_push(e);
+}
+
 VizStats VizServer::stats() const noexcept {
   const Impl& s = *impl_;
   VizStats out;
@@ -164,7 +188,7 @@ VizStats VizServer::stats() const noexcept {
   out.messages = s.sent_messages.load();
   out.bytes = s.sent_bytes.load();
   out.dropped = s.dropped.load();
-  out.feed_dropped = s.cycles.dropped() + s.sample_feed.dropped();
+  out.feed_dropped = s.cycles.dropped() + s.sample_feed.dropped() + s.event_feed.dropped();
   return out;
 }
 
@@ -184,6 +208,8 @@ void VizServer::Impl::accept_clients() {
 void VizServer::Impl::drain_feed() {
   CycleFeed c;
   while (cycles.try_pop(c)) messages.write_cycle(c.record, c.true_y_m, c.true_ydot_m_s);
+  EventFeed e;
+  while (event_feed.try_pop(e)) messages.write_event(e.kind.data(), e.detail.data(), e.t_s);
   while (const TelemetrySample* s = sample_feed.front()) {
     messages.write_sample(*s);
     if (samples++ % tf_every == 0 && subscribed(protocol.tf_channel())) {

@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <string_view>
 
 #include "control/cycle/robot_cycle.hpp"
 #include "control/model/robot_model.hpp"
@@ -64,6 +65,9 @@ class VizServer {
   void offer_cycle(const control::CycleRecord& r, double true_y_m, double true_ydot_m_s) noexcept;
   /// Logger thread: one telemetry sample. Wait-free, no allocation.
   void offer_sample(const TelemetrySample& s) noexcept;
+  /// Logger thread: one /events message the logger wrote beside the records (a parameter
+  /// change, the run's end) at robot time `t_s`; longer texts are cut. Wait-free, no allocation.
+  void offer_event(std::string_view kind, std::string_view detail, double t_s) noexcept;
 
   /// The port it listens on (after start()).
   int port() const noexcept;
