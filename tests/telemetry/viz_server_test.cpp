@@ -119,12 +119,17 @@ telemetry::TelemetrySample sample(std::int64_t t_ns) {
   return s;
 }
 
-TEST(VizServer, AdvertisesTheRunsChannelsAndStreamsTfToASubscriber) {
+/// A server on a free loopback port, without live parameters.
+telemetry::VizOptions any_port(std::size_t queue_bytes = 1u << 20) {
   telemetry::VizOptions o;
   o.port = 0;
-  telemetry::VizServer server(model(), "<robot name=\"r\"/>", nullptr, o);
-  const int port = server.start();
-  Client c(port);
+  o.client_queue_bytes = queue_bytes;
+  return o;
+}
+
+TEST(VizServer, AdvertisesTheRunsChannelsAndStreamsTfToASubscriber) {
+  telemetry::VizServer server(model(), "<robot name=\"r\"/>", nullptr, any_port());
+  Client c(server.start());
   const std::string head = c.handshake("foxglove.websocket.v1");
   EXPECT_NE(head.find("101"), std::string::npos) << head;
   EXPECT_NE(head.find("Sec-WebSocket-Protocol: foxglove.websocket.v1"), std::string::npos);
@@ -166,9 +171,7 @@ TEST(VizServer, AdvertisesTheRunsChannelsAndStreamsTfToASubscriber) {
 }
 
 TEST(VizServer, AVanishedClientIsDroppedAndTheNextOneServed) {
-  telemetry::VizOptions o;
-  o.port = 0;
-  telemetry::VizServer server(model(), "<robot/>", nullptr, o);
+  telemetry::VizServer server(model(), "<robot/>", nullptr, any_port());
   const int port = server.start();
   {
     Client gone(port);
@@ -191,18 +194,13 @@ TEST(VizServer, AVanishedClientIsDroppedAndTheNextOneServed) {
 }
 
 TEST(VizServer, RefusesAClientWithoutTheSubprotocol) {
-  telemetry::VizOptions o;
-  o.port = 0;
-  telemetry::VizServer server(model(), "<robot/>", nullptr, o);
+  telemetry::VizServer server(model(), "<robot/>", nullptr, any_port());
   Client c(server.start());
   EXPECT_NE(c.handshake("other").find("400 Bad Request"), std::string::npos);
 }
 
 TEST(VizServer, AStalledClientLosesMessagesAndTheProducerNeverWaits) {
-  telemetry::VizOptions o;
-  o.port = 0;
-  o.client_queue_bytes = 64 * 1024;
-  telemetry::VizServer server(model(), "<robot/>", nullptr, o);
+  telemetry::VizServer server(model(), "<robot/>", nullptr, any_port(64 * 1024));
   Client c(server.start());
   c.handshake("foxglove.websocket.v1");
   c.text();
