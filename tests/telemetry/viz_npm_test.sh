@@ -29,7 +29,7 @@ fail() { echo "FAIL: $1"; exit 1; }
 grep -q "loop allocations    0 after warm-up" "$work/run.txt" ||
   fail "the loop allocated with clients connected and a parameter changed"
 # The loop never touches the stream; what a stalled client could cost it is CPU. Overruns on a
-# shared 2-core machine come from the host (late wake-ups: 7 to 22 per 12 s run with or without
+# shared 2-core machine come from the host (late wake-ups: 4 to 28 per 12 s run with or without
 # the stream, docs/observability.md), so the bound is 1 % of the cycles, far below what a blocked
 # logger or loop would show (every cycle of the stall).
 node -e '
