@@ -66,7 +66,7 @@ std::vector<std::string> joint_names(const control::RobotModel& model) {
 
 struct VizServer::Impl : MessageSink {
   Impl(const control::RobotModel& m, std::string urdf, ParamServer* p, VizOptions o)
-      : model(m), options(std::move(o)), protocol(m, std::move(urdf), p),
+      : options(std::move(o)), protocol(m, std::move(urdf), p),
         messages(joint_names(m), *this), tf(m),
         tf_every(std::max<std::uint64_t>(
             1, static_cast<std::uint64_t>(std::llround(kTelemetrySampleHz / options.tf_hz)))) {}
@@ -99,7 +99,6 @@ struct VizServer::Impl : MessageSink {
   void drain_feed();
   void publish_totals();
 
-  const control::RobotModel& model;
   VizOptions options;
   VizProtocol protocol;
   RunMessages messages;
@@ -108,8 +107,8 @@ struct VizServer::Impl : MessageSink {
   std::string frame;
   std::uint64_t tf_every, samples = 0;
   rt::SpscRing<CycleFeed> cycles{4096};  // 4 s at 1 kHz
-  rt::SpscRing<TelemetrySample> sample_feed{512};
-  rt::SpscRing<EventFeed> event_feed{64};
+  rt::SpscRing<TelemetrySample> sample_feed{512};  // 5 s at 100 Hz
+  rt::SpscRing<EventFeed> event_feed{64};          // parameter changes, seldom
   std::vector<std::unique_ptr<VizClient>> clients;
   int listen_fd = -1, port = -1;
   std::thread thread;
