@@ -115,7 +115,9 @@ class RobotCycle {
   const AttitudeEstimatorData& attitude() const noexcept { return attitude_; }
   const ActuationStage& actuation() const noexcept { return actuation_; }
   /// A live change of the actuation's scales (ActuationStage::set_config). Loop-safe.
-  void set_actuation_config(const ActuationConfig& config) noexcept { actuation_.set_config(config); }
+  void set_actuation_config(const ActuationConfig& config) noexcept {
+    actuation_.set_config(config);
+  }
   /// The joint references of the last cycle (gait or standing pose) before the actuation stage
   /// turned them into goals.
   const std::array<double, kMaxDof>& q_ref() const noexcept { return q_ref_; }

@@ -48,12 +48,12 @@ TEST(ParamServer, ARefusedValueChangesNothing) {
 }
 
 TEST(ParamServer, ActuationScalesAreLiveAndItsServoConstantsAreNot) {
-  const auto model = control::RobotModel::load(std::string(CAPSTEP_SOURCE_DIR) + "/models/teensize.urdf",
-                                               std::string(CAPSTEP_SOURCE_DIR) + "/config/robot.yaml");
+  const std::string src = CAPSTEP_SOURCE_DIR;
+  const auto model =
+      control::RobotModel::load(src + "/models/teensize.urdf", src + "/config/robot.yaml");
   rt::Mailbox<LiveBalanceParams> to_loop;
   rt::SpscRing<ParamChange> to_logger(8);
-  ParamServer server(kBalance, model, std::string(CAPSTEP_SOURCE_DIR) + "/config/actuation.yaml",
-                     to_loop, to_logger);
+  ParamServer server(kBalance, model, src + "/config/actuation.yaml", to_loop, to_logger);
   const std::string key = "actuation.servo_models.MX-106-2.0.double_support";
   const std::string r = server.handle("set " + key + " 0.7");
   EXPECT_EQ(r.rfind("ok " + key + " = 0.7 (was 1)", 0), 0U) << r;
@@ -72,8 +72,10 @@ TEST(ParamServer, ActuationScalesAreLiveAndItsServoConstantsAreNot) {
   ASSERT_TRUE(to_logger.try_pop(c));
   EXPECT_STREQ(c.name.data(), key.c_str());
   // Out of [0, 1]: the actuation loader refuses it; the servo constants are start-only.
-  EXPECT_EQ(server.handle("set " + key + " 1.5").rfind("error: " + key + " = 1.5 rejected", 0), 0U);
-  const std::string gain = server.handle("set actuation.servo_models.MX-106-2.0.position_p_gain 100");
+  const std::string high = server.handle("set " + key + " 1.5");
+  EXPECT_EQ(high.rfind("error: " + key + " = 1.5 rejected", 0), 0U) << high;
+  const std::string gain =
+      server.handle("set actuation.servo_models.MX-106-2.0.position_p_gain 100");
   EXPECT_NE(gain.find("read at start only"), std::string::npos) << gain;
   EXPECT_EQ(to_loop.version(), 1U);
 }

@@ -5,13 +5,13 @@
 #include "tools/telemetry/viz_server.hpp"
 
 #include <arpa/inet.h>
+#include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
 #include <chrono>
-#include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
@@ -45,7 +45,9 @@ struct Client {
     EXPECT_EQ(::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
   }
   ~Client() { ::close(fd); }
-  void write(const std::string& s) const { ASSERT_EQ(::send(fd, s.data(), s.size(), 0), static_cast<ssize_t>(s.size())); }
+  void write(const std::string& s) const {
+    ASSERT_EQ(::send(fd, s.data(), s.size(), 0), static_cast<ssize_t>(s.size()));
+  }
   bool fill(int timeout_ms) {
     pollfd p{fd, POLLIN, 0};
     if (::poll(&p, 1, timeout_ms) <= 0) return false;
@@ -56,9 +58,10 @@ struct Client {
     return true;
   }
   std::string handshake(const std::string& protocol) {
-    write("GET / HTTP/1.1\r\nHost: x\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
-          "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Protocol: " + protocol +
-          "\r\n\r\n");
+    write(
+        "GET / HTTP/1.1\r\nHost: x\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
+        "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Protocol: " +
+        protocol + "\r\n\r\n");
     while (buf.find("\r\n\r\n") == std::string::npos && fill(2000)) {
     }
     const std::size_t end = buf.find("\r\n\r\n");
@@ -82,11 +85,13 @@ struct Client {
         std::size_t at = 2;
         std::uint64_t n = static_cast<std::uint8_t>(buf[1]) & 0x7F;
         if (n == 126 && buf.size() >= 4) {
-          n = (std::uint64_t{static_cast<std::uint8_t>(buf[2])} << 8) | static_cast<std::uint8_t>(buf[3]);
+          n = (std::uint64_t{static_cast<std::uint8_t>(buf[2])} << 8) |
+              static_cast<std::uint8_t>(buf[3]);
           at = 4;
         } else if (n == 127 && buf.size() >= 10) {
           n = 0;
-          for (int i = 0; i < 8; ++i) n = (n << 8) | static_cast<std::uint8_t>(buf[2 + static_cast<std::size_t>(i)]);
+          for (int i = 0; i < 8; ++i)
+            n = (n << 8) | static_cast<std::uint8_t>(buf[2 + static_cast<std::size_t>(i)]);
           at = 10;
         }
         if (n < 126 || at > 2) {
@@ -146,7 +151,9 @@ TEST(VizServer, AdvertisesTheRunsChannelsAndStreamsTfToASubscriber) {
   for (const char* t : {"/cycle", "/joint_states", "/attitude", "/com", "/servos", "/pushes",
                         "/falls", "/events", "/tf", "/robot_description"})
     EXPECT_EQ(topics.count(t), 1U) << t;
-  c.send_text(nlohmann::json{{"op", "subscribe"}, {"subscriptions", {{{"id", 7}, {"channelId", tf}}}}}.dump());
+  c.send_text(
+      nlohmann::json{{"op", "subscribe"}, {"subscriptions", {{{"id", 7}, {"channelId", tf}}}}}
+          .dump());
   std::this_thread::sleep_for(std::chrono::milliseconds(50));  // the server takes the request
   for (int i = 0; i < 4; ++i) server.offer_sample(sample(1'000'000'000 + i * 10'000'000));
   const auto [op, p] = c.frame();
@@ -163,7 +170,8 @@ TEST(VizServer, AdvertisesTheRunsChannelsAndStreamsTfToASubscriber) {
   while (vals["op"] != "parameterValues") vals = c.text();
   ASSERT_EQ(vals["parameters"].size(), 1U);
   EXPECT_EQ(vals["parameters"][0]["value"], "<robot name=\"r\"/>");
-  c.send_text(R"({"op":"setParameters","parameters":[{"name":"gait.step_height","value":1}],"id":"s"})");
+  c.send_text(
+      R"({"op":"setParameters","parameters":[{"name":"gait.step_height","value":1}],"id":"s"})");
   auto st = c.text();
   while (st["op"] != "status") st = c.text();
   EXPECT_EQ(st["level"], 2);
@@ -221,7 +229,8 @@ TEST(VizServer, AStalledClientLosesMessagesAndTheProducerNeverWaits) {
     if (i % 10 == 0) server.offer_sample(sample(1'000'000'000 + i * 1'000'000));
     if (i % 100 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
-  const double offer_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double offer_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
   const auto st = server.stats();
   EXPECT_GT(st.dropped, 0U);

@@ -68,7 +68,8 @@ TEST(WebSocket, HandshakeNeedsAnUpgradeAndReportsTheSubprotocol) {
   EXPECT_TRUE(h->offers_protocol);
   const std::string reply = ws::handshake_reply(*h, "foxglove.websocket.v1");
   EXPECT_NE(reply.find("101 Switching"), std::string::npos);
-  EXPECT_NE(reply.find("Sec-WebSocket-Accept: s3pPLMBiTxaQ9kYGzzhZRbK+xOo=\r\n"), std::string::npos);
+  EXPECT_NE(reply.find("Sec-WebSocket-Accept: s3pPLMBiTxaQ9kYGzzhZRbK+xOo=\r\n"),
+            std::string::npos);
   EXPECT_FALSE(ws::parse_handshake("GET / HTTP/1.1\r\nHost: x\r\n\r\n", "foxglove.websocket.v1"));
   EXPECT_FALSE(ws::parse_handshake(req, "other.v2")->offers_protocol);
 }

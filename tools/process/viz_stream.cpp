@@ -13,7 +13,8 @@ std::unique_ptr<telemetry::VizServer> start_viz_stream(const RobotProcessOptions
   if (o.viz_port < 0) return nullptr;
   std::ifstream in(o.urdf_path);
   if (!in)
-    throw std::runtime_error(o.urdf_path + ": cannot read the URDF for the live stream's "
+    throw std::runtime_error(o.urdf_path +
+                             ": cannot read the URDF for the live stream's "
                              "/robot_description; check --urdf");
   std::stringstream urdf;
   urdf << in.rdbuf();
@@ -40,14 +41,14 @@ void note_viz_stats(const telemetry::VizServer& viz, RobotProcessSummary& s) {
 
 void print_viz_summary(const RobotProcessSummary& s) {
   if (s.viz_port < 0) return;
-  std::printf("  live stream         port %d: %llu client(s), %llu messages, %.1f MB (%.0f kB/s); "
-              "%llu dropped by slow clients, %llu records not handed to the stream\n",
-              s.viz_port, static_cast<unsigned long long>(s.viz_clients),
-              static_cast<unsigned long long>(s.viz_messages),
-              static_cast<double>(s.viz_bytes) * 1e-6,
-              s.duration_s > 0.0 ? static_cast<double>(s.viz_bytes) * 1e-3 / s.duration_s : 0.0,
-              static_cast<unsigned long long>(s.viz_dropped),
-              static_cast<unsigned long long>(s.viz_feed_dropped));
+  std::printf(
+      "  live stream         port %d: %llu client(s), %llu messages, %.1f MB (%.0f kB/s); "
+      "%llu dropped by slow clients, %llu records not handed to the stream\n",
+      s.viz_port, static_cast<unsigned long long>(s.viz_clients),
+      static_cast<unsigned long long>(s.viz_messages), static_cast<double>(s.viz_bytes) * 1e-6,
+      s.duration_s > 0.0 ? static_cast<double>(s.viz_bytes) * 1e-3 / s.duration_s : 0.0,
+      static_cast<unsigned long long>(s.viz_dropped),
+      static_cast<unsigned long long>(s.viz_feed_dropped));
 }
 
 }  // namespace capstep::tools

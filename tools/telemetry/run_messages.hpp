@@ -45,7 +45,9 @@ class RunMessages {
   std::uint64_t log_time(std::int64_t stamp_ns) { return clock_.to_log_time(stamp_ns); }
 
  private:
-  void emit(RunChannel c, std::uint64_t log_time_ns) { sink_.message(c, log_time_ns, json_.view()); }
+  void emit(RunChannel c, std::uint64_t log_time_ns) {
+    sink_.message(c, log_time_ns, json_.view());
+  }
   void flag_events(const control::CycleRecord& r, std::uint64_t log_time_ns);
 
   std::vector<std::string> names_;

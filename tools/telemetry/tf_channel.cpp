@@ -27,17 +27,30 @@ void transform(std::uint64_t log_time_ns, std::string_view parent, std::string_v
 }  // namespace
 
 const std::string& tf_schema() {
-  static const std::string s = R"({"title":"foxglove.FrameTransforms","description":"Every link's pose in its parent link's frame from forward kinematics of the measured joint angles, and world -> trunk from the attitude estimate","type":"object","properties":{"transforms":{"type":"array","items":{"type":"object","properties":{"timestamp":{"type":"object","properties":{"sec":{"type":"integer"},"nsec":{"type":"integer"}}},"parent_frame_id":{"type":"string"},"child_frame_id":{"type":"string"},"translation":{"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"}}},"rotation":{"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"},"w":{"type":"number"}}}}}}}})";
+  static const std::string s =
+      R"({"title":"foxglove.FrameTransforms","description":"Every link's pose in its parent )"
+      R"(link's frame from forward kinematics of the measured joint angles, and world -> trunk )"
+      R"(from the attitude estimate","type":"object","properties":{"transforms":{"type":"array",)"
+      R"("items":{"type":"object","properties":{"timestamp":{"type":"object","properties":)"
+      R"({"sec":{"type":"integer"},"nsec":{"type":"integer"}}},"parent_frame_id":)"
+      R"({"type":"string"},"child_frame_id":{"type":"string"},"translation":{"type":"object",)"
+      R"("properties":{"x":{"type":"number"},"y":{"type":"number"},"z":{"type":"number"}}},)"
+      R"("rotation":{"type":"object","properties":{"x":{"type":"number"},"y":{"type":"number"},)"
+      R"("z":{"type":"number"},"w":{"type":"number"}}}}}}}})";
   return s;
 }
 
 const std::string& robot_description_schema() {
-  static const std::string s = R"({"title":"std_msgs/String","description":"The robot's URDF","type":"object","properties":{"data":{"type":"string"}}})";
+  static const std::string s =
+      R"({"title":"std_msgs/String","description":"The robot's URDF","type":"object",)"
+      R"("properties":{"data":{"type":"string"}}})";
   return s;
 }
 
 TfEncoder::TfEncoder(const control::RobotModel& model)
-    : model_(model), data_(model), q_(control::JointVector::Zero(static_cast<Eigen::Index>(model.dof()))) {}
+    : model_(model),
+      data_(model),
+      q_(control::JointVector::Zero(static_cast<Eigen::Index>(model.dof()))) {}
 
 void TfEncoder::encode(const TelemetrySample& s, std::uint64_t log_time_ns, JsonWriter& w) {
   for (std::size_t j = 0; j < model_.dof() && j < s.joint_count; ++j)
@@ -52,10 +65,12 @@ void TfEncoder::encode(const TelemetrySample& s, std::uint64_t log_time_ns, Json
             Eigen::Vector3d(0.0, 0.0, s.trunk_in_support_m[2]), q_world_trunk, w);
   for (std::size_t i = 1; i < model_.link_count(); ++i) {
     const control::Link& link = model_.link(i);
-    const control::Transform X_trunk_parent = data_.X_trunk_link[static_cast<std::size_t>(link.parent)];
+    const control::Transform X_trunk_parent =
+        data_.X_trunk_link[static_cast<std::size_t>(link.parent)];
     const control::Transform X_trunk_link = data_.X_trunk_link[i];
     const Eigen::Matrix3d R_parent_link = X_trunk_parent.R.transpose() * X_trunk_link.R;
-    const Eigen::Vector3d p_parent_link = X_trunk_parent.R.transpose() * (X_trunk_link.p - X_trunk_parent.p);
+    const Eigen::Vector3d p_parent_link =
+        X_trunk_parent.R.transpose() * (X_trunk_link.p - X_trunk_parent.p);
     transform(log_time_ns, model_.link(static_cast<std::size_t>(link.parent)).name, link.name,
               p_parent_link, Eigen::Quaterniond(R_parent_link), w);
   }

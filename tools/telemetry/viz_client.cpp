@@ -67,11 +67,12 @@ std::deque<std::string> VizClient::read(std::string_view subprotocol) {
       if (handshake_.size() > kMaxHandshakeBytes) closed_ = true;
       continue;
     }
-    const auto h = ws::parse_handshake(std::string_view(handshake_).substr(0, end + 4), subprotocol);
+    const auto h =
+        ws::parse_handshake(std::string_view(handshake_).substr(0, end + 4), subprotocol);
     if (!h || !h->offers_protocol) {
-      const std::string why = !h ? "not a WebSocket upgrade request"
-                                 : "this server speaks the subprotocol " +
-                                       std::string(subprotocol) + " only";
+      const std::string why =
+          !h ? "not a WebSocket upgrade request"
+             : "this server speaks the subprotocol " + std::string(subprotocol) + " only";
       replies_.push_back(ws::handshake_refusal(why));
       flush();
       closed_ = true;
@@ -145,7 +146,8 @@ void VizClient::flush() {
     }
     std::deque<std::string>& q = current_is_reply_ ? replies_ : data_;
     const std::string& f = q.front();
-    const ssize_t n = ::send(fd_, f.data() + offset_, f.size() - offset_, MSG_NOSIGNAL | MSG_DONTWAIT);
+    const ssize_t n =
+        ::send(fd_, f.data() + offset_, f.size() - offset_, MSG_NOSIGNAL | MSG_DONTWAIT);
     if (n < 0) {
       if (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR) closed_ = true;
       return;

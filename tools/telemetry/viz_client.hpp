@@ -2,8 +2,8 @@
 /// One connection of the live stream (viz_server.hpp): the WebSocket handshake, the received
 /// frames, its subscriptions and a bounded queue of frames to send. Data messages that do not
 /// fit in the queue are dropped and counted, so a slow or stalled client costs memory up to its
-/// bound and nothing else; replies to its requests are always queued, ahead of the data. Non-blocking socket, stream
-/// thread only.
+/// bound and nothing else; replies to its requests are always queued, ahead of the data.
+/// Non-blocking socket, stream thread only.
 #include <cstdint>
 #include <deque>
 #include <map>
@@ -24,7 +24,7 @@ class VizClient {
   VizClient& operator=(const VizClient&) = delete;
 
   int fd() const noexcept { return fd_; }
-  bool open() const noexcept { return open_; }     ///< handshake done
+  bool open() const noexcept { return open_; }      ///< handshake done
   bool closed() const noexcept { return closed_; }  ///< to be removed
   bool wants_write() const noexcept { return !replies_.empty() || !data_.empty(); }
 
@@ -62,9 +62,9 @@ class VizClient {
   // Frames to send: replies (handshake, answers, pongs) go before data between frames, so a
   // parameter's answer does not wait behind a second of a busy channel.
   std::deque<std::string> replies_, data_;
-  bool current_is_reply_ = false;  // which queue's front is being sent
-  std::size_t offset_ = 0;         // bytes of that frame sent
-  std::size_t data_bytes_ = 0;     // queued data, held under the bound
+  bool current_is_reply_ = false;                // which queue's front is being sent
+  std::size_t offset_ = 0;                       // bytes of that frame sent
+  std::size_t data_bytes_ = 0;                   // queued data, held under the bound
   std::map<std::uint32_t, std::uint32_t> subs_;  // channel id -> subscription id
   std::uint64_t dropped_ = 0, sent_messages_ = 0, sent_bytes_ = 0;
 };

@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
 #include <cstdio>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "tools/telemetry/param_server.hpp"
@@ -26,8 +26,9 @@ void status(VizClient& c, Level level, std::string_view message, const json& id 
 
 json channel(std::uint32_t id, std::string_view topic, std::string_view schema_name,
              const std::string& schema) {
-  return {{"id", id},           {"topic", topic},   {"encoding", "json"},
-          {"schemaName", schema_name}, {"schema", schema}, {"schemaEncoding", "jsonschema"}};
+  return {{"id", id},           {"topic", topic},
+          {"encoding", "json"}, {"schemaName", schema_name},
+          {"schema", schema},   {"schemaEncoding", "jsonschema"}};
 }
 
 /// The reply text without its "error: " prefix and trailing newline.
@@ -119,7 +120,8 @@ std::optional<std::uint32_t> VizProtocol::handle_request(std::string_view reques
         } else if (params_ == nullptr) {
           status(c, Level::error, "this run has no live parameters (--no-params)", id);
         } else if (!v.is_number() || !std::isfinite(v.get<double>())) {
-          status(c, Level::error, name + ": '" + v.dump() + "' is not a finite number; nothing changed", id);
+          status(c, Level::error,
+                 name + ": '" + v.dump() + "' is not a finite number; nothing changed", id);
         } else {
           char text[32];
           std::snprintf(text, sizeof text, "%.15g", v.get<double>());
@@ -137,7 +139,8 @@ std::optional<std::uint32_t> VizProtocol::handle_request(std::string_view reques
     auto want = [&](std::string_view n) {
       return all || std::find(names.begin(), names.end(), json(std::string(n))) != names.end();
     };
-    if (want(kRobotDescriptionParam)) out.push_back({{"name", kRobotDescriptionParam}, {"value", urdf_}});
+    if (want(kRobotDescriptionParam))
+      out.push_back({{"name", kRobotDescriptionParam}, {"value", urdf_}});
     for (const auto& [name, value] : values)
       if (want(name)) out.push_back({{"name", name}, {"value", value}, {"type", "float64"}});
     json reply = {{"op", "parameterValues"}, {"parameters", out}};

@@ -34,7 +34,7 @@ class VizProtocol {
   /// `params`: the live parameters, or null (only /robot_description then).
   VizProtocol(const control::RobotModel& model, std::string urdf, ParamServer* params);
 
-  std::uint32_t tf_channel() const noexcept { return channel_id(RunChannel::count) ; }
+  std::uint32_t tf_channel() const noexcept { return channel_id(RunChannel::count); }
   std::uint32_t robot_description_channel() const noexcept { return tf_channel() + 1; }
   const std::string& urdf() const noexcept { return urdf_; }
 

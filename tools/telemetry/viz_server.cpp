@@ -66,8 +66,10 @@ std::vector<std::string> joint_names(const control::RobotModel& model) {
 
 struct VizServer::Impl : MessageSink {
   Impl(const control::RobotModel& m, std::string urdf, ParamServer* p, VizOptions o)
-      : options(std::move(o)), protocol(m, std::move(urdf), p),
-        messages(joint_names(m), *this), tf(m),
+      : options(std::move(o)),
+        protocol(m, std::move(urdf), p),
+        messages(joint_names(m), *this),
+        tf(m),
         tf_every(std::max<std::uint64_t>(
             1, static_cast<std::uint64_t>(std::llround(kTelemetrySampleHz / options.tf_hz)))) {}
 
@@ -106,7 +108,7 @@ struct VizServer::Impl : MessageSink {
   JsonWriter json;
   std::string frame;
   std::uint64_t tf_every, samples = 0;
-  rt::SpscRing<CycleFeed> cycles{4096};  // 4 s at 1 kHz
+  rt::SpscRing<CycleFeed> cycles{4096};            // 4 s at 1 kHz
   rt::SpscRing<TelemetrySample> sample_feed{512};  // 5 s at 100 Hz
   rt::SpscRing<EventFeed> event_feed{64};          // parameter changes, seldom
   std::vector<std::unique_ptr<VizClient>> clients;
@@ -136,7 +138,8 @@ int VizServer::start() {
   s.listen_fd = ::socket(AF_INET, SOCK_STREAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
   const int one = 1;
   ::setsockopt(s.listen_fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
-  if (s.listen_fd < 0 || ::bind(s.listen_fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0 ||
+  if (s.listen_fd < 0 ||
+      ::bind(s.listen_fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) != 0 ||
       ::listen(s.listen_fd, 8) != 0) {
     const std::string why = std::strerror(errno);
     if (s.listen_fd >= 0) ::close(s.listen_fd);
@@ -168,9 +171,7 @@ void VizServer::offer_cycle(const control::CycleRecord& r, double true_y_m,
   impl_->cycles.try_push(CycleFeed{r, true_y_m, true_ydot_m_s});
 }
 
-void VizServer::offer_sample(const TelemetrySample& s) noexcept {
-  impl_->sample_feed.try_push(s);
-}
+void VizServer::offer_sample(const TelemetrySample& s) noexcept { impl_->sample_feed.try_push(s); }
 
 void VizServer::offer_event(std::string_view kind, std::string_view detail, double t_s) noexcept {
   EventFeed e;

@@ -108,7 +108,8 @@ std::array<std::uint8_t, 20> sha1(std::string_view data) noexcept {
   const std::size_t blocks = n + 9 > 64 ? 2 : 1;
   const std::uint64_t bits = static_cast<std::uint64_t>(data.size()) * 8;
   for (int i = 0; i < 8; ++i)
-    tail[blocks * 64 - 1 - static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(bits >> (8 * i));
+    tail[blocks * 64 - 1 - static_cast<std::size_t>(i)] =
+        static_cast<std::uint8_t>(bits >> (8 * i));
   for (std::size_t b = 0; b < blocks; ++b) sha1_block(tail + 64 * b, h);
   std::array<std::uint8_t, 20> out{};
   for (std::size_t i = 0; i < 20; ++i)
@@ -150,8 +151,7 @@ std::optional<Handshake> parse_handshake(std::string_view request, std::string_v
 std::string handshake_reply(const Handshake& h, std::string_view subprotocol) {
   return "HTTP/1.1 101 Switching Protocols\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
          "Sec-WebSocket-Accept: " +
-         accept_key(h.key) + "\r\nSec-WebSocket-Protocol: " + std::string(subprotocol) +
-         "\r\n\r\n";
+         accept_key(h.key) + "\r\nSec-WebSocket-Protocol: " + std::string(subprotocol) + "\r\n\r\n";
 }
 
 std::string handshake_refusal(std::string_view why) {
@@ -193,7 +193,8 @@ std::optional<Message> FrameParser::next() {
       const std::size_t len_bytes = n == 126 ? 2 : 8;
       if (buf_.size() < at + len_bytes) return std::nullopt;
       n = 0;
-      for (std::size_t i = 0; i < len_bytes; ++i) n = (n << 8) | static_cast<std::uint8_t>(buf_[at + i]);
+      for (std::size_t i = 0; i < len_bytes; ++i)
+        n = (n << 8) | static_cast<std::uint8_t>(buf_[at + i]);
       at += len_bytes;
     }
     if (n + partial_.size() > max_) {

@@ -20,7 +20,7 @@ std::string accept_key(std::string_view client_key);
 
 /// What a client's opening request asked for.
 struct Handshake {
-  std::string key;           ///< Sec-WebSocket-Key
+  std::string key;               ///< Sec-WebSocket-Key
   bool offers_protocol = false;  ///< Sec-WebSocket-Protocol lists the wanted subprotocol
 };
 
@@ -33,7 +33,12 @@ std::string handshake_reply(const Handshake& h, std::string_view subprotocol);
 std::string handshake_refusal(std::string_view why);
 
 enum class Opcode : std::uint8_t {
-  continuation = 0x0, text = 0x1, binary = 0x2, close = 0x8, ping = 0x9, pong = 0xA
+  continuation = 0x0,
+  text = 0x1,
+  binary = 0x2,
+  close = 0x8,
+  ping = 0x9,
+  pong = 0xA
 };
 
 /// Appends one unmasked, unfragmented frame (a server never masks) to `out`.

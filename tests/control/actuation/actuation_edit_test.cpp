@@ -58,12 +58,14 @@ TEST(ActuationEdit, AnEditChangesOneValueAndTheLoaderReadsIt) {
 }
 
 TEST(ActuationEdit, BlockStyleJointOverridesAndMissingKeys) {
-  const std::string text = "mode: position_substitution\njoints:\n  j1:\n    stance: 0.3  # x\n"
-                           "    swing: 0.2\n  j2: {stance: 0.1}\nother: 1\n";
+  const std::string text =
+      "mode: position_substitution\njoints:\n  j1:\n    stance: 0.3  # x\n"
+      "    swing: 0.2\n  j2: {stance: 0.1}\nother: 1\n";
   const std::string e = with_actuation_value(text, "joints.j1.swing", "0.25", "t.yaml");
   EXPECT_NE(e.find("    swing: 0.25\n"), std::string::npos) << e;
-  EXPECT_NE(with_actuation_value(text, "joints.j2.stance", "0.5", "t.yaml").find("j2: {stance: 0.5}"),
-            std::string::npos);
+  EXPECT_NE(
+      with_actuation_value(text, "joints.j2.stance", "0.5", "t.yaml").find("j2: {stance: 0.5}"),
+      std::string::npos);
   EXPECT_THROW(with_actuation_value(text, "joints.j3.stance", "0.5", "t.yaml"), std::runtime_error);
   EXPECT_THROW(with_actuation_value(text, "gravity_scale", "0.5", "t.yaml"), std::runtime_error);
 }
