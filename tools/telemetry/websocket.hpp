@@ -32,14 +32,11 @@ std::string handshake_reply(const Handshake& h, std::string_view subprotocol);
 /// The reply to a request that is not a usable upgrade.
 std::string handshake_refusal(std::string_view why);
 
-enum class Opcode : std::uint8_t {
-  continuation = 0x0,
-  text = 0x1,
-  binary = 0x2,
-  close = 0x8,
-  ping = 0x9,
-  pong = 0xA
-};
+/// Frame opcodes (RFC 6455 section 5.2): data frames below 0x8, control frames from it.
+// clang-format off
+enum class Opcode : std::uint8_t { continuation = 0x0, text = 0x1, binary = 0x2,
+                                   close = 0x8, ping = 0x9, pong = 0xA };
+// clang-format on
 
 /// Appends one unmasked, unfragmented frame (a server never masks) to `out`.
 void append_frame(Opcode op, std::string_view payload, std::string& out);
