@@ -70,7 +70,8 @@ const statuses = [];
 const events = [];           // /events messages
 let stalled;
 client.on("serverInfo", (info) => {
-  expect(info.capabilities.includes("parameters"), "serverInfo lists the parameters capability");
+  expect(info.capabilities.includes("parameters") && info.capabilities.includes("parametersSubscribe"),
+         "serverInfo lists the parameters capabilities");
   expect((info.supportedEncodings ?? []).includes("json"), "serverInfo lists the json encoding");
 });
 client.on("advertise", (list) => {
@@ -94,7 +95,9 @@ client.on("message", ({ subscriptionId, data }) => {
   last.set(topic, m);
   if (topic === "/events") events.push(m);
 });
-client.on("parameterValues", (p) => replies.set(p.id, p.parameters));
+const updates = [];          // parameterValues without an id: subscribed changes
+client.on("parameterValues", (p) => (p.id === undefined ? updates.push(...p.parameters)
+                                                        : replies.set(p.id, p.parameters)));
 client.on("status", (s) => statuses.push(s));
 client.on("error", (e) => failures.push("client error: " + e));
 
@@ -135,11 +138,14 @@ const before = replies.get("get")?.find((p) => p.name === key)?.value;
 expect(typeof before === "number", `${key} is a number parameter: ${before}`);
 expect(replies.get("get")?.find((p) => p.name === "/robot_description")?.value === urdf,
        "the /robot_description parameter is the URDF of the topic");
+client.subscribeParameterUpdates([key]);
 client.setParameters([{ name: key, value: 0.5 }], "set-ok");
 await waitFor("setParameters reply", () => replies.has("set-ok"));
 expect(replies.get("set-ok")?.find((p) => p.name === key)?.value === 0.5, `${key} set to 0.5`);
 await waitFor("the change's /events message on the stream", () =>
   events.some((e) => e.kind === "parameter" && e.detail.startsWith(`${key} = 0.5 (was `)));
+await waitFor("the subscribed parameter's update", () =>
+  updates.some((p) => p.name === key && p.value === 0.5));
 client.setParameters([{ name: key, value: 99 }], "set-bad");
 await waitFor("refused setParameters reply", () => replies.has("set-bad"));
 const refusal = statuses.find((s) => s.id === "set-bad");

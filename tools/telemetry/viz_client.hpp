@@ -8,6 +8,7 @@
 #include <deque>
 #include <map>
 #include <optional>
+#include <set>
 #include <string>
 #include <string_view>
 
@@ -42,6 +43,8 @@ class VizClient {
   /// Subscription id of `channel`, if subscribed.
   std::optional<std::uint32_t> subscription(std::uint32_t channel) const;
   std::map<std::uint32_t, std::uint32_t>& subscriptions() noexcept { return subs_; }
+  /// The parameters whose changes it asked to be told of (subscribeParameterUpdates).
+  std::set<std::string>& parameter_subscriptions() noexcept { return param_subs_; }
 
   std::uint64_t dropped() const noexcept { return dropped_; }
   std::uint64_t sent_messages() const noexcept { return sent_messages_; }
@@ -66,6 +69,7 @@ class VizClient {
   std::size_t offset_ = 0;                       // bytes of that frame sent
   std::size_t data_bytes_ = 0;                   // queued data, held under the bound
   std::map<std::uint32_t, std::uint32_t> subs_;  // channel id -> subscription id
+  std::set<std::string> param_subs_;
   std::uint64_t dropped_ = 0, sent_messages_ = 0, sent_bytes_ = 0;
 };
 

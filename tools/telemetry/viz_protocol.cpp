@@ -55,6 +55,7 @@ void set_subscription_id(std::uint32_t subscription, std::string& frame) noexcep
 
 VizProtocol::VizProtocol(const control::RobotModel& model, std::string urdf, ParamServer* params)
     : robot_(model.name()), urdf_(std::move(urdf)), params_(params) {
+  if (params_ != nullptr) last_values_ = params_->values();
   json channels = json::array();
   const auto& specs = run_channels();
   for (std::size_t i = 0; i < specs.size(); ++i)
@@ -69,7 +70,7 @@ VizProtocol::VizProtocol(const control::RobotModel& model, std::string urdf, Par
 void VizProtocol::greet(VizClient& c) const {
   const json info = {{"op", "serverInfo"},
                      {"name", "capstep"},
-                     {"capabilities", json::array({"parameters"})},
+                     {"capabilities", json::array({"parameters", "parametersSubscribe"})},
                      {"supportedEncodings", json::array({"json"})},
                      {"metadata", {{"robot", robot_}}}};
   c.send_text(info.dump());
@@ -108,6 +109,14 @@ std::optional<std::uint32_t> VizProtocol::handle_request(std::string_view reques
   } else if (op == "unsubscribe") {
     for (const json& sub : r.value("subscriptionIds", json::array()))
       std::erase_if(c.subscriptions(), [&](const auto& kv) { return sub == kv.second; });
+  } else if (op == "subscribeParameterUpdates" || op == "unsubscribeParameterUpdates") {
+    auto& subs = c.parameter_subscriptions();
+    for (const json& n : r.value("parameterNames", json::array())) {
+      if (op == "subscribeParameterUpdates")
+        subs.insert(n.get<std::string>());
+      else
+        subs.erase(n.get<std::string>());
+    }
   } else if (op == "getParameters" || op == "setParameters") {
     json names = json::array();
     if (op == "setParameters") {
@@ -150,6 +159,26 @@ std::optional<std::uint32_t> VizProtocol::handle_request(std::string_view reques
     status(c, Level::warning, "op " + op + " is not offered by this server");
   }
   return latched;
+}
+
+std::map<std::string, double> VizProtocol::changed_parameters() {
+  std::map<std::string, double> now = params_->values(), changed;
+  for (const auto& [name, value] : now) {
+    const auto it = last_values_.find(name);
+    if (it == last_values_.end() || it->second != value) changed[name] = value;
+  }
+  last_values_ = std::move(now);
+  return changed;
+}
+
+void VizProtocol::send_updates(const std::map<std::string, double>& changed, VizClient& c) const {
+  const auto& subs = c.parameter_subscriptions();
+  if (subs.empty()) return;
+  json out = json::array();
+  for (const auto& [name, value] : changed)
+    if (subs.count(name) != 0)
+      out.push_back({{"name", name}, {"value", value}, {"type", "float64"}});
+  if (!out.empty()) c.send_text(json{{"op", "parameterValues"}, {"parameters", out}}.dump());
 }
 
 }  // namespace capstep::telemetry

@@ -1,10 +1,13 @@
 #pragma once
 /// The Foxglove WebSocket protocol's JSON side for the live stream (viz_server.hpp): serverInfo
 /// and advertise on connect, the binary message frame, and the client's requests: subscribe,
-/// unsubscribe, getParameters, setParameters (onto ParamServer, its validation and messages).
+/// unsubscribe, getParameters, setParameters (onto ParamServer, its validation and messages),
+/// subscribeParameterUpdates / unsubscribeParameterUpdates (changes from any path, `capstep
+/// param` included, pushed as parameterValues).
 /// Channel ids: the run's channels are RunChannel + 1, then /tf, then /robot_description.
 /// Stream thread, not the loop.
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -43,14 +46,25 @@ class VizProtocol {
   /// One text request of client `c`; replies go into its queue. Returns the subscription id
   /// when it subscribed to /robot_description (the caller sends it the URDF).
   std::optional<std::uint32_t> handle(std::string_view request, VizClient& c);
+  /// Sends the parameters that changed since the last call to the clients subscribed to them.
+  template <typename Clients>
+  void push_parameter_updates(Clients& clients) {
+    if (params_ == nullptr) return;
+    const auto changed = changed_parameters();
+    if (changed.empty()) return;
+    for (auto& c : clients) send_updates(changed, *c);
+  }
 
  private:
   std::optional<std::uint32_t> handle_request(std::string_view request, VizClient& c);
+  std::map<std::string, double> changed_parameters();
+  void send_updates(const std::map<std::string, double>& changed, VizClient& c) const;
 
   std::string robot_;
   std::string urdf_;
   ParamServer* params_;
-  std::string advertise_;  // built once: the channels never change
+  std::string advertise_;                      // built once: the channels never change
+  std::map<std::string, double> last_values_;  // as last pushed
 };
 
 }  // namespace capstep::telemetry

@@ -107,7 +107,7 @@ struct VizServer::Impl : MessageSink {
   TfEncoder tf;
   JsonWriter json;
   std::string frame;
-  std::uint64_t tf_every, samples = 0;
+  std::uint64_t tf_every, samples = 0, polls = 0;
   rt::SpscRing<CycleFeed> cycles{4096};            // 4 s at 1 kHz
   rt::SpscRing<TelemetrySample> sample_feed{512};  // 5 s at 100 Hz
   rt::SpscRing<EventFeed> event_feed{64};          // parameter changes, seldom
@@ -245,6 +245,8 @@ void VizServer::Impl::serve() {
       }
     }
     drain_feed();
+    // Parameter changes from any path (the stream, `capstep param`): every 10th pass.
+    if (++polls % 10 == 0) protocol.push_parameter_updates(clients);
     for (auto it = clients.begin(); it != clients.end();) {
       VizClient& c = **it;
       c.flush();
