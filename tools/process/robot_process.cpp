@@ -34,6 +34,7 @@
 #include "tools/process/run_report.hpp"
 #include "tools/process/shutdown_watch.hpp"
 #include "tools/process/status_text.hpp"
+#include "tools/process/viz_stream.hpp"
 #include "tools/telemetry/param_server.hpp"
 #include "tools/telemetry/run_mcap.hpp"
 #include "tools/telemetry/telemetry_sample.hpp"
@@ -86,6 +87,7 @@ struct LoopContext {
   rt::Mailbox<StateSnapshot> state;
   // Live parameters: the server writes a complete set, the loop takes it at a cycle's start.
   rt::Mailbox<telemetry::LiveBalanceParams> params;
+  telemetry::LiveBalanceParams live_params;  // read in place: ~2 kB with the actuation config
   std::uint64_t params_version = 0;
   rt::SpscRing<telemetry::ParamChange> param_changes{64};  // server -> logger
   rt::LatencyHistogram compute{10000, 256};  // 1 us bins up to 10 ms
@@ -207,9 +209,10 @@ struct LoopContext {
     // A parameter change takes effect at this cycle boundary, before the cycle computes.
     bool params_applied = false;
     if (params.version() != params_version) {
-      telemetry::LiveBalanceParams live;
+      telemetry::LiveBalanceParams& live = live_params;
       if (const std::uint64_t v = params.try_read(live, 4); v != 0) {
         cycle.balance().set_params(live.controller, live.learner, live.gait);
+        if (live.has_actuation) cycle.set_actuation_config(live.actuation);
         params_version = v;
         params_applied = true;
       }
@@ -426,8 +429,12 @@ RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle
                    &ctx->samples, mcap.get(), &ctx->param_changes);
   std::unique_ptr<telemetry::ParamServer> params;
   if (!o.balance_file.empty()) {
-    params = std::make_unique<telemetry::ParamServer>(o.balance_file, ctx->params,
-                                                      ctx->param_changes);
+    params = o.actuation_file.empty()
+                 ? std::make_unique<telemetry::ParamServer>(o.balance_file, ctx->params,
+                                                            ctx->param_changes)
+                 : std::make_unique<telemetry::ParamServer>(o.balance_file, cycle.model(),
+                                                            o.actuation_file, ctx->params,
+                                                            ctx->param_changes);
     const std::string socket =
         o.param_socket.empty() ? (out / "param.sock").string() : o.param_socket;
     try {
@@ -446,6 +453,8 @@ RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle
   std::optional<LocalizationThread> localization;
   if (o.localization != nullptr)
     localization.emplace(*o.localization, o.localization_run, ctx->state, o.camera);
+  std::unique_ptr<telemetry::VizServer> viz = start_viz_stream(o, cycle.model(), params.get());
+  logger.set_viz(viz.get());
   rt::PeriodicLoop loop(loop_options);
   rt::install_stop_signal_handlers();
 
@@ -503,6 +512,7 @@ RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle
   loop.join();
   logger.drain();
   hw.deactivate();
+  if (viz) viz->stop();
   if (mcap) {
     mcap->write_event("run_end", std::to_string(loop.stats().cycles) + " cycles");
     mcap->close();
@@ -542,6 +552,7 @@ RobotProcessSummary run_robot_process(HardwareInterface& hw, control::RobotCycle
     s.mcap_messages = mcap->message_count();
     s.mcap_bytes = mcap->bytes_written();
   }
+  if (viz) note_viz_stats(*viz, s);
   s.pushes = ctx->pushes;
   s.falls = ctx->falls;
   s.falls_seen_early = ctx->falls_seen_early;
@@ -641,6 +652,7 @@ void print_summary(const RobotProcessSummary& s, const std::string& hw_name) {
                 static_cast<double>(s.mcap_bytes) * 1e-6,
                 s.duration_s > 0.0 ? static_cast<double>(s.mcap_bytes) * 1e-3 / s.duration_s : 0.0,
                 static_cast<unsigned long long>(s.samples_dropped));
+  print_viz_summary(s);
   std::printf("  real-time rights    %s\n", s.realtime_ok ? "SCHED_FIFO + mlockall" : "missing "
                                                           "(ran without; see the warning above)");
 }
