@@ -18,10 +18,15 @@ controller:
   # on the simulated robot (see docs/capture_steps.md for what it finds today).
   omega: 3.96              # 1/s
   # C of the single-support dynamics ydd = C (y - p) fitted on the robot by `capstep identify`
-  # (1/s^2). When > 0 the controller, the learner's energies and the lip sway use
+  # (1/s^2). When > 0 the controller, the learner's energies and the feed-forward use
   # omega = sqrt(identified_c) instead of sqrt(g/h) above; 0: not identified (or the fit found no
-  # pendulum: C <= 0), the controller uses sqrt(g/h).
+  # pendulum: C <= 0), the controller uses sqrt(g/h). The gait's lip sway keeps sqrt(g/h): it is
+  # the gait's design, and identifying must not change the gait it identified.
   identified_c: 0.0
+  # p of the same fit (m, mirrored: from the support sole towards the swing side, < 0 outside the
+  # foot): the controller's pendulum pivots there; alpha, delta and the step sizes stay measured
+  # from the soles. 0 with identified_c 0.
+  identified_pivot: 0.0
   alpha: 0.058             # m
   delta: 0.08              # m; nominal step = 2 tau = 2 acosh(delta/alpha)/omega = 0.43 s
   open_loop_step_time: 0.43  # s, step duration of the open-loop gait (2.3 steps/s)

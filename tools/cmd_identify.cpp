@@ -256,7 +256,10 @@ void run_identify(const IdentifyArgs& a) {
                  a.balance_config.c_str());
     throw tools::ExitCode{4};
   }
-  const double tau = std::acosh(e.delta / e.alpha) / bc.controller.omega;
+  CaptureStepParams measured = bc.controller;
+  measured.alpha = e.alpha;
+  measured.delta = e.delta;
+  const double tau = nominal_half_step_time(measured);
   std::printf("LIP nominal step 2 tau = %.3f s with omega = %.3f 1/s (measured %.3f s)\n", 2 * tau,
               bc.controller.omega, e.step_time.mean);
   // The LIP's nominal foot-to-foot step is 2 delta; outside the controller's step limits the
@@ -281,9 +284,11 @@ void run_identify(const IdentifyArgs& a) {
   // otherwise 0, and the controller keeps omega = sqrt(g/h).
   const double c_written =
       d.segments > 0 && d.c_1_s2 > 0.0 && d.r2 >= kPendulumFitMinR2 ? d.c_1_s2 : 0.0;
-  write_identified(a.balance_config, e.alpha, e.delta, c_written);
-  std::printf("wrote alpha = %.4f, delta = %.4f, identified_c = %.2f to %s\n", e.alpha, e.delta,
-              c_written, a.balance_config.c_str());
+  const double pivot_written = c_written > 0.0 ? d.pivot_m : 0.0;
+  write_identified(a.balance_config, e.alpha, e.delta, c_written, pivot_written);
+  std::printf(
+      "wrote alpha = %.4f, delta = %.4f, identified_c = %.2f, identified_pivot = %.4f to %s\n",
+      e.alpha, e.delta, c_written, pivot_written, a.balance_config.c_str());
   if (!(c_written > 0.0))
     std::printf("  no pendulum fitted (C <= 0 or R^2 below %.1f): the controller keeps sqrt(g/h)\n",
                 kPendulumFitMinR2);

@@ -123,6 +123,11 @@ BalanceConfig parse_balance_config(const std::string& yaml_text, const std::stri
          "must be in [0, 400] 1/s^2 (0: not identified, the controller uses omega)");
   }
   p.omega = p.identified_c > 0.0 ? std::sqrt(p.identified_c) : p.omega_gravity;
+  p.identified_pivot = ctl.number("identified_pivot");
+  if (p.identified_c == 0.0 && p.identified_pivot != 0.0) {
+    fail(name, root["controller"]["identified_pivot"], "controller.identified_pivot",
+         "must be 0 while identified_c is 0 (the pivot belongs to the fitted pendulum)");
+  }
   p.alpha = ctl.number("alpha");
   p.delta = ctl.number("delta");
   p.open_loop_step_time = ctl.number("open_loop_step_time");
@@ -195,7 +200,9 @@ BalanceConfig parse_balance_config(const std::string& yaml_text, const std::stri
     fail(name, root["gait"]["single_support"], "gait.single_support",
          "'" + single + "' is not sway or hold");
   }
-  g.lip_omega = p.omega;
+  // The sway is a design of the gait, computed for the model's pendulum (sqrt(g/h)): were it
+  // computed with the identified omega, identifying would change the gait it identified.
+  g.lip_omega = p.omega_gravity;
   g.lip_step_time = p.open_loop_step_time;
   gait.finish();
   check(name, root["gait"], "gait", validate(g));
@@ -263,7 +270,7 @@ std::string with_balance_value(const std::string& yaml_text, const std::string& 
 }
 
 void write_identified(const std::string& path, double alpha, double delta,
-                      std::optional<double> identified_c) {
+                      std::optional<double> identified_c, double identified_pivot) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot open: " + std::strerror(errno));
   std::stringstream ss;
@@ -276,6 +283,8 @@ void write_identified(const std::string& path, double alpha, double delta,
   if (identified_c) {
     std::snprintf(value, sizeof value, "%.2f", *identified_c);
     text = with_balance_value(text, "controller", "identified_c", value, path);
+    std::snprintf(value, sizeof value, "%.4f", *identified_c > 0.0 ? identified_pivot : 0.0);
+    text = with_balance_value(text, "controller", "identified_pivot", value, path);
   }
   write_balance_text(path, text);
 }

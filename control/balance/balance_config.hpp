@@ -38,9 +38,10 @@ void write_balance_text(const std::string& path, const std::string& text);
 /// Writes alpha and delta into an existing balance config file in place (keeping comments and
 /// every other line), atomically (temp file + rename). Used by `capstep identify`.
 void write_alpha_delta(const std::string& path, double alpha, double delta);
-/// Same, and controller.identified_c (C of ydd = C (y - p), 1/s^2; 0: the controller keeps
-/// omega = sqrt(g/h)) when given.
+/// Same, and controller.identified_c and identified_pivot (C and p of ydd = C (y - p), 1/s^2
+/// and m; C = 0: the controller keeps omega = sqrt(g/h) about the sole, and p is written 0)
+/// when C is given.
 void write_identified(const std::string& path, double alpha, double delta,
-                      std::optional<double> identified_c);
+                      std::optional<double> identified_c, double identified_pivot = 0.0);
 
 }  // namespace capstep::control

@@ -42,6 +42,7 @@ std::string make_balance_skeleton(const RobotGeometry& g, const std::string& urd
     << "  omega: " << g.omega << "   # sqrt(g / h), h = " << g.com_height_m
     << " m: the CoM above the soles, standing pose\n"
     << "  identified_c: 0.0   # capstep identify fits it\n"
+    << "  identified_pivot: 0.0   # m, p of the same fit\n"
     << "  alpha: " << alpha
     << "   # delta / cosh(omega T / 2): the LIP's apex for a step of T (identify measures it)\n"
     << "  delta: " << delta << "   # half the hip width (" << g.hip_width_m

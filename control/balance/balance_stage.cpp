@@ -45,8 +45,8 @@ BalanceStage::BalanceStage(const BalanceConfig& config, const LegIk& ik,
 void BalanceStage::watch_disturbance(double time, double ym, double ydm) noexcept {
   const double threshold = config_.learner.disturbance_energy;
   if (!(threshold > 0.0) || !std::isfinite(ym) || !std::isfinite(ydm)) return;
-  const double w = config_.controller.omega;
-  const double e = 0.5 * ydm * ydm - 0.5 * w * w * ym * ym;
+  const double w = config_.controller.omega, yp = ym - config_.controller.identified_pivot;
+  const double e = 0.5 * ydm * ydm - 0.5 * w * w * yp * yp;
   constexpr double kWindow = 0.04;
   const std::size_t n = std::min(energy_count_, kEnergyHistory);
   for (std::size_t k = 1; k <= n; ++k) {

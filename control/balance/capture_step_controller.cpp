@@ -80,15 +80,61 @@ std::string validate(const CaptureStepParams& p) {
   if (p.nominal_step_size < p.min_step_size || p.nominal_step_size > p.max_step_size) {
     err << "nominal_step_size must lie in [min_step_size, max_step_size]; ";
   }
+  if (!(std::abs(p.identified_pivot) <= 0.5)) {
+    err << "identified_pivot = " << p.identified_pivot
+        << " must be in [-0.5, 0.5] m (rerun `capstep identify`); ";
+  } else if (p.identified_pivot != 0.0) {
+    const std::string about = validate(about_pivot(p));
+    if (!about.empty())
+      err << "about the identified pivot (" << p.identified_pivot << " m from the sole): " << about;
+  }
   return err.str();
 }
 
 double nominal_half_step_time(const CaptureStepParams& p) noexcept {
-  return std::acosh(p.delta / p.alpha) / p.omega;
+  const double c = p.identified_pivot;
+  return std::acosh((p.delta - c) / (p.alpha - c)) / p.omega;
 }
+
+CaptureStepParams about_pivot(const CaptureStepParams& p) noexcept {
+  CaptureStepParams q = p;
+  const double c = p.identified_pivot;
+  q.alpha -= c;
+  q.delta -= c;
+  // The next pivot lies at S - c from the sole (mirrored into the new support), this one at c.
+  q.nominal_step_size -= 2.0 * c;
+  q.min_step_size -= 2.0 * c;
+  q.max_step_size -= 2.0 * c;
+  q.identified_pivot = 0.0;
+  return q;
+}
+
+namespace {
+StepCommand capture_step_about_sole(const CaptureStepParams& p, BalanceMode mode,
+                                    const CaptureStepInput& in) noexcept;
+}  // namespace
 
 StepCommand compute_capture_step(const CaptureStepParams& p, BalanceMode mode,
                                  const CaptureStepInput& in) noexcept {
+  const double c = p.identified_pivot;
+  if (c == 0.0) return capture_step_about_sole(p, mode, in);
+  // The pendulum pivots at c (mirrored) from the sole: solve about the pivots and map the
+  // positions back to the soles.
+  const double l = in.support_sign >= 0 ? 1.0 : -1.0;
+  CaptureStepInput about = in;
+  about.y -= l * c;
+  StepCommand out = capture_step_about_sole(about_pivot(p), mode, about);
+  out.step_size += l * 2.0 * c;
+  out.F += l * c;
+  out.at_exchange.y += l * c;
+  out.zmp += l * c;
+  out.F_model += c;
+  return out;
+}
+
+namespace {
+StepCommand capture_step_about_sole(const CaptureStepParams& p, BalanceMode mode,
+                                    const CaptureStepInput& in) noexcept {
   const double l = in.support_sign >= 0 ? 1.0 : -1.0;
   const LipState m{l * in.y, l * in.ydot};  // mirrored to right support
   StepCommand out;
@@ -161,5 +207,6 @@ StepCommand compute_capture_step(const CaptureStepParams& p, BalanceMode mode,
   out.status = status;
   return out;
 }
+}  // namespace
 
 }  // namespace capstep::control

@@ -63,6 +63,10 @@ struct CaptureStepParams {
   double omega_gravity = 4.0;  ///< sqrt(g/h) [1/s], h the CoM height from the model
   /// [1/s^2] C of the fitted single-support dynamics ydd = C (y - p); 0: not identified.
   double identified_c = 0.0;
+  /// [m] p of that fit, mirrored (from the support sole towards the swing side; < 0 outside the
+  /// support foot): the controller's pendulum pivots there. alpha, delta and the step sizes stay
+  /// measured from the soles; the controller works about the pivots (about_pivot()). 0: the sole.
+  double identified_pivot = 0.0;
   double alpha = 0.04;                ///< nominal apex distance [m]
   double delta = 0.055;               ///< support exchange location [m], delta > alpha
   double open_loop_step_time = 0.33;  ///< [s] step duration of the open-loop gait (1 / step rate)
@@ -84,6 +88,10 @@ std::string validate(const CaptureStepParams& p);
 /// Nominal half step time tau = arccosh(delta/alpha)/omega [s] (apex -> delta); a nominal step is 2
 /// tau.
 double nominal_half_step_time(const CaptureStepParams& p) noexcept;
+
+/// The same controller about its pivots: alpha, delta measured from the pivot, and the step
+/// sizes pivot to pivot (S - 2 p), identified_pivot 0. Identity when the pivot is the sole.
+CaptureStepParams about_pivot(const CaptureStepParams& p) noexcept;
 
 /// Which branch of the controller produced the command.
 enum class CaptureStepCase : std::uint8_t {

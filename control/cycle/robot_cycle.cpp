@@ -295,7 +295,9 @@ const CycleRecord& RobotCycle::update(const SensorFrame& frame, ActuatorCommand&
   Eigen::Vector3d g_in_trunk =
       state_.R_world_trunk.transpose() * Eigen::Vector3d(0.0, 0.0, -kStandardGravity);
   if (walking_) {
-    const double w = stage_.config().controller.omega;
+    // The model's pendulum (sqrt(g/h) about the sole), not the identified one: the feed-forward
+    // is part of the plant `capstep identify` measures, and must not change with what it wrote.
+    const double w = stage_.config().controller.omega_gravity;
     const Eigen::Vector3d y_support_in_trunk = support_.R_support_trunk.row(1).transpose();
     g_in_trunk -= (w * w * support_.com_in_support.y()) * y_support_in_trunk;
   }

@@ -65,8 +65,8 @@ TEST(IdentifyCli, WritesAlphaAndDeltaIntoTheConfigAndKeepsEverythingElse) {
   // C is written beside them: the fitted C where the fit found a pendulum, else 0.
   EXPECT_GE(c.controller.identified_c, 0.0);
   EXPECT_NE(r.output.find("identified_c = "), std::string::npos) << r.output;
-  // Only the three values changed: every other line, comments included, is as it was.
-  const std::regex values("\n  (alpha|delta|identified_c): [^ \n]+ *");
+  // Only the four values changed: every other line, comments included, is as it was.
+  const std::regex values("\n  (alpha|delta|identified_c|identified_pivot): [^ \n]+ *");
   EXPECT_EQ(std::regex_replace(read_text(cfg), values, "\n  $1: X"),
             std::regex_replace(before, values, "\n  $1: X"));
 }

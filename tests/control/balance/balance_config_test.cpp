@@ -135,8 +135,16 @@ TEST(BalanceConfig, IdentifiedCReplacesTheGravityPendulum) {
       parse_balance_config(with_line("  identified_c:", "  identified_c: 12.25"), "balance.yaml");
   EXPECT_DOUBLE_EQ(fitted.controller.omega, 3.5);
   EXPECT_DOUBLE_EQ(fitted.controller.omega_gravity, plain.controller.omega_gravity);
-  EXPECT_DOUBLE_EQ(fitted.gait.lip_omega, 3.5);  // the lip sway swings the same pendulum
+  // The lip sway is the gait's design and keeps the model's pendulum: identifying must not
+  // change the gait it identified.
+  EXPECT_DOUBLE_EQ(fitted.gait.lip_omega, plain.controller.omega_gravity);
   expect_error(with_line("  identified_c:", "  identified_c: -3"), "controller.identified_c");
+  // A pivot belongs to a fitted pendulum, and must leave an orbit about it.
+  expect_error(with_line("  identified_pivot:", "  identified_pivot: -0.05"),
+               "controller.identified_pivot");
+  std::string both = with_line("  identified_c:", "  identified_c: 12.25");
+  both.replace(both.find("  identified_pivot: 0.0"), 23, "  identified_pivot: 0.07");
+  expect_error(both, "about the identified pivot");
 }
 
 TEST(BalanceConfig, WriteIdentifiedWritesCBesideAlphaAndDelta) {
@@ -144,12 +152,14 @@ TEST(BalanceConfig, WriteIdentifiedWritesCBesideAlphaAndDelta) {
   std::filesystem::create_directories(dir);
   const std::string path = (dir / "balance.yaml").string();
   std::filesystem::copy_file(kRepoConfig, path, std::filesystem::copy_options::overwrite_existing);
-  write_identified(path, 0.0512, 0.0734, 13.7);
+  write_identified(path, 0.0512, 0.0734, 13.7, -0.021);
   const BalanceConfig c = load_balance_config(path);
   EXPECT_DOUBLE_EQ(c.controller.alpha, 0.0512);
   EXPECT_DOUBLE_EQ(c.controller.identified_c, 13.7);
+  EXPECT_DOUBLE_EQ(c.controller.identified_pivot, -0.021);
   EXPECT_NEAR(c.controller.omega, std::sqrt(13.7), 1e-12);
-  write_identified(path, 0.0512, 0.0734, 0.0);  // no pendulum fitted: back to sqrt(g/h)
+  write_identified(path, 0.0512, 0.0734, 0.0, -0.021);  // no pendulum fitted: sqrt(g/h), sole
+  EXPECT_DOUBLE_EQ(load_balance_config(path).controller.identified_pivot, 0.0);
   EXPECT_DOUBLE_EQ(load_balance_config(path).controller.omega,
                    load_balance_config(path).controller.omega_gravity);
   std::filesystem::remove_all(dir);

@@ -80,6 +80,48 @@ TEST(CaptureStepController, TimingReachesDeltaAndStepReachesAlpha) {
   EXPECT_GT(checked, 100);
 }
 
+// A pendulum that pivots outside the sole (a compliant ankle, fitted by `capstep identify`):
+// ydd = C (y - p), p mirrored. The controller's T brings the CoM to delta and its step puts the
+// next apex at alpha, both measured from the soles; the nominal orbit stays a fixed point.
+TEST(CaptureStepController, AboutAnIdentifiedPivotReachesDeltaAndAlphaFromTheSoles) {
+  CaptureStepParams p = params();
+  p.identified_pivot = -0.03;
+  p.omega = 2.5;
+  ASSERT_EQ(validate(p), "");
+  const double c = p.identified_pivot;
+  const double w_ex = p.omega * std::sqrt(std::pow(p.delta - c, 2) - std::pow(p.alpha - c, 2));
+  EXPECT_NEAR(nominal_half_step_time(p), std::acosh((p.delta - c) / (p.alpha - c)) / p.omega,
+              1e-12);
+  for (const int l : {1, -1}) {
+    const StepCommand n = eval(p, BalanceMode::timing_step, l * p.delta, -l * w_ex, l);
+    EXPECT_EQ(n.status, CaptureStepCase::nominal);
+    EXPECT_NEAR(n.T, 2 * nominal_half_step_time(p), 1e-12);
+    EXPECT_NEAR(n.step_size, l * 2 * p.delta, 1e-12);
+  }
+  int checked = 0;
+  for (double y = 0.01; y < p.delta; y += 0.005) {
+    for (double yd = -0.4; yd <= 0.4; yd += 0.05) {
+      for (const int l : {1, -1}) {
+        const StepCommand cmd = eval(p, BalanceMode::timing_step, l * y, l * yd, l);
+        if (cmd.status != CaptureStepCase::nominal || cmd.clamped) continue;
+        // The plant about its pivot: y measured from the pivot at l c of the support frame.
+        test::LipPlant plant{p.omega, 0.0, {l * (y - c), l * yd}, l};
+        plant.propagate(cmd.T);
+        EXPECT_NEAR(plant.s.y + l * c, l * p.delta, 1e-9) << y << " " << yd;
+        // New foot at S; the CoM from the new pivot: y - S - (new sign) c.
+        plant.s.y += l * c - cmd.step_size + l * c;
+        plant.support_sign = -l;
+        const double t_apex = lip_time_to_apex(plant.s, p.omega);
+        ASSERT_GT(t_apex, -1e-9);  // 0 where the CoM reaches delta at rest
+        plant.propagate(t_apex);
+        EXPECT_NEAR(plant.s.y + plant.support_sign * c, plant.support_sign * p.alpha, 1e-9);
+        ++checked;
+      }
+    }
+  }
+  EXPECT_GT(checked, 50);
+}
+
 TEST(CaptureStepController, MirrorSymmetry) {
   const CaptureStepParams p = params();
   for (const BalanceMode mode : {BalanceMode::open_loop, BalanceMode::timing,
