@@ -16,6 +16,9 @@ goal_current_margin_nm: 0.5     # torque budget on top of |tau_ff| in goal_curre
 # share_left (the fraction of the weight on the left sole) >= this: left leg stance, right leg
 # swing; <= 1 - this: right leg stance, left leg swing; in between both legs are stance.
 single_support_share: 0.9
+# m, optional: within this lateral distance of the support sole's centre the stance leg stiffens
+# towards its stand scale (full at the sole); 0: off (docs/actuation.md)
+stance_stiff_within_m: 0.0
 
 # Per servo model (every model in config/robot.yaml must be listed):
 #   position_p_gain  the Position P Gain (addr 84, KpP = P/128) at stiffness 1, which the driver

@@ -58,7 +58,8 @@ ActuationConfig parse_actuation_config(const std::string& yaml_text, const std::
   const YAML::Node root = load_yaml_text(c, yaml_text);
   check_keys(c, root, "",
              {"mode", "gravity_scale", "limp_stiffness_below", "goal_current_margin_nm",
-              "single_support_share", "servo_models", "joints"});
+              "single_support_share", "servo_models", "joints"},
+             {"stance_stiff_within_m"});
   ActuationConfig cfg;
   const YAML::Node mode = root["mode"];
   const std::string mode_text = mode.IsScalar() ? mode.Scalar() : "";
@@ -81,6 +82,9 @@ ActuationConfig parse_actuation_config(const std::string& yaml_text, const std::
     c.fail(root["single_support_share"], "single_support_share", "0.5 leaves no double support",
            "use a value in (0.5, 1], e.g. 0.9");
   }
+  if (root["stance_stiff_within_m"].IsDefined())
+    cfg.stance_stiff_within_m =
+        get_double(c, root["stance_stiff_within_m"], "stance_stiff_within_m", 0.0, 0.5);
   const double supply_v = model.config().supply_voltage_v;
 
   // Per servo model: every model the robot uses must be listed, with every key.

@@ -47,6 +47,11 @@ struct ActuationConfig {
   /// share_left >= this: left leg stance, right leg swing; <= 1 - this: the opposite; in between
   /// both legs double_support. In (0.5, 1].
   double single_support_share = 0.9;
+  /// [m] within this lateral distance of the support sole (mirrored CoM y below it, or beyond
+  /// the sole towards the outside) the stance leg stiffens towards its stand scale, linearly to
+  /// the full stand scale at the sole: a compliant stance leg swings as the pendulum on the
+  /// orbit and still holds a CoM pushed back over its own foot. 0: off.
+  double stance_stiff_within_m = 0.0;
   std::size_t dof = 0;
   std::array<JointActuation, kMaxDof> joints{};  ///< model joint order
 };

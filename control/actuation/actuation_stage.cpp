@@ -52,7 +52,9 @@ void ActuationStage::update(const KinematicsData& kin, const Eigen::Vector3d& g_
     const int leg = leg_of_joint_[j];
     const ActuationRole role = leg < 0 ? ActuationRole::stand : leg_role[leg];
     roles_[j] = role;
-    const double s = cfg.stiffness[static_cast<std::size_t>(role)];
+    double s = cfg.stiffness[static_cast<std::size_t>(role)];
+    if (role == ActuationRole::stance)
+      s += stance_blend_ * (cfg.stiffness[static_cast<std::size_t>(ActuationRole::stand)] - s);
     const double tau =
         any_feed_forward_ && cfg.feed_forward ? config_.gravity_scale * data_.tau_gravity_nm[j] : 0.0;
     tau_ff_nm_[j] = tau;

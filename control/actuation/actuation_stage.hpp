@@ -46,7 +46,10 @@ class ActuationStage {
 
   /// Standing still: every joint uses its `stand` scale (the default is walking roles). Loop-safe.
   void set_standing(bool standing) noexcept { standing_ = standing; }
+  /// Stance-leg stiffness blended towards the stand scale by b in [0, 1] (1: the stand scale).
+  void set_stance_blend(double b) noexcept { stance_blend_ = b > 0.0 ? (b < 1.0 ? b : 1.0) : 0.0; }
   bool standing() const noexcept { return standing_; }
+  const ActuationConfig& config() const noexcept { return config_; }
 
   /// The feed-forward torque of the last update per joint (N m, after gravity_scale and the
   /// feed_forward switch, before the offset clamp), for logging.
@@ -68,6 +71,7 @@ class ActuationStage {
   std::array<double, kMaxDof> tau_ff_nm_{};
   std::array<ActuationRole, kMaxDof> roles_{};
   bool standing_ = false;
+  double stance_blend_ = 0.0;
   bool any_feed_forward_ = false;  // configure time: skip the gravity pass when no joint uses it
 };
 

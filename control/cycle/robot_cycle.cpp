@@ -288,6 +288,11 @@ const CycleRecord& RobotCycle::update(const SensorFrame& frame, ActuatorCommand&
       walking_ && stage_.output().steps <
                       static_cast<std::uint64_t>(stage_.config().startup_open_loop_steps);
   actuation_.set_standing(!walking_ || launching);
+  // A compliant stance leg still holds a CoM pushed back over its own sole.
+  const double stiff_within = actuation_.config().stance_stiff_within_m;
+  const double ym_support = stage_.support_sign() * support_.com_in_support.y();
+  actuation_.set_stance_blend(stiff_within > 0.0 ? (stiff_within - ym_support) / stiff_within
+                                                 : 0.0);
   // In single support the body falls as the controller's pendulum, ydd = omega^2 y about the
   // support sole, and the feed-forward holds the posture in the CoM's accelerating frame: gravity
   // minus that acceleration. Static gravity alone would make the stance ankle hold the whole

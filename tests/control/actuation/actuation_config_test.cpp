@@ -64,6 +64,7 @@ TEST(ActuationConfig, RepositoryConfigLoadsAndResolvesPerJoint) {
   EXPECT_EQ(c.dof, m.dof());
   EXPECT_DOUBLE_EQ(c.gravity_scale, 1.0);
   EXPECT_DOUBLE_EQ(c.single_support_share, 0.9);
+  EXPECT_DOUBLE_EQ(c.stance_stiff_within_m, 0.0);  // off
   for (std::size_t j = 0; j < m.dof(); ++j) {
     const ServoModel model = m.joint(j).servo.model;
     const bool mx64 = model == ServoModel::mx64_2;
@@ -110,6 +111,8 @@ TEST(ActuationConfig, ErrorsNameFileLineKeyAndFix) {
   expect_error(replaced("gravity_scale: 1.0", "gravity_scale: 3.0"), "out of range");
   expect_error(replaced("single_support_share: 0.9", "single_support_share: 0.5"),
                "single_support_share: 0.5 leaves no double support");
+  expect_error(replaced("stance_stiff_within_m: 0.0", "stance_stiff_within_m: 0.9"),
+               "stance_stiff_within_m: value 0.9 out of range");
   expect_error(replaced("mode: position_substitution", "mode: torque"), "mode: unknown mode");
   expect_error(replaced("stance: 1.0, swing: 1.0, double_support: 1.0,\n               feed_forward: false}\n  MX-64",
                         "stance: 1.7, swing: 1.0, double_support: 1.0,\n               feed_forward: false}\n  MX-64"),

@@ -74,6 +74,43 @@ TEST(RobotCycleActuation, StanceAnkleComplianceFollowsTheSupportFoot) {
   EXPECT_GT(checked, 2000);
 }
 
+// With stance_stiff_within_m the stance ankle stiffens towards its stand scale as the CoM comes
+// near the support sole: 0.3 + (1 - 0.3) (d - y_m) / d, y_m the mirrored CoM (here d = 0.2 m,
+// wider than the orbit, so every single-support cycle is blended).
+TEST(RobotCycleActuation, TheStanceLegStiffensAsTheComNearsItsSole) {
+  const control::RobotModel& m = robot();
+  std::string text = replace_all(
+      shipped_actuation(), "joints: {}",
+      "joints:\n  left_ankle_roll: {stance: 0.3}\n  right_ankle_roll: {stance: 0.3}\n");
+  text = replace_all(text, "stance_stiff_within_m: 0.0", "stance_stiff_within_m: 0.2");
+  const control::ActuationConfig act = control::parse_actuation_config(text, "a.yaml", m);
+  ASSERT_DOUBLE_EQ(act.stance_stiff_within_m, 0.2);
+  sim::LockstepRig rig(m, control::load_balance_config(CAPSTEP_SOURCE_DIR "/config/balance.yaml"),
+                       act, sim::load_sim_config(CAPSTEP_SOURCE_DIR "/config/sim.yaml"), 3);
+  ASSERT_TRUE(rig.run_for(0.5));
+  const int left_ankle = m.leg_joints(control::Foot::left)[5];
+  const int right_ankle = m.leg_joints(control::Foot::right)[5];
+  rig.cycle().set_walking(true);
+  const std::uint64_t launch =
+      static_cast<std::uint64_t>(rig.cycle().balance().config().startup_open_loop_steps);
+  int checked = 0;
+  double lo = 1.0, hi = 0.0;
+  for (int i = 0; i < 2500 && !rig.fell(); ++i) {
+    const control::CycleRecord& r = rig.step();
+    if (rig.cycle().balance().output().steps < launch || (r.flags & control::kCycleExchanged))
+      continue;
+    const int l = rig.cycle().balance().support_sign();
+    const auto stance = static_cast<std::size_t>(l > 0 ? right_ankle : left_ankle);
+    const double b = std::clamp((0.2 - l * double{r.y_m}) / 0.2, 0.0, 1.0);
+    EXPECT_NEAR(rig.command().stiffness[stance], 0.3 + 0.7 * b, 1e-4) << "cycle " << i;
+    lo = std::min(lo, rig.command().stiffness[stance]);
+    hi = std::max(hi, rig.command().stiffness[stance]);
+    ++checked;
+  }
+  EXPECT_GT(checked, 1500);
+  EXPECT_LT(lo, hi - 0.05);  // the blend follows the CoM over the step
+}
+
 TEST(RobotCycleActuation, FeedForwardMovesTheGoalsOffTheReferencesAndNeutralDoesNot) {
   const control::RobotModel& m = robot();
   const control::BalanceConfig balance =
