@@ -129,8 +129,9 @@ const BalanceOutput& BalanceStage::update(const BalanceInput& in, double* q_targ
   }
   // The capture point's reference moves with the walk (x + xdot / omega is v_x / omega ahead of
   // the CoM), and so does the spot the pull-back aims at (the planned strides).
+  // Sagittal: the model's pendulum; the identified C and p describe the lateral motion only.
   const double xi = in.com_x_in_support +
-                    (in.com_xdot_in_support - walk_now_.v_x) / config_.controller.omega;
+                    (in.com_xdot_in_support - walk_now_.v_x) / config_.controller.omega_gravity;
   const double x_from_spot =
       gait_.sagittal_odometry() - gait_.planned_stride_sum() + in.com_x_in_support;
   const double x_step = std::isfinite(xi) ? config_.gait.sagittal_gain * xi -

@@ -62,6 +62,26 @@ TEST(WalkCli, TheStrongHipLipVariantLoadsAndWalks) {
   EXPECT_NE(r.output.find("0 falls in 1 runs"), std::string::npos) << r.output;
 }
 
+// The pendulum variant is identified as one: identify's whole-step fit on it finds C > 0 with
+// R^2 >= 0.8, and it walks.
+TEST(WalkCli, ThePendulumAnkleVariantIsAPendulumAndWalks) {
+  const std::string v = std::string(CAPSTEP_SOURCE_DIR) + "/config/variants/pendulum_ankle/";
+  const std::string files = " --robot-config " + v + "robot.yaml --config " + v +
+                            "balance.yaml --actuation-config " + v + "actuation.yaml";
+  const auto w = run_capstep("walk --controllers timing_step --seeds 1 --duration 4" + files);
+  EXPECT_EQ(w.status, 0) << w.output;
+  EXPECT_NE(w.output.find("0 falls in 1 runs"), std::string::npos) << w.output;
+  const auto id = run_capstep("identify --dry-run --duration 10 --skip-steps 4" + files);
+  ASSERT_EQ(id.status, 0) << id.output;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(id.output, m,
+                                std::regex("whole steps: C = ([-+0-9.]+) 1/s\\^2, p = [-0-9.]+ m, "
+                                           "R\\^2 = ([0-9.]+)")))
+      << id.output;
+  EXPECT_GT(std::stod(m[1]), 0.0) << id.output;
+  EXPECT_GE(std::stod(m[2]), 0.8) << id.output;
+}
+
 TEST(WalkCli, ATraceNeedsOneRun) {
   const auto r = run_capstep("walk --seeds 1,2 --duration 2 --trace " +
                              fresh_path("capstep_walk_trace.csv").string());
