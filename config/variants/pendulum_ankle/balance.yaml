@@ -3,7 +3,7 @@
 # double support, a limp stance ankle roll that stiffens over its own sole
 # (stance_stiff_within_m 0.04), the gravity feed-forward in the pendulum's frame, the shipped
 # estimator. identify fits C = +7.1 1/s^2 about p = -0.063 m (R^2 0.96); one push run (seed 1):
-# falls 244 / 168 / 152 / 140 of 400.
+# falls 249 / 181 / 159 / 146 of 400.
 #   capstep push --pushes 400 --runs 1 --jobs 2 --robot-config config/variants/pendulum_ankle/robot.yaml \
 #     --config config/variants/pendulum_ankle/balance.yaml \
 #     --actuation-config config/variants/pendulum_ankle/actuation.yaml
