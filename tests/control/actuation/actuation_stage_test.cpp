@@ -93,26 +93,35 @@ TEST(ActuationStage, RolesFollowTheWeightShare) {
             ActuationRole::double_support);
 }
 
+// A stage with role_config() on the standing pose's kinematics, and a command to write.
+struct StandingStage {
+  explicit StandingStage(const RobotModel& m)
+      : stage(m, role_config()), kin(m), q(standing_pose(m)) {
+    forward_kinematics(m, kin, q);
+  }
+  ActuationStage stage;
+  KinematicsData kin;
+  JointVector q;
+  ActuatorCommand cmd;
+  Eigen::Vector3d g{0, 0, -9.81};
+};
+
 // The stance blend moves only the stance leg towards its stand scale (stand 0.9, stance 0.7):
 // half way at 0.5, the stand scale at 1, clamped outside [0, 1]; swing and arms unchanged.
 TEST(ActuationStage, StanceBlendStiffensOnlyTheStanceLegTowardsItsStandScale) {
   const RobotModel& m = robot();
-  ActuationStage stage(m, role_config());
-  KinematicsData kin(m);
-  const JointVector q = standing_pose(m);
-  forward_kinematics(m, kin, q);
-  ActuatorCommand cmd;
-  const Eigen::Vector3d g(0, 0, -9.81);
+  StandingStage st(m);
+  ActuationStage& stage = st.stage;
   for (const auto& [blend, stance] :
        {std::pair{0.0, 0.7}, std::pair{0.5, 0.8}, std::pair{1.0, 0.9}, std::pair{3.0, 0.9},
         std::pair{-1.0, 0.7}}) {
     stage.set_stance_blend(blend);
-    stage.update(kin, g, 1.0, q.data(), cmd);  // left stance, right swing
+    stage.update(st.kin, st.g, 1.0, st.q.data(), st.cmd);  // left stance, right swing
     for (std::size_t j = 0; j < m.dof(); ++j) {
       const double expected = in_leg(m, Foot::left, j)    ? stance
                               : in_leg(m, Foot::right, j) ? 0.4
                                                           : 0.9;
-      EXPECT_NEAR(cmd.stiffness[j], expected, 1e-12) << m.joint(j).name << " blend " << blend;
+      EXPECT_NEAR(st.cmd.stiffness[j], expected, 1e-12) << m.joint(j).name << " blend " << blend;
     }
   }
 }
