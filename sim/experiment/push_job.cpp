@@ -33,7 +33,8 @@ class PushJob {
         // phase wait (at most the slowest step, run_to_random_phase).
         segmenter_({balance_.controller.omega, balance_.controller.alpha,
                     std::max(protocol.recovery_s, protocol.max_window_s) + phase_wait_cap() + 1.0,
-                    0.01, 0.005, protocol.recovered_excess_j_kg}),
+                    0.01, 0.005, protocol.recovered_excess_j_kg,
+                    balance_.controller.identified_pivot}),
         rng_(spec.seed) {}
 
   double step_period() const { return 2.0 * control::nominal_half_step_time(balance_.controller); }

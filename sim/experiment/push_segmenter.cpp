@@ -5,8 +5,9 @@
 namespace capstep::sim {
 
 PushSegmenter::PushSegmenter(const PushSegmenterOptions& options)
-    : o_(options), e_nom_(-0.5 * options.omega_1_s * options.omega_1_s * options.alpha_m *
-                          options.alpha_m) {}
+    : o_(options),
+      e_nom_(-0.5 * options.omega_1_s * options.omega_1_s * (options.alpha_m - options.pivot_m) *
+             (options.alpha_m - options.pivot_m)) {}
 
 double PushSegmenter::excess_energy(double y, double ydot) const noexcept {
   return std::abs(orbital_energy(y, ydot, o_.omega_1_s) - e_nom_);
@@ -26,13 +27,15 @@ void PushSegmenter::close_step() {
 void PushSegmenter::on_cycle(const LateralSample& s) {
   if (s.exchanged) close_step();
   if (!std::isfinite(s.y_m) || !std::isfinite(s.ydot_m_s)) return;
-  step_sum_ += orbital_energy(s.y_m, s.ydot_m_s, o_.omega_1_s);
+  // About the pivot (support frame): p mirrored into this support.
+  const double y_pivot = s.y_m - s.support_sign * o_.pivot_m;
+  step_sum_ += orbital_energy(y_pivot, s.ydot_m_s, o_.omega_1_s);
   ++step_n_;
   if (!active_) return;
   const double t = s.t_s - t_push_;
   const double ym = s.support_sign * s.y_m, ydm = s.support_sign * s.ydot_m_s;
   while (t >= next_energy_t_ - 1e-9) {
-    active_->excess_energy_series.push_back(excess_energy(s.y_m, s.ydot_m_s));
+    active_->excess_energy_series.push_back(excess_energy(y_pivot, s.ydot_m_s));
     next_energy_t_ += o_.energy_dt_s;
   }
   if (t >= next_traj_t_ - 1e-9) {

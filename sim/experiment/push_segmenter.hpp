@@ -29,6 +29,9 @@ struct PushSegmenterOptions {
   double trajectory_dt_s = 0.005;  ///< sampling of the phase-plane trajectory
   /// A completed step is calm when its excess energy is below this (J/kg); see calm_steps().
   double calm_excess_j_kg = 0.025;
+  /// [m] the LIP's pivot from the sole, mirrored (controller.identified_pivot): the orbital
+  /// energy is taken about it, E = ydot^2 / 2 - omega^2 (y - p)^2 / 2, E_nom with alpha - p.
+  double pivot_m = 0.0;
 };
 
 class PushSegmenter {

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace capstep::sim {
@@ -48,6 +49,38 @@ TEST(PushSegmenter, NominalWalkingHasNoExcessEnergy) {
   EXPECT_NEAR(static_cast<double>(r->excess_energy_series.size()), 200.0, 2.0);
   EXPECT_NEAR(static_cast<double>(r->trajectory.size()), 400.0, 2.0);
   for (const auto& p : r->trajectory) EXPECT_GT(p.y_m, 0.0);  // mirrored: always support side
+}
+
+// A LIP pivoting 3 cm outside each sole (a compliant ankle, controller.identified_pivot): its
+// orbit has no excess energy about the pivot, while measured about the sole the nominal orbit's
+// energy swings within every step.
+TEST(PushSegmenter, APivotingWalkerHasNoExcessEnergyAboutItsPivot) {
+  const double p = -0.03;
+  IdealWalker w;  // its state is about the pivot; the segmenter sees it from the sole, where
+                  // the apex lies at alpha + p
+  PushSegmenter about_pivot({w.omega, w.alpha + p, 2.0, 0.01, 0.005, 0.025, p});
+  PushSegmenter about_sole({w.omega, w.alpha + p, 2.0, 0.01, 0.005});
+  for (int i = 0; i < 2000; ++i) {
+    LateralSample s = w.step(0.001);
+    s.y_m += s.support_sign * p;
+    about_pivot.on_cycle(s);
+    about_sole.on_cycle(s);
+  }
+  about_pivot.on_push(w.t, 0.0, 0.5, "timing", 0, 0);
+  about_sole.on_push(w.t, 0.0, 0.5, "timing", 0, 0);
+  for (int i = 0; i < 2100; ++i) {
+    LateralSample s = w.step(0.001);
+    s.y_m += s.support_sign * p;
+    about_pivot.on_cycle(s);
+    about_sole.on_cycle(s);
+  }
+  const auto rp = about_pivot.take_finished(), rs = about_sole.take_finished();
+  ASSERT_TRUE(rp.has_value() && rs.has_value());
+  double max_pivot = 0.0, max_sole = 0.0;
+  for (double e : rp->excess_energy_series) max_pivot = std::max(max_pivot, e);
+  for (double e : rs->excess_energy_series) max_sole = std::max(max_sole, e);
+  EXPECT_LT(max_pivot, 1e-4);
+  EXPECT_GT(max_sole, 0.005);  // J/kg: a 2 N s push on 13.5 kg is ~0.03
 }
 
 TEST(PushSegmenter, AVelocityKickShowsAsExcessEnergyOfThePushedStep) {
