@@ -44,7 +44,8 @@ public:
       : log_(log), samples_(samples), mcap_(mcap), param_changes_(param_changes),
         file_(std::fopen(csv.c_str(), "w")),
         segmenter_(
-            {bc.controller.omega, bc.controller.alpha, 3.0, 0.01, 0.005}),
+            {bc.controller.omega, bc.controller.alpha, 3.0, 0.01, 0.005, 0.025,
+             bc.controller.identified_pivot}),
         mode_(control::to_string(bc.mode)), ground_truth_(ground_truth) {
     if (!file_)
       throw std::runtime_error(csv.string() + ": cannot create the run log");
