@@ -226,7 +226,7 @@ TEST(VizServer, AStalledClientLosesMessagesAndTheProducerNeverWaits) {
     r.t_s = 1.0 + i * 1e-3;
     r.cycle = static_cast<std::uint64_t>(i);
     server.offer_cycle(r, 0.0, 0.0);
-    if (i % 10 == 0) server.offer_sample(sample(1'000'000'000 + i * 1'000'000));
+    if (i % 10 == 0) server.offer_sample(sample(1'000'000'000 + std::int64_t{i} * 1'000'000));
     if (i % 100 == 0) std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   const double offer_s =
