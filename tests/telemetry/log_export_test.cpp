@@ -3,6 +3,7 @@
 #include "tools/telemetry/log_export.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -25,7 +26,12 @@ std::string first_line(const fs::path& p) {
 }
 
 fs::path write_run_log() {
-  const fs::path p = fs::temp_directory_path() / "capstep-log-export.mcap";
+  // One file per test and process: ctest runs these tests in parallel.
+  const fs::path p =
+      fs::temp_directory_path() /
+      ("capstep-log-export-" +
+       std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "-" +
+       std::to_string(::getpid()) + ".mcap");
   RunMcap log(p, {"left_knee", "right_knee"}, {{"controller", "timing"}});
   control::CycleRecord r;
   TelemetrySample s;

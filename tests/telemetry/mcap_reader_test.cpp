@@ -4,6 +4,7 @@
 #include "tools/telemetry/mcap_reader.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -30,7 +31,12 @@ void put(const fs::path& p, const std::string& bytes) {
 
 /// An uncompressed file, so a byte of a message can be found and changed.
 fs::path make_file() {
-  const fs::path p = fs::temp_directory_path() / "capstep-mcap-reader.mcap";
+  // One file per test and process: ctest runs these tests in parallel.
+  const fs::path p =
+      fs::temp_directory_path() /
+      ("capstep-mcap-reader-" +
+       std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) + "-" +
+       std::to_string(::getpid()) + ".mcap");
   McapWriterOptions o;
   o.compress = false;
   o.chunk_size = 2048;
