@@ -18,10 +18,10 @@ controller:
   # on the simulated robot (see docs/capture_steps.md for what it finds today).
   omega: 3.96              # 1/s
   # C of the single-support dynamics ydd = C (y - p) fitted on the robot by `capstep identify`
-  # (1/s^2). When > 0 the controller, the learner's energies and the feed-forward use
+  # (1/s^2). When > 0 the lateral controller and the learner's energies use
   # omega = sqrt(identified_c) instead of sqrt(g/h) above; 0: not identified (or the fit found no
-  # pendulum: C <= 0), the controller uses sqrt(g/h). The gait's lip sway keeps sqrt(g/h): it is
-  # the gait's design, and identifying must not change the gait it identified.
+  # pendulum: C <= 0), the controller uses sqrt(g/h). The gait's lip sway, the feed-forward and
+  # the sagittal foot placement keep sqrt(g/h): identifying must not change what it identified.
   identified_c: 0.0
   # p of the same fit (m, mirrored: from the support sole towards the swing side, < 0 outside the
   # foot): the controller's pendulum pivots there; alpha, delta and the step sizes stay measured

@@ -85,7 +85,8 @@ struct SteppingGaitParams {
   /// further ahead (docs/capture_steps.md, "The pendulum robot").
   double step_rate_filter_s = 0.0;
   /// [1/s], [s] the pendulum of the lip profile: omega and the nominal step time T_n (the
-  /// controller's omega and open_loop_step_time, copied in by the balance config loader).
+  /// model's omega sqrt(g/h), not the identified one, and open_loop_step_time, copied in by the
+  /// balance config loader).
   double lip_omega = 3.96;
   double lip_step_time = 0.43;
 };
